@@ -1,0 +1,66 @@
+// Particle-steps per second of a dense, sheared 8192-oval periodic packing (the paper's
+// sample size) on 1 and 2 threads: median of several runs, timed side by side.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+#include <vector>
+
+#include "ovallab/engine/sample.h"
+#include "ovallab/engine/simulation.h"
+
+using namespace ovallab;
+
+int main(int argc, char** argv) {
+  const int steps = argc > 1 ? std::atoi(argv[1]) : 2000;
+  const int repeats = argc > 2 ? std::atoi(argv[2]) : 5;
+  const double aspect = argc > 3 ? std::atof(argv[3]) : 1.43;
+  GridSampleSpec spec;  // 64 x 128 grains, the paper's grid
+  spec.aspect_ratio = aspect;
+  Sample s = make_grid_sample(spec);
+  Material m;
+  m.friction = 0.0;
+  EngineOptions o;
+  o.threads = 2;
+  std::printf("preparing: 8192 ovals, AR %.2f, compressing to 100 kPa ...\n", aspect);
+  Simulation prep(s.particles, s.state, s.cell, m, o);
+  BoundaryControl c;
+  c.x = AxisControl::stress(1e5, 3e-5);
+  c.y = AxisControl::stress(1e5, 3e-5);
+  prep.set_control(c);
+  prep.run(40000);
+  // then shear as in the paper: friction 0.5, y strained 2e-7 per step, x held at 100 kPa
+  prep.set_friction(0.5);
+  c.y = AxisControl::strain(2e-7);
+  prep.set_control(c);
+  prep.run(2000);
+  const auto z = coordination(prep.state(), prep.stress().n_contacts);
+  std::printf("sheared state: p = %.1f kPa, Z = %.2f, %zu candidate pairs, e = %.4f\n",
+              mean_stress_p(prep.stress().sigma) / 1e3, z.Z, prep.pairs().size(),
+              void_ratio(prep.cell(), prep.particles()));
+  const Simulation::Snapshot snap = prep.save();
+  std::printf("hardware threads: %u\n", std::thread::hardware_concurrency());
+  std::vector<std::vector<double>> rates(2);
+  for (int r = 0; r < repeats; ++r) {
+    for (int threads : {1, 2}) {
+      EngineOptions ot = o;
+      ot.threads = threads;
+      Simulation sim(s.particles, snap.state, snap.cell, m, ot);
+      sim.set_friction(0.5);
+      sim.set_control(c);
+      sim.restore(snap);
+      const auto t0 = std::chrono::steady_clock::now();
+      sim.run(steps);
+      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      rates[threads - 1].push_back(8192.0 * steps / sec);
+    }
+  }
+  for (int t = 0; t < 2; ++t) {
+    auto v = rates[t];
+    std::sort(v.begin(), v.end());
+    std::printf("threads %d: median %.3g particle-steps/s (min %.3g, max %.3g, %d runs of %d steps)\n",
+                t + 1, v[v.size() / 2], v.front(), v.back(), repeats, steps);
+  }
+  return 0;
+}

@@ -1,0 +1,15 @@
+# the DEM engine: Eigen and the standard library only (no GL, GLFW or ImGui)
+add_library(ovallab_engine STATIC
+  src/cell.cpp
+  src/control.cpp
+  src/measures.cpp
+  src/neighbours.cpp
+  src/oval.cpp
+  src/particles.cpp
+  src/sample.cpp
+  src/simulation.cpp
+  src/thread_pool.cpp
+)
+target_include_directories(ovallab_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ovallab_engine PUBLIC Eigen3::Eigen Threads::Threads)
+target_compile_features(ovallab_engine PUBLIC cxx_std_20)

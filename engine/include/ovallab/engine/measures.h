@@ -1,0 +1,52 @@
+// What a researcher reads off the assembly (compression positive, the geomechanics sign).
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+
+#include "ovallab/engine/cell.h"
+#include "ovallab/engine/pairs.h"
+#include "ovallab/engine/particles.h"
+
+namespace ovallab {
+
+class ThreadPool;
+
+struct ContactStress {
+  // Love-Weber: sigma_ab = 1/(A t) sum_c f_a l_b, f the force on the image grain j,
+  // l the branch vector from i to j (Pa); compressive contacts give positive stress
+  Eigen::Matrix2d sigma = Eigen::Matrix2d::Zero();
+  // the servo's stiffness along x and y: 1/(A t) sum kn (n_a l_a)^2 (Pa)
+  double stiffness_xx = 0, stiffness_yy = 0;
+  std::int64_t n_contacts = 0, n_sliding = 0;
+  double sum_fn = 0;  // (N)
+};
+
+// The one stress function, used by the servo and by the output. Sums over fixed chunks of
+// pairs in a fixed order, so the bits do not depend on the thread count.
+ContactStress love_weber_stress(const PairList& pairs, const PeriodicCell& cell, double kn,
+                                ThreadPool* pool);
+
+// sigma_1 = sigma_yy (loading axis), sigma_2 = sigma_xx
+inline double mean_stress_p(const Eigen::Matrix2d& s) { return 0.5 * (s(1, 1) + s(0, 0)); }
+inline double deviator_q(const Eigen::Matrix2d& s) { return 0.5 * (s(1, 1) - s(0, 0)); }
+
+struct Coordination {
+  double Z = 0;       // 2 Nc / Np over all grains
+  double Z_mech = 0;  // without rattlers: (2 Nc - N1) / (Np - N0 - N1)
+};
+Coordination coordination(const ParticleState& state, std::int64_t n_contacts);
+
+// e = (A_cell - sum A_p) / sum A_p
+double void_ratio(const PeriodicCell& cell, const ParticleTable& particles);
+
+// kinetic energy of the fluctuating motion, at the half step (J)
+double kinetic_energy(const ParticleTable& particles, const ParticleState& state);
+
+// mean net force on a grain over the mean contact normal force: 0 in static equilibrium
+double unbalanced_force_ratio(const ParticleState& state, const ContactStress& stress);
+
+// stored elastic energy of the contact springs, kn delta^2/2 + ft^2/(2 kt) (J)
+double elastic_energy(const PairList& pairs, double kn, double kt);
+
+}  // namespace ovallab

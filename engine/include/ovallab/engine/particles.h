@@ -1,0 +1,54 @@
+// Particles: immutable parameters (shape, mass) apart from the mutable state (one array per
+// field), as MuJoCo splits mjModel from mjData.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "ovallab/engine/oval.h"
+
+namespace ovallab {
+
+// What the narrow phase reads of a grain, packed together: one cache line per grain pair.
+struct GrainGeometry {
+  double bounding_radius;  // a (m)
+  double end_radius;       // r (m)
+  double side_radius;      // R (m)
+  double end_offset;       // a - r: end-arc centres at +-end_offset along the long axis (m)
+  double side_offset;      // R - b: side-arc centres at -+side_offset across it (m)
+  double cos_alpha, sin_alpha;
+  std::uint8_t disk;
+};
+
+GrainGeometry grain_geometry(const OvalShape& s);
+
+// Immutable once the sample is built.
+struct ParticleTable {
+  std::vector<OvalShape> shape;
+  std::vector<GrainGeometry> geometry;
+  std::vector<double> mass_kg, inv_mass, inertia_kg_m2, inv_inertia;
+
+  std::size_t size() const { return shape.size(); }
+  // mass = rho t A, inertia = rho t J
+  void add(const OvalShape& s, double density_kg_m3, double thickness_m);
+  double max_bounding_radius() const;
+  double total_area() const;  // sum of grain areas (m^2)
+};
+
+// Mutable state, advanced by the integrator. Positions are fractional cell coordinates,
+// left unwrapped between neighbour-list builds; velocities are the fluctuation about the
+// cell's affine field.
+struct ParticleState {
+  std::vector<double> sx, sy;        // fractional position
+  std::vector<double> theta;         // orientation of the long axis (rad)
+  std::vector<double> vx, vy;        // fluctuating velocity at t - dt/2 (m/s)
+  std::vector<double> omega;         // angular velocity at t - dt/2 (rad/s)
+  std::vector<double> fx, fy;        // net contact force at t, before damping (N)
+  std::vector<double> torque;        // net contact torque at t (N m)
+  std::vector<std::int32_t> n_contacts;
+
+  void resize(std::size_t n);
+  std::size_t size() const { return sx.size(); }
+};
+
+}  // namespace ovallab

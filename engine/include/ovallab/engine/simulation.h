@@ -1,0 +1,141 @@
+// The DEM engine: grains in a deformable periodic cell, advanced by leapfrog steps.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ovallab/engine/cell.h"
+#include "ovallab/engine/contact.h"
+#include "ovallab/engine/control.h"
+#include "ovallab/engine/measures.h"
+#include "ovallab/engine/neighbours.h"
+#include "ovallab/engine/pairs.h"
+#include "ovallab/engine/particles.h"
+#include "ovallab/engine/thread_pool.h"
+
+namespace ovallab {
+
+// "Damping coefficient 0.05" of the paper has three standard readings; one is chosen.
+enum class DampingMode {
+  None,
+  Local,    // Cundall non-viscous: F -= alpha |F| sign(v), per component, on force and torque
+  Dashpot,  // viscous normal dashpot at each contact, damping ratio zeta
+  Global,   // mass-proportional: F -= c m v with c = 2 zeta sqrt(kn / m_mean)
+};
+
+struct Material {
+  double kn_N_m = 1e8;             // normal contact stiffness
+  double kt_N_m = 1e8;             // tangential contact stiffness
+  double friction = 0.5;           // Coulomb coefficient mu
+  double density_kg_m3 = 2650.0;
+  double thickness_m = 1.0;        // out-of-plane thickness t
+  DampingMode damping = DampingMode::Local;
+  double damping_coefficient = 0.05;  // alpha (local) or zeta (dashpot, global)
+};
+
+struct EngineOptions {
+  double dt_s = 1e-6;
+  bool force_unstable_dt = false;  // run with dt above the critical step anyway
+  int threads = 1;
+  double skin_fraction = 0.3;      // Verlet skin as a fraction of the mean bounding radius
+};
+
+// Critical time step of the leapfrog: min over grains of sqrt(m / k) (translation) and
+// sqrt(I / (k a^2)) (rotation: a contact force at the tip of the grain), k = max(kn, kt).
+struct CriticalStep {
+  double dt_s = 0;
+  double translation_s = 0, rotation_s = 0;
+  std::int32_t grain = -1;  // the grain that sets it
+};
+CriticalStep critical_time_step(const ParticleTable& particles, const Material& material);
+
+// Accumulated natural strains of the cell, sum of dL/L, compression positive.
+struct CellStrains {
+  double eps_xx = 0, eps_yy = 0;
+  double rate_xx = 0, rate_yy = 0;  // of the last step (1/s)
+};
+
+class Simulation {
+ public:
+  // Throws ovallab::Error for an unstable dt (unless forced) or a cell too small.
+  Simulation(ParticleTable particles, ParticleState state, const PeriodicCell& cell,
+             const Material& material, const EngineOptions& options);
+
+  // One leapfrog step. Throws ovallab::Error on a NaN or a runaway grain, naming both.
+  void step();
+  void run(std::int64_t steps);
+
+  // edits applied between steps
+  void set_control(const BoundaryControl& control) { control_ = control; }
+  void set_friction(double mu);
+  void set_damping(DampingMode mode, double coefficient);
+  // throws ovallab::Error for a dt above the critical step unless forced
+  void set_time_step(double dt_s, bool force_unstable = false);
+
+  const ParticleTable& particles() const { return particles_; }
+  const ParticleState& state() const { return state_; }
+  ParticleState& mutable_state() { return state_; }
+  const PeriodicCell& cell() const { return cell_; }
+  const PairList& pairs() const { return pairs_; }
+  const Material& material() const { return material_; }
+  const BoundaryControl& control() const { return control_; }
+  const CellStrains& strains() const { return strains_; }
+  const ContactStress& stress() const { return stress_; }  // at the current positions
+  const NeighbourStats& neighbour_stats() const { return neighbour_stats_; }
+  const CriticalStep& critical_step() const { return critical_; }
+  double dt() const { return dt_; }
+  std::int64_t step_count() const { return step_; }
+  double time_s() const { return time_; }
+  int threads() const { return pool_->size(); }
+
+  // evaluates contacts and stress at the current positions without advancing
+  void evaluate();
+
+  // the full mutable state, for checkpoints: restoring it continues bit-exactly
+  struct Snapshot {
+    ParticleState state;
+    PeriodicCell cell;
+    PairList pairs;
+    CellStrains strains;
+    ContactStress stress;
+    std::vector<double> disp_x, disp_y;
+    Eigen::Matrix2d H_build;
+    std::int64_t step = 0, builds = 0;
+    double time = 0;
+    bool need_build = true;
+  };
+  Snapshot save() const;
+  void restore(const Snapshot& s);
+
+ private:
+  void rebuild_if_needed();
+  void compute_forces();
+  void integrate(double dex, double dey);
+
+  ParticleTable particles_;
+  ParticleState state_;
+  PeriodicCell cell_;
+  Material material_;
+  ContactLaw law_;
+  BoundaryControl control_;
+  PairList pairs_;
+  NeighbourStats neighbour_stats_;
+  std::unique_ptr<ThreadPool> pool_;
+  CriticalStep critical_;
+  CellStrains strains_;
+  ContactStress stress_;
+  double dt_ = 1e-6;
+  double skin_ = 0;
+  double global_damping_rate_ = 0;   // c of the global mode (1/s)
+  std::vector<double> cos_t_, sin_t_;
+  std::vector<double> pair_fx_, pair_fy_, pair_tqi_, pair_tqj_;
+  std::vector<double> disp_x_, disp_y_;  // fluctuating displacement since the last build
+  Eigen::Matrix2d H_build_ = Eigen::Matrix2d::Identity();
+  bool need_build_ = true;
+  std::int64_t step_ = 0;
+  double time_ = 0;
+};
+
+}  // namespace ovallab

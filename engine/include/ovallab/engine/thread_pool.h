@@ -1,0 +1,45 @@
+// A fixed pool of worker threads for the engine's data-parallel loops.
+//
+// parallel_for splits [0, n) into one contiguous range per thread. Loops that reduce must
+// not depend on that split: the engine reduces over fixed-size chunks in a fixed order, so
+// the result has the same bits for any thread count.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace ovallab {
+
+class ThreadPool {
+ public:
+  // threads counts the calling thread too; 1 runs everything inline
+  explicit ThreadPool(int threads);
+  ~ThreadPool();
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+
+  int size() const { return static_cast<int>(workers_.size()) + 1; }
+
+  // fn(begin, end) for contiguous ranges covering [0, n); returns when all are done
+  void parallel_for(std::size_t n, const std::function<void(std::size_t, std::size_t)>& fn);
+
+ private:
+  void worker_loop(int index);
+  void run_range(int index);
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<int> pending_{0};
+  std::atomic<bool> stop_{false};
+  const std::function<void(std::size_t, std::size_t)>* job_ = nullptr;
+  std::size_t job_size_ = 0;
+};
+
+}  // namespace ovallab

@@ -1,0 +1,17 @@
+#include "ovallab/engine/control.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ovallab {
+
+double axis_strain_increment(const AxisControl& c, double stress_Pa, double stiffness_Pa) {
+  if (c.mode == AxisControl::Mode::StrainRate) return c.strain_increment;
+  const double error = c.target_stress_Pa - stress_Pa;
+  const double cap = c.max_strain_increment;
+  // no contacts yet: close the gap at the capped rate
+  if (!(stiffness_Pa > 0.0)) return error > 0.0 ? cap : (error < 0.0 ? -cap : 0.0);
+  return std::clamp(c.servo_gain * error / stiffness_Pa, -cap, cap);
+}
+
+}  // namespace ovallab

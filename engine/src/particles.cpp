@@ -1,0 +1,49 @@
+#include "ovallab/engine/particles.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ovallab {
+
+GrainGeometry grain_geometry(const OvalShape& s) {
+  GrainGeometry g{};
+  g.bounding_radius = s.a;
+  g.end_radius = s.end_radius;
+  g.side_radius = s.side_radius;
+  g.end_offset = s.disk ? 0.0 : s.a - s.end_radius;
+  g.side_offset = s.disk ? 0.0 : s.side_radius - s.b;
+  g.cos_alpha = std::cos(s.alpha);
+  g.sin_alpha = std::sin(s.alpha);
+  g.disk = s.disk ? 1 : 0;
+  return g;
+}
+
+void ParticleTable::add(const OvalShape& s, double density_kg_m3, double thickness_m) {
+  shape.push_back(s);
+  geometry.push_back(grain_geometry(s));
+  const double m = density_kg_m3 * thickness_m * s.area();
+  const double i = density_kg_m3 * thickness_m * s.polar_moment();
+  mass_kg.push_back(m);
+  inv_mass.push_back(1.0 / m);
+  inertia_kg_m2.push_back(i);
+  inv_inertia.push_back(1.0 / i);
+}
+
+double ParticleTable::max_bounding_radius() const {
+  double r = 0.0;
+  for (const auto& g : geometry) r = std::max(r, g.bounding_radius);
+  return r;
+}
+
+double ParticleTable::total_area() const {
+  double a = 0.0;
+  for (const auto& s : shape) a += s.area();
+  return a;
+}
+
+void ParticleState::resize(std::size_t n) {
+  for (auto* v : {&sx, &sy, &theta, &vx, &vy, &omega, &fx, &fy, &torque}) v->assign(n, 0.0);
+  n_contacts.assign(n, 0);
+}
+
+}  // namespace ovallab

@@ -1,0 +1,357 @@
+#include "ovallab/engine/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "ovallab/engine/error.h"
+
+namespace ovallab {
+namespace {
+
+constexpr std::size_t kChunk = 1024;  // fixed chunks for reductions over grains
+
+inline double sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+
+}  // namespace
+
+CriticalStep critical_time_step(const ParticleTable& particles, const Material& material) {
+  CriticalStep c;
+  c.dt_s = c.translation_s = c.rotation_s = std::numeric_limits<double>::infinity();
+  const double k = std::max(material.kn_N_m, material.kt_N_m);
+  for (std::size_t p = 0; p < particles.size(); ++p) {
+    const double a = particles.geometry[p].bounding_radius;
+    const double t = std::sqrt(particles.mass_kg[p] / k);
+    const double r = std::sqrt(particles.inertia_kg_m2[p] / (k * a * a));
+    c.translation_s = std::min(c.translation_s, t);
+    c.rotation_s = std::min(c.rotation_s, r);
+    if (std::min(t, r) < c.dt_s) {
+      c.dt_s = std::min(t, r);
+      c.grain = static_cast<std::int32_t>(p);
+    }
+  }
+  return c;
+}
+
+Simulation::Simulation(ParticleTable particles, ParticleState state, const PeriodicCell& cell,
+                       const Material& material, const EngineOptions& options)
+    : particles_(std::move(particles)), state_(std::move(state)), cell_(cell),
+      material_(material), pool_(std::make_unique<ThreadPool>(std::max(1, options.threads))),
+      dt_(options.dt_s) {
+  const std::size_t n = particles_.size();
+  if (n == 0) throw Error("the sample has no grains; give a particle count > 0");
+  if (state_.size() != n) throw Error("internal: particle state and table sizes differ");
+  critical_ = critical_time_step(particles_, material_);
+  set_time_step(options.dt_s, options.force_unstable_dt);
+  law_.kn = material_.kn_N_m;
+  law_.kt = material_.kt_N_m;
+  law_.friction = material_.friction;
+  set_damping(material_.damping, material_.damping_coefficient);
+  cell_.thickness_m = material_.thickness_m;
+  cell_.set(cell_.H);
+  cell_.L.setZero();
+  double mean_radius = 0.0;
+  for (const auto& g : particles_.geometry) mean_radius += g.bounding_radius;
+  mean_radius /= static_cast<double>(n);
+  skin_ = usable_skin(particles_, cell_, options.skin_fraction * mean_radius);
+  cos_t_.resize(n);
+  sin_t_.resize(n);
+  disp_x_.assign(n, 0.0);
+  disp_y_.assign(n, 0.0);
+}
+
+void Simulation::set_time_step(double dt_s, bool force_unstable) {
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
+    std::ostringstream m;
+    m << "the time step dt = " << dt_s << " s must be positive and finite";
+    throw Error(m.str());
+  }
+  if (dt_s > critical_.dt_s && !force_unstable) {
+    std::ostringstream m;
+    m << "time step dt = " << dt_s << " s exceeds the critical step " << critical_.dt_s
+      << " s (translation " << critical_.translation_s << " s, rotation "
+      << critical_.rotation_s << " s, set by grain " << critical_.grain
+      << "); the leapfrog would blow up. Use dt <= " << 0.2 * critical_.dt_s
+      << " s (a fifth of critical), or force it if you know what you are doing";
+    throw Error(m.str());
+  }
+  dt_ = dt_s;
+}
+
+void Simulation::set_friction(double mu) {
+  law_.friction = mu;
+  material_.friction = mu;
+  // a frictionless stage carries no tangential history
+  if (mu == 0.0) std::fill(pairs_.ft.begin(), pairs_.ft.end(), 0.0);
+}
+
+void Simulation::set_damping(DampingMode mode, double coefficient) {
+  material_.damping = mode;
+  material_.damping_coefficient = coefficient;
+  law_.dashpot_ratio = mode == DampingMode::Dashpot ? coefficient : 0.0;
+  double mean_mass = 0.0;
+  for (double m : particles_.mass_kg) mean_mass += m;
+  mean_mass /= static_cast<double>(std::max<std::size_t>(1, particles_.size()));
+  global_damping_rate_ =
+      mode == DampingMode::Global ? 2.0 * coefficient * std::sqrt(law_.kn / mean_mass) : 0.0;
+}
+
+void Simulation::rebuild_if_needed() {
+  if (!need_build_) return;
+  build_pairs(particles_, state_, cell_, skin_, pairs_, neighbour_stats_);
+  const std::size_t m = pairs_.size();
+  pair_fx_.assign(m, 0.0);
+  pair_fy_.assign(m, 0.0);
+  pair_tqi_.assign(m, 0.0);
+  pair_tqj_.assign(m, 0.0);
+  std::fill(disp_x_.begin(), disp_x_.end(), 0.0);
+  std::fill(disp_y_.begin(), disp_y_.end(), 0.0);
+  H_build_ = cell_.H;
+  need_build_ = false;
+}
+
+void Simulation::evaluate() {
+  rebuild_if_needed();
+  compute_forces();
+}
+
+void Simulation::compute_forces() {
+  const std::size_t n = particles_.size();
+  pool_->parallel_for(n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t p = b; p < e; ++p) {
+      cos_t_[p] = std::cos(state_.theta[p]);
+      sin_t_[p] = std::sin(state_.theta[p]);
+    }
+  });
+
+  // each pair: geometry, contact law, force on j and torques; pairs are independent
+  const Eigen::Matrix2d H = cell_.H, L = cell_.L;
+  const std::size_t m = pairs_.size();
+  const double dt = dt_;
+  pool_->parallel_for(m, [&](std::size_t b, std::size_t e_end) {
+    for (std::size_t e = b; e < e_end; ++e) {
+      const int i = pairs_.i[e], j = pairs_.j[e];
+      const double dsx = state_.sx[j] + pairs_.kx[e] - state_.sx[i];
+      const double dsy = state_.sy[j] + pairs_.ky[e] - state_.sy[i];
+      const double lx = H(0, 0) * dsx + H(0, 1) * dsy, ly = H(1, 0) * dsx + H(1, 1) * dsy;
+      const GrainGeometry& gi = particles_.geometry[i];
+      const GrainGeometry& gj = particles_.geometry[j];
+      const double reach = gi.bounding_radius + gj.bounding_radius;
+      ContactGeometry g;
+      g.overlap = -1.0;
+      if (lx * lx + ly * ly < reach * reach)
+        g = oval_contact(gi, cos_t_[i], sin_t_[i], gj, cos_t_[j], sin_t_[j], lx, ly);
+      pairs_.lx[e] = lx;
+      pairs_.ly[e] = ly;
+      if (!(g.overlap > 0.0)) {
+        // an open contact forgets its history
+        pairs_.touching[e] = 0;
+        pairs_.sliding[e] = 0;
+        pairs_.ft[e] = 0.0;
+        pairs_.fn[e] = 0.0;
+        pair_fx_[e] = pair_fy_[e] = pair_tqi_[e] = pair_tqj_[e] = 0.0;
+        continue;
+      }
+      // velocity of j's material point relative to i's: fluctuations, spins and the
+      // affine field across the branch vector
+      const double rjx = g.cx - lx, rjy = g.cy - ly;  // contact point from the centre of j
+      const double vrx = state_.vx[j] - state_.omega[j] * rjy - state_.vx[i] +
+                         state_.omega[i] * g.cy + L(0, 0) * lx + L(0, 1) * ly;
+      const double vry = state_.vy[j] + state_.omega[j] * rjx - state_.vy[i] -
+                         state_.omega[i] * g.cx + L(1, 0) * lx + L(1, 1) * ly;
+      const double vn = vrx * g.nx + vry * g.ny;
+      const double vt = -vrx * g.ny + vry * g.nx;
+      const double mi = particles_.mass_kg[i], mj = particles_.mass_kg[j];
+      const ContactForce f = linear_spring_slider(law_, g.overlap, vn, vt,
+                                                  pairs_.touching[e] ? pairs_.ft[e] : 0.0,
+                                                  mi * mj / (mi + mj), dt);
+      pairs_.touching[e] = 1;
+      pairs_.sliding[e] = f.sliding ? 1 : 0;
+      pairs_.overlap[e] = g.overlap;
+      pairs_.fn[e] = f.fn;
+      pairs_.ft[e] = f.ft;
+      pairs_.nx[e] = g.nx;
+      pairs_.ny[e] = g.ny;
+      pairs_.cx[e] = g.cx;
+      pairs_.cy[e] = g.cy;
+      // force on j; forces act at the contact point, so normal forces turn ovals
+      const double fx = f.fn * g.nx - f.ft * g.ny, fy = f.fn * g.ny + f.ft * g.nx;
+      pair_fx_[e] = fx;
+      pair_fy_[e] = fy;
+      pair_tqi_[e] = -(g.cx * fy - g.cy * fx);
+      pair_tqj_[e] = rjx * fy - rjy * fx;
+    }
+  });
+
+  // each grain sums its pairs in increasing pair order: the same bits for any thread count
+  pool_->parallel_for(n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t p = b; p < e; ++p) {
+      double fx = 0, fy = 0, tq = 0;
+      std::int32_t touching = 0;
+      for (std::int32_t k = pairs_.adj_start[p]; k < pairs_.adj_start[p + 1]; ++k) {
+        const std::int32_t entry = pairs_.adj[k];
+        const std::int32_t pe = entry >> 1;
+        if (!pairs_.touching[pe]) continue;
+        ++touching;
+        if (entry & 1) {
+          fx += pair_fx_[pe];
+          fy += pair_fy_[pe];
+          tq += pair_tqj_[pe];
+        } else {
+          fx -= pair_fx_[pe];
+          fy -= pair_fy_[pe];
+          tq += pair_tqi_[pe];
+        }
+      }
+      state_.fx[p] = fx;
+      state_.fy[p] = fy;
+      state_.torque[p] = tq;
+      state_.n_contacts[p] = touching;
+    }
+  });
+  stress_ = love_weber_stress(pairs_, cell_, law_.kn, pool_.get());
+}
+
+void Simulation::integrate(double dex, double dey) {
+  // the cell deforms first; grains keep their fractional positions (the affine field) and
+  // move by their fluctuating velocity on top
+  Eigen::Matrix2d E = Eigen::Matrix2d::Zero();
+  E(0, 0) = dex;
+  E(1, 1) = dey;
+  const Eigen::Matrix2d H_new = (Eigen::Matrix2d::Identity() - E) * cell_.H;
+  const Eigen::Matrix2d H_new_inv = H_new.inverse();
+  const double dt = dt_;
+  const std::size_t n = particles_.size();
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  std::vector<double> max_disp(chunks, 0.0);
+  std::vector<std::int32_t> bad(chunks, -1);
+  const DampingMode mode = material_.damping;
+  const double alpha = mode == DampingMode::Local ? material_.damping_coefficient : 0.0;
+  const double c_half = 0.5 * global_damping_rate_ * dt;
+  pool_->parallel_for(chunks, [&](std::size_t c0, std::size_t c1) {
+    for (std::size_t c = c0; c < c1; ++c) {
+      double worst = 0.0;
+      const std::size_t p1 = std::min(n, (c + 1) * kChunk);
+      for (std::size_t p = c * kChunk; p < p1; ++p) {
+        double fx = state_.fx[p], fy = state_.fy[p], tq = state_.torque[p];
+        double vx = state_.vx[p], vy = state_.vy[p], w = state_.omega[p];
+        if (alpha > 0.0) {
+          // local damping opposes the fluctuating motion, with the force's magnitude
+          fx -= alpha * std::fabs(fx) * sign(vx);
+          fy -= alpha * std::fabs(fy) * sign(vy);
+          tq -= alpha * std::fabs(tq) * sign(w);
+        }
+        const double im = particles_.inv_mass[p], ii = particles_.inv_inertia[p];
+        if (c_half > 0.0) {
+          // mass-proportional damping, time-centred
+          const double k = 1.0 / (1.0 + c_half);
+          vx = (vx * (1.0 - c_half) + fx * im * dt) * k;
+          vy = (vy * (1.0 - c_half) + fy * im * dt) * k;
+          w = (w * (1.0 - c_half) + tq * ii * dt) * k;
+        } else {
+          vx += fx * im * dt;
+          vy += fy * im * dt;
+          w += tq * ii * dt;
+        }
+        const double dx = vx * dt, dy = vy * dt;
+        state_.vx[p] = vx;
+        state_.vy[p] = vy;
+        state_.omega[p] = w;
+        state_.sx[p] += H_new_inv(0, 0) * dx + H_new_inv(0, 1) * dy;
+        state_.sy[p] += H_new_inv(1, 0) * dx + H_new_inv(1, 1) * dy;
+        state_.theta[p] += w * dt;
+        disp_x_[p] += dx;
+        disp_y_[p] += dy;
+        const double d2 = disp_x_[p] * disp_x_[p] + disp_y_[p] * disp_y_[p];
+        worst = std::max(worst, d2);
+        // a NaN, or a grain that jumps a tenth of its half-height in one step, is a blow-up
+        const double b = particles_.shape[p].b;
+        if (bad[c] < 0 && (!std::isfinite(vx + vy + w + state_.sx[p] + state_.sy[p]) ||
+                           dx * dx + dy * dy > 0.01 * b * b))
+          bad[c] = static_cast<std::int32_t>(p);
+      }
+      max_disp[c] = worst;
+    }
+  });
+  for (std::size_t c = 0; c < chunks; ++c) {
+    if (bad[c] < 0) continue;
+    const auto p = static_cast<std::size_t>(bad[c]);
+    std::ostringstream m;
+    m << "the run blew up at step " << step_ << " (t = " << time_ << " s): grain " << p
+      << " has velocity (" << state_.vx[p] << ", " << state_.vy[p] << ") m/s, spin "
+      << state_.omega[p] << " rad/s, net force (" << state_.fx[p] << ", " << state_.fy[p]
+      << ") N. The time step " << dt_ << " s is " << dt_ / critical_.dt_s
+      << " of the critical step " << critical_.dt_s
+      << " s: reduce dt, the strain rate or the servo cap";
+    throw Error(m.str());
+  }
+  double worst = 0.0;
+  for (double d : max_disp) worst = std::max(worst, d);
+
+  cell_.L = (H_new - cell_.H) * cell_.H_inv / dt;
+  cell_.set(H_new);
+  strains_.eps_xx += dex;
+  strains_.eps_yy += dey;
+  strains_.rate_xx = dex / dt;
+  strains_.rate_yy = dey / dt;
+  ++step_;
+  time_ += dt;
+
+  // rebuild before any pair can have closed in by the skin: twice the largest fluctuating
+  // displacement plus the affine stretch of the longest candidate branch
+  const double reach = 2.0 * particles_.max_bounding_radius() + skin_;
+  const double affine = (H_new * H_build_.inverse() - Eigen::Matrix2d::Identity()).norm() * reach;
+  if (2.0 * std::sqrt(worst) + affine >= skin_) need_build_ = true;
+}
+
+void Simulation::step() {
+  rebuild_if_needed();
+  compute_forces();
+  const double dex = axis_strain_increment(control_.x, stress_.sigma(0, 0), stress_.stiffness_xx);
+  const double dey = axis_strain_increment(control_.y, stress_.sigma(1, 1), stress_.stiffness_yy);
+  integrate(dex, dey);
+}
+
+void Simulation::run(std::int64_t steps) {
+  for (std::int64_t s = 0; s < steps; ++s) step();
+}
+
+Simulation::Snapshot Simulation::save() const {
+  Snapshot s;
+  s.state = state_;
+  s.cell = cell_;
+  s.pairs = pairs_;
+  s.strains = strains_;
+  s.stress = stress_;
+  s.disp_x = disp_x_;
+  s.disp_y = disp_y_;
+  s.H_build = H_build_;
+  s.step = step_;
+  s.builds = neighbour_stats_.builds;
+  s.time = time_;
+  s.need_build = need_build_;
+  return s;
+}
+
+void Simulation::restore(const Snapshot& s) {
+  state_ = s.state;
+  cell_ = s.cell;
+  pairs_ = s.pairs;
+  strains_ = s.strains;
+  stress_ = s.stress;
+  disp_x_ = s.disp_x;
+  disp_y_ = s.disp_y;
+  H_build_ = s.H_build;
+  step_ = s.step;
+  neighbour_stats_.builds = s.builds;
+  time_ = s.time;
+  need_build_ = s.need_build;
+  const std::size_t m = pairs_.size();
+  pair_fx_.assign(m, 0.0);
+  pair_fy_.assign(m, 0.0);
+  pair_tqi_.assign(m, 0.0);
+  pair_tqj_.assign(m, 0.0);
+}
+
+}  // namespace ovallab

@@ -1,0 +1,60 @@
+// The immutable frame snapshot that the renderer draws.
+//
+// The engine (or a saved snapshot on disk) fills a Frame; the renderer only reads it. The
+// renderer never includes engine headers: this struct is the whole interface between them,
+// as b2DebugDraw is for Box2D and mjvScene for MuJoCo.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ovallab::render {
+
+// One oval, in world coordinates (m). The body frame has its long axis along x, rotated by
+// theta (rad) counter-clockwise. Four-arc oval: half-width a, half-height b <= a, end-arc
+// radius r_end (0 < r_end <= b); a == b is a disk.
+struct ParticleView {
+  double x = 0, y = 0, theta = 0;
+  double a = 0, b = 0, r_end = 0;
+  double fn_sum_N = 0;       // sum of contact normal force magnitudes on the grain (N)
+  int n_contacts = 0;        // coordination of the grain
+  double omega_rad_s = 0;    // angular velocity (rad/s)
+  double vx_fluct = 0, vy_fluct = 0;  // velocity relative to the cell's affine field (m/s)
+};
+
+// One contact. Branch vector from the centre of i to the centre of the periodic image of j
+// that touches i: (xi, yi) -> (xi + lx, yi + ly). The chain segment may leave the cell; the
+// renderer splits it at the periodic boundary.
+struct ContactView {
+  int i = 0, j = 0;
+  double xi = 0, yi = 0;   // centre of i (m), inside the cell
+  double lx = 0, ly = 0;   // branch vector (m)
+  double fn_N = 0, ft_N = 0;
+  bool sliding = false;
+};
+
+// One row of the time series, enough for the report plots.
+struct SeriesPoint {
+  double eps_1 = 0, eps_2 = 0, eps_v = 0, gamma = 0;  // strains, compression positive
+  double q_over_p = 0, p_Pa = 0, Z = 0, void_ratio = 0;
+  int cycle = 0;
+  int stage = 0;  // index of the protocol stage
+};
+
+struct Frame {
+  // periodic cell: columns h0 = (cell[0], cell[1]) and h1 = (cell[2], cell[3]) span the cell,
+  // lower-left corner at the origin (m)
+  double cell[4] = {1, 0, 0, 1};
+  std::vector<ParticleView> particles;
+  std::vector<ContactView> contacts;
+  std::vector<SeriesPoint> series;  // the run so far, oldest first
+  std::int64_t step = 0;
+  double time_s = 0;
+  std::string stage_name;  // e.g. "compression 100 kPa", "cyclic shear"
+  int cycle = 0;
+  std::string phase;       // "loading" / "unloading" / ""
+  std::string title;       // shown in the figure header, e.g. the scene name
+};
+
+}  // namespace ovallab::render

@@ -1,0 +1,90 @@
+// Small scenes built inline for the engine tests.
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include "ovallab/engine/sample.h"
+#include "ovallab/engine/simulation.h"
+
+namespace ovallab::test {
+
+// Boundary points of an oval (body frame), counter-clockwise from the +x end, with about
+// `per_radian` points per radian of normal angle on each arc.
+inline std::vector<Eigen::Vector2d> oval_polygon(const OvalShape& s, int per_radian) {
+  std::vector<Eigen::Vector2d> pts;
+  const auto arcs = s.arcs();
+  const double pi = 3.14159265358979323846;
+  // normal-angle ranges of right end, top side, left end, bottom side
+  const double al = s.alpha;
+  const double lo[4] = {-al, al, pi - al, pi + al};
+  const double hi[4] = {al, pi - al, pi + al, 2 * pi - al};
+  for (int k = 0; k < 4; ++k) {
+    if (s.disk && k > 0) break;
+    const double t0 = s.disk ? 0.0 : lo[k], t1 = s.disk ? 2 * pi : hi[k];
+    const int n = std::max(8, static_cast<int>(per_radian * (t1 - t0)));
+    for (int q = 0; q < n; ++q) {
+      const double t = t0 + (t1 - t0) * q / n;
+      pts.emplace_back(arcs[k].cx + arcs[k].radius * std::cos(t),
+                       arcs[k].cy + arcs[k].radius * std::sin(t));
+    }
+  }
+  return pts;
+}
+
+// Builds a state for grains at world positions (x, y, theta) in a square cell of side L.
+inline Sample hand_sample(double L, const std::vector<OvalShape>& shapes,
+                          const std::vector<Eigen::Vector3d>& xyt, double density = 2650) {
+  Sample s;
+  Eigen::Matrix2d H = Eigen::Matrix2d::Identity() * L;
+  s.cell.set(H);
+  s.state.resize(shapes.size());
+  for (std::size_t p = 0; p < shapes.size(); ++p) {
+    s.particles.add(shapes[p], density, 1.0);
+    s.state.sx[p] = xyt[p].x() / L;
+    s.state.sy[p] = xyt[p].y() / L;
+    s.state.theta[p] = xyt[p].z();
+  }
+  return s;
+}
+
+inline Material frictionless_undamped() {
+  Material m;
+  m.friction = 0.0;
+  m.damping = DampingMode::None;
+  m.damping_coefficient = 0.0;
+  return m;
+}
+
+// A small dense periodic packing: a grid sample compressed isotropically by the servo to
+// `pressure` and left to settle.
+inline Simulation dense_packing(int columns, int rows, double aspect, double pressure,
+                                int threads = 1, std::uint64_t seed = 7,
+                                double friction = 0.0) {
+  GridSampleSpec spec;
+  spec.columns = columns;
+  spec.rows = rows;
+  spec.aspect_ratio = aspect;
+  spec.seed = seed;
+  Sample s = make_grid_sample(spec);
+  Material m;
+  m.friction = friction;
+  EngineOptions o;
+  o.threads = threads;
+  Simulation sim(std::move(s.particles), std::move(s.state), s.cell, m, o);
+  BoundaryControl c;
+  c.x = AxisControl::stress(pressure, 1e-5);
+  c.y = AxisControl::stress(pressure, 1e-5);
+  sim.set_control(c);
+  // compress, then wait for static equilibrium at the target stress
+  for (int block = 0; block < 300; ++block) {
+    sim.run(1000);
+    const auto& st = sim.stress();
+    const bool at_stress = std::fabs(st.sigma(0, 0) / pressure - 1) < 0.01 &&
+                           std::fabs(st.sigma(1, 1) / pressure - 1) < 0.01;
+    if (at_stress && unbalanced_force_ratio(sim.state(), st) < 0.01) break;
+  }
+  return sim;
+}
+
+}  // namespace ovallab::test

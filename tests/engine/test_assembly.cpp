@@ -1,0 +1,109 @@
+// Whole assemblies: energy conservation, invariance under periodic translation, narrow cells.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "helpers.h"
+
+namespace ovallab {
+namespace {
+
+TEST(Assembly, DenseFrictionlessUndampedAssemblyConservesEnergy) {
+  Simulation sim = test::dense_packing(8, 8, 1.43, 1e5);
+  ASSERT_GT(coordination(sim.state(), sim.stress().n_contacts).Z, 3.0);
+  // freeze the cell, remove friction and damping, stir the grains
+  BoundaryControl fixed;
+  sim.set_control(fixed);
+  sim.set_friction(0.0);
+  sim.set_damping(DampingMode::None, 0.0);
+  // leapfrog energy error is O((omega dt)^2): a tenth of the paper's step keeps it small
+  sim.set_time_step(1e-7);
+  Random rng(3);
+  auto& st = sim.mutable_state();
+  for (std::size_t p = 0; p < st.size(); ++p) {
+    st.vx[p] = rng.uniform(-1, 1) * 0.1;
+    st.vy[p] = rng.uniform(-1, 1) * 0.1;
+    st.omega[p] = rng.uniform(-1, 1) * 20.0;
+  }
+  sim.evaluate();
+  // energy at full steps: E = U(t) + K with K from v(t) ~ (v(t - dt/2) + v(t + dt/2)) / 2
+  auto energy_now = [&] {
+    const ParticleState before = sim.state();
+    sim.step();  // evaluates the overlaps at t, then moves on to t + dt
+    const double U = elastic_energy(sim.pairs(), sim.material().kn_N_m, 0.0);
+    const auto& after = sim.state();
+    double K = 0;
+    for (std::size_t p = 0; p < after.size(); ++p) {
+      const double vx = 0.5 * (before.vx[p] + after.vx[p]), vy = 0.5 * (before.vy[p] + after.vy[p]);
+      const double w = 0.5 * (before.omega[p] + after.omega[p]);
+      K += 0.5 * sim.particles().mass_kg[p] * (vx * vx + vy * vy) + 0.5 * sim.particles().inertia_kg_m2[p] * w * w;
+    }
+    return U + K;
+  };
+  const double e0 = energy_now();
+  double worst = 0.0;
+  for (int block = 0; block < 100; ++block) {
+    sim.run(999);
+    worst = std::max(worst, std::fabs(energy_now() / e0 - 1.0));
+  }
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_GT(sim.stress().n_contacts, 50);
+}
+
+TEST(Assembly, PeriodicTranslationChangesNoForce) {
+  Simulation sim = test::dense_packing(6, 6, 1.67, 1e5);
+  sim.evaluate();
+  const ParticleState ref = sim.state();
+  const auto n_ref = sim.stress().n_contacts;
+  Random rng(11);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Simulation::Snapshot saved = sim.save();
+    Simulation& moved = sim;
+    const double tx = rng.uniform(-3, 3), ty = rng.uniform(-3, 3);  // in cell lengths
+    auto& st = moved.mutable_state();
+    for (std::size_t p = 0; p < st.size(); ++p) {
+      st.sx[p] += tx;
+      st.sy[p] += ty;
+    }
+    moved.evaluate();
+    EXPECT_EQ(moved.stress().n_contacts, n_ref);
+    for (std::size_t p = 0; p < st.size(); ++p) {
+      const double scale = 1e-9 * (std::fabs(ref.fx[p]) + std::fabs(ref.fy[p]) + 1.0);
+      ASSERT_NEAR(moved.state().fx[p], ref.fx[p], scale) << "grain " << p;
+      ASSERT_NEAR(moved.state().fy[p], ref.fy[p], scale) << "grain " << p;
+      ASSERT_NEAR(moved.state().torque[p], ref.torque[p], 1e-9 * (std::fabs(ref.torque[p]) + 1e-3));
+    }
+    sim.restore(saved);
+  }
+}
+
+TEST(Assembly, CellThreeGrainsWideFindsEveryContact) {
+  Simulation sim = test::dense_packing(3, 3, 1.25, 1e5);
+  sim.evaluate();
+  const auto& pr = sim.pairs();
+  const auto& st = sim.state();
+  const Eigen::Matrix2d H = sim.cell().H;
+  // brute force over all pairs and the 5x5 nearest images
+  std::int64_t brute = 0;
+  for (std::size_t i = 0; i < st.size(); ++i)
+    for (std::size_t j = i + 1; j < st.size(); ++j)
+      for (int kx = -2; kx <= 2; ++kx)
+        for (int ky = -2; ky <= 2; ++ky) {
+          const Eigen::Vector2d l = H * Eigen::Vector2d(st.sx[j] + kx - st.sx[i], st.sy[j] + ky - st.sy[i]);
+          const auto& gi = sim.particles().geometry[i];
+          const auto& gj = sim.particles().geometry[j];
+          const ContactGeometry g = oval_contact(gi, std::cos(st.theta[i]), std::sin(st.theta[i]), gj,
+                                                 std::cos(st.theta[j]), std::sin(st.theta[j]), l.x(), l.y());
+          brute += g.overlap > 0;
+        }
+  EXPECT_EQ(sim.stress().n_contacts, brute);
+  EXPECT_GT(brute, 9);
+  // some contacts cross the boundary
+  int across = 0;
+  for (std::size_t e = 0; e < pr.size(); ++e) across += pr.touching[e] && (pr.kx[e] != 0 || pr.ky[e] != 0);
+  EXPECT_GT(across, 0);
+  EXPECT_LE(sim.neighbour_stats().bins_x, 2u);
+}
+
+}  // namespace
+}  // namespace ovallab

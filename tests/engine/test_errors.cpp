@@ -1,0 +1,78 @@
+// Unstable time steps and blow-ups stop with a message that names the cause and the fix.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "helpers.h"
+#include "ovallab/engine/error.h"
+
+namespace ovallab {
+namespace {
+
+Sample small_grid() {
+  GridSampleSpec spec;
+  spec.columns = 4;
+  spec.rows = 4;
+  return make_grid_sample(spec);
+}
+
+TEST(Errors, UnstableTimeStepIsRefusedWithTheCriticalStep) {
+  Sample s = small_grid();
+  Material m;
+  const CriticalStep crit = critical_time_step(s.particles, m);
+  EngineOptions o;
+  o.dt_s = 2.0 * crit.dt_s;
+  try {
+    Simulation sim(s.particles, s.state, s.cell, m, o);
+    FAIL() << "an unstable dt was accepted";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("critical step"), std::string::npos) << msg;
+    std::ostringstream crit_text;
+    crit_text << crit.dt_s;
+    EXPECT_NE(msg.find(crit_text.str()), std::string::npos) << msg;
+  }
+  o.force_unstable_dt = true;
+  EXPECT_NO_THROW(Simulation(s.particles, s.state, s.cell, m, o));
+}
+
+TEST(Errors, CriticalStepClosedForm) {
+  Sample s = small_grid();
+  Material m;
+  const CriticalStep crit = critical_time_step(s.particles, m);
+  double expected = INFINITY;
+  for (std::size_t p = 0; p < s.particles.size(); ++p) {
+    const double a = s.particles.shape[p].a;
+    expected = std::min({expected, std::sqrt(s.particles.mass_kg[p] / 1e8),
+                         std::sqrt(s.particles.inertia_kg_m2[p] / (1e8 * a * a))});
+  }
+  EXPECT_DOUBLE_EQ(crit.dt_s, expected);
+  // the paper's dt = 1e-6 s is well below it for grains of a few mm
+  EXPECT_LT(1e-6, 0.3 * crit.dt_s);
+}
+
+TEST(Errors, InjectedNanStopsTheRunNamingStepAndGrain) {
+  Sample s = small_grid();
+  Simulation sim(s.particles, s.state, s.cell, Material{}, EngineOptions{});
+  sim.run(10);
+  sim.mutable_state().vx[5] = std::numeric_limits<double>::quiet_NaN();
+  try {
+    sim.run(10);
+    FAIL() << "a NaN went unnoticed";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("step 10"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("grain 5"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("reduce dt"), std::string::npos) << msg;
+  }
+}
+
+TEST(Errors, CellNarrowerThanTwoGrainsIsRefused) {
+  const OvalShape d = OvalShape::make(1.0, 1.0);
+  Sample s = test::hand_sample(3.5, {d}, {{1.0, 1.0, 0.0}});
+  EXPECT_THROW(Simulation(s.particles, s.state, s.cell, Material{}, EngineOptions{.dt_s = 1e-3}), Error);
+}
+
+}  // namespace
+}  // namespace ovallab

@@ -1,0 +1,71 @@
+// Love-Weber stress of known configurations.
+#include <gtest/gtest.h>
+
+#include "helpers.h"
+
+namespace ovallab {
+namespace {
+
+// n x n square lattice of disks of radius R, overlaps dx along x and dy along y
+Simulation square_lattice(int n, double R, double dx, double dy, double thickness) {
+  const double px = 2 * R - dx, py = 2 * R - dy;
+  Sample s;
+  Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
+  H(0, 0) = n * px;
+  H(1, 1) = n * py;
+  s.cell.set(H);
+  s.state.resize(static_cast<std::size_t>(n * n));
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) {
+      const auto p = static_cast<std::size_t>(r * n + c);
+      s.particles.add(OvalShape::make(R, R), 2650, thickness);
+      s.state.sx[p] = (c + 0.5) / n;
+      s.state.sy[p] = (r + 0.5) / n;
+    }
+  Material m = test::frictionless_undamped();
+  m.thickness_m = thickness;
+  EngineOptions o;
+  return Simulation(std::move(s.particles), std::move(s.state), s.cell, m, o);
+}
+
+TEST(Stress, SquareLatticeOfDisksMatchesClosedForm) {
+  const double R = 2e-3, dx = 4e-6, dy = 1e-6, kn = 1e8;
+  for (double t : {1.0, 0.25}) {
+    Simulation sim = square_lattice(6, R, dx, dy, t);
+    sim.evaluate();
+    const auto& st = sim.stress();
+    EXPECT_EQ(st.n_contacts, 2 * 36);
+    // one horizontal contact per grain carries kn dx over the branch 2R - dx, in a grain
+    // area (2R - dx)(2R - dy): sigma_xx = kn dx / ((2R - dy) t)
+    EXPECT_NEAR(st.sigma(0, 0) / (kn * dx / ((2 * R - dy) * t)), 1.0, 1e-12);
+    EXPECT_NEAR(st.sigma(1, 1) / (kn * dy / ((2 * R - dx) * t)), 1.0, 1e-12);
+    EXPECT_NEAR(st.sigma(0, 1), 0.0, 1e-9 * st.sigma(0, 0));
+    // compression positive
+    EXPECT_GT(st.sigma(0, 0), 0.0);
+    EXPECT_GT(mean_stress_p(st.sigma), 0.0);
+    // q = (sigma_1 - sigma_2)/2 with sigma_1 = sigma_yy: negative when x carries more
+    EXPECT_LT(deviator_q(st.sigma), 0.0);
+  }
+}
+
+TEST(Stress, DenseOvalPackingIsSymmetricInEquilibrium) {
+  Simulation sim = test::dense_packing(8, 8, 1.67, 1e5);
+  const auto& s = sim.stress().sigma;
+  // torque balance makes the Love-Weber tensor symmetric in static equilibrium
+  EXPECT_NEAR(s(0, 1), s(1, 0), 0.02 * mean_stress_p(s));
+  EXPECT_NEAR(mean_stress_p(s), 1e5, 1e3);
+}
+
+TEST(Measures, VoidRatioAndCoordinationOfTheLattice) {
+  const double R = 1.0;
+  Simulation sim = square_lattice(4, R, 1e-4, 1e-4, 1.0);
+  sim.evaluate();
+  const double cell = 16 * (2 * R - 1e-4) * (2 * R - 1e-4), solid = 16 * M_PI;
+  EXPECT_NEAR(void_ratio(sim.cell(), sim.particles()), (cell - solid) / solid, 1e-12);
+  const Coordination z = coordination(sim.state(), sim.stress().n_contacts);
+  EXPECT_DOUBLE_EQ(z.Z, 4.0);
+  EXPECT_DOUBLE_EQ(z.Z_mech, 4.0);
+}
+
+}  // namespace
+}  // namespace ovallab

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs what ovallab needs from Debian 12's packages (run as root, or through sudo).
+set -euo pipefail
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+pkgs=(build-essential cmake pkg-config libeigen3-dev libgtest-dev libbenchmark-dev
+      libosmesa6-dev libgl-dev libglfw3-dev libimgui-dev libstb-dev fonts-dejavu-core
+      libtomlplusplus-dev libcli11-dev nlohmann-json3-dev xvfb xauth)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
