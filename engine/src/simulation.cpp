@@ -55,8 +55,7 @@ Simulation::Simulation(ParticleTable particles, ParticleState state, const Perio
   for (const auto& g : particles_.geometry) mean_radius += g.bounding_radius;
   mean_radius /= static_cast<double>(n);
   skin_ = usable_skin(particles_, cell_, options.skin_fraction * mean_radius);
-  cos_t_.resize(n);
-  sin_t_.resize(n);
+  hot_.resize(n);
   disp_x_.assign(n, 0.0);
   disp_y_.assign(n, 0.0);
 }
@@ -120,8 +119,10 @@ void Simulation::compute_forces() {
   const std::size_t n = particles_.size();
   pool_->parallel_for(n, [&](std::size_t b, std::size_t e) {
     for (std::size_t p = b; p < e; ++p) {
-      cos_t_[p] = std::cos(state_.theta[p]);
-      sin_t_[p] = std::sin(state_.theta[p]);
+      double c, s;
+      sincos(state_.theta[p], &s, &c);
+      hot_[p] = {state_.sx[p], state_.sy[p], c, s, state_.vx[p], state_.vy[p], state_.omega[p],
+                 particles_.mass_kg[p]};
     }
   });
 
@@ -132,8 +133,10 @@ void Simulation::compute_forces() {
   pool_->parallel_for(m, [&](std::size_t b, std::size_t e_end) {
     for (std::size_t e = b; e < e_end; ++e) {
       const int i = pairs_.i[e], j = pairs_.j[e];
-      const double dsx = state_.sx[j] + pairs_.kx[e] - state_.sx[i];
-      const double dsy = state_.sy[j] + pairs_.ky[e] - state_.sy[i];
+      const GrainHot& hi = hot_[i];
+      const GrainHot& hj = hot_[j];
+      const double dsx = hj.sx + pairs_.kx[e] - hi.sx;
+      const double dsy = hj.sy + pairs_.ky[e] - hi.sy;
       const double lx = H(0, 0) * dsx + H(0, 1) * dsy, ly = H(1, 0) * dsx + H(1, 1) * dsy;
       const GrainGeometry& gi = particles_.geometry[i];
       const GrainGeometry& gj = particles_.geometry[j];
@@ -141,7 +144,7 @@ void Simulation::compute_forces() {
       ContactGeometry g;
       g.overlap = -1.0;
       if (lx * lx + ly * ly < reach * reach)
-        g = oval_contact(gi, cos_t_[i], sin_t_[i], gj, cos_t_[j], sin_t_[j], lx, ly);
+        g = oval_contact(gi, hi.cos_t, hi.sin_t, gj, hj.cos_t, hj.sin_t, lx, ly);
       pairs_.lx[e] = lx;
       pairs_.ly[e] = ly;
       if (!(g.overlap > 0.0)) {
@@ -156,13 +159,11 @@ void Simulation::compute_forces() {
       // velocity of j's material point relative to i's: fluctuations, spins and the
       // affine field across the branch vector
       const double rjx = g.cx - lx, rjy = g.cy - ly;  // contact point from the centre of j
-      const double vrx = state_.vx[j] - state_.omega[j] * rjy - state_.vx[i] +
-                         state_.omega[i] * g.cy + L(0, 0) * lx + L(0, 1) * ly;
-      const double vry = state_.vy[j] + state_.omega[j] * rjx - state_.vy[i] -
-                         state_.omega[i] * g.cx + L(1, 0) * lx + L(1, 1) * ly;
+      const double vrx = hj.vx - hj.omega * rjy - hi.vx + hi.omega * g.cy + L(0, 0) * lx + L(0, 1) * ly;
+      const double vry = hj.vy + hj.omega * rjx - hi.vy - hi.omega * g.cx + L(1, 0) * lx + L(1, 1) * ly;
       const double vn = vrx * g.nx + vry * g.ny;
       const double vt = -vrx * g.ny + vry * g.nx;
-      const double mi = particles_.mass_kg[i], mj = particles_.mass_kg[j];
+      const double mi = hi.mass, mj = hj.mass;
       const ContactForce f = linear_spring_slider(law_, g.overlap, vn, vt,
                                                   pairs_.touching[e] ? pairs_.ft[e] : 0.0,
                                                   mi * mj / (mi + mj), dt);

@@ -72,30 +72,33 @@ inline ContactGeometry oval_contact(const GrainGeometry& A, double ca, double sa
   detail::WorldArc arcs_a[4], arcs_b[4];
   const int na = detail::facing_arcs(A, ca, sa, 0.0, 0.0, dx, dy, arcs_a);
   const int nb = detail::facing_arcs(B, cb, sb, lx, ly, -dx, -dy, arcs_b);
-  // a tolerance on the angle test so that a normal exactly at a junction is kept
-  constexpr double kAngleSlack = 1e-12;
+  // the angle test n.u >= cos_half without the square root: cos_half >= 0 for oval arcs, so
+  // it reads D.u >= 0 and (D.u)^2 >= cos_half^2 |D|^2; a small slack keeps a normal that
+  // lies exactly on a junction
+  constexpr double kSlack = 1e-12;
   double best = INFINITY;
   for (int p = 0; p < na; ++p) {
     const auto& u = arcs_a[p];
     for (int q = 0; q < nb; ++q) {
       const auto& v = arcs_b[q];
       const double Dx = v.cx - u.cx, Dy = v.cy - u.cy;
-      const double dist = std::sqrt(Dx * Dx + Dy * Dy);
-      if (dist == 0.0) continue;
-      const double nx = Dx / dist, ny = Dy / dist;
-      if (nx * u.ux + ny * u.uy < u.cos_half - kAngleSlack) continue;
-      if (-(nx * v.ux + ny * v.uy) < v.cos_half - kAngleSlack) continue;
+      const double D2 = Dx * Dx + Dy * Dy;
+      if (D2 == 0.0) continue;
+      const double du = Dx * u.ux + Dy * u.uy, dv = -(Dx * v.ux + Dy * v.uy);
+      if (u.cos_half >= 0.0 && (du < 0.0 || du * du < (u.cos_half * u.cos_half - kSlack) * D2)) continue;
+      if (v.cos_half >= 0.0 && (dv < 0.0 || dv * dv < (v.cos_half * v.cos_half - kSlack) * D2)) continue;
+      const double dist = std::sqrt(D2);
       const double delta = u.radius + v.radius - dist;
       ++out.kept_pairs;
       if (delta < best) {
         best = delta;
         out.overlap = delta;
-        out.nx = nx;
-        out.ny = ny;
+        out.nx = Dx / dist;
+        out.ny = Dy / dist;
         // midway between the two surface points along the normal
         const double s = 0.5 * (u.radius + dist - v.radius);
-        out.cx = u.cx + s * nx;
-        out.cy = u.cy + s * ny;
+        out.cx = u.cx + s * out.nx;
+        out.cy = u.cy + s * out.ny;
       }
     }
   }

@@ -129,7 +129,12 @@ class Simulation {
   double dt_ = 1e-6;
   double skin_ = 0;
   double global_damping_rate_ = 0;   // c of the global mode (1/s)
-  std::vector<double> cos_t_, sin_t_;
+  // what the pair loop reads of a grain, gathered once per step into one cache line
+  struct GrainHot {
+    double sx, sy, cos_t, sin_t, vx, vy, omega, mass;
+  };
+  static_assert(sizeof(GrainHot) == 64);
+  std::vector<GrainHot> hot_;
   std::vector<double> pair_fx_, pair_fy_, pair_tqi_, pair_tqj_;
   std::vector<double> disp_x_, disp_y_;  // fluctuating displacement since the last build
   Eigen::Matrix2d H_build_ = Eigen::Matrix2d::Identity();

@@ -1,0 +1,149 @@
+#include "frames.h"
+
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "ovallab/engine/error.h"
+#ifdef OVALLAB_HAVE_RENDER
+#include "ovallab/render/osmesa_context.h"
+#include "ovallab/render/renderer.h"
+#endif
+
+namespace ovallab::cli {
+
+#ifdef OVALLAB_HAVE_RENDER
+namespace {
+
+render::RenderSettings to_render(const FrameSettings& s) {
+  render::RenderSettings r;
+  r.layout = s.layout == "scene" ? render::Layout::Scene : render::Layout::ScenePlots;
+  if (s.colour == "coordination") r.colour_by = render::ColourQuantity::Coordination;
+  else if (s.colour == "rotation") r.colour_by = render::ColourQuantity::AngularVelocity;
+  else if (s.colour == "velocity") r.colour_by = render::ColourQuantity::FluctuatingSpeed;
+  else if (s.colour != "force") throw Error("unknown colour '" + s.colour + "': use force, coordination, rotation or velocity");
+  r.strong_chains_only = s.strong_only;
+  r.periodic_images = s.periodic_images;
+  return r;
+}
+
+}  // namespace
+
+struct FrameRecorder::Impl {
+  FrameSettings settings;
+  render::RenderSettings render_settings;
+  render::OsmesaContext context;
+  render::Renderer renderer;
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::deque<std::pair<std::string, std::vector<std::uint8_t>>> queue;
+  bool stop = false;
+  std::string failure;
+  std::thread encoder;
+
+  explicit Impl(const FrameSettings& s)
+      : settings(s), render_settings(to_render(s)), context(s.width, s.height),
+        renderer(render::OsmesaContext::loader()) {
+    encoder = std::thread([this] { encode_loop(); });
+  }
+  ~Impl() {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      stop = true;
+    }
+    changed.notify_all();
+    encoder.join();
+  }
+  void encode_loop() {
+    for (;;) {
+      std::pair<std::string, std::vector<std::uint8_t>> job;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        changed.wait(lock, [&] { return stop || !queue.empty(); });
+        if (queue.empty()) return;
+        job = std::move(queue.front());
+        queue.pop_front();
+      }
+      changed.notify_all();
+      try {
+        render::write_png(job.first, settings.width, settings.height, job.second);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mutex);
+        failure = e.what();
+      }
+    }
+  }
+};
+
+FrameRecorder::FrameRecorder(const FrameSettings& s) : impl_(std::make_unique<Impl>(s)) {}
+FrameRecorder::~FrameRecorder() = default;
+bool FrameRecorder::available() { return true; }
+
+void FrameRecorder::record(const render::Frame& frame, const std::string& path) {
+  impl_->context.make_current();
+  impl_->renderer.draw(frame, impl_->render_settings, impl_->settings.width, impl_->settings.height);
+  std::vector<std::uint8_t> pixels = impl_->context.read_pixels();
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  if (!impl_->failure.empty()) throw Error("writing a frame failed: " + impl_->failure);
+  // a short queue bounds memory; the run waits for the encoder rather than dropping frames
+  impl_->changed.wait(lock, [&] { return impl_->queue.size() < 4; });
+  impl_->queue.emplace_back(path, std::move(pixels));
+  lock.unlock();
+  impl_->changed.notify_all();
+}
+
+void FrameRecorder::wait() {
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  impl_->changed.wait(lock, [&] { return impl_->queue.empty(); });
+}
+
+std::vector<std::string> draw_figures(const std::vector<std::string>& labels,
+                                      const std::vector<std::vector<render::SeriesPoint>>& series,
+                                      const std::string& kind, const std::string& out, int w, int h) {
+  std::vector<render::RunSeries> runs;
+  for (std::size_t k = 0; k < labels.size(); ++k) runs.push_back({labels[k], series[k]});
+  const std::pair<render::FigureKind, const char*> all[] = {
+      {render::FigureKind::StressRatioAxialStrain, "fig2_qp_eps1.png"},
+      {render::FigureKind::StressRatioShearStrain, "fig3_qp_gamma.png"},
+      {render::FigureKind::StressRatioVolumetricStrain, "fig4_qp_epsv.png"},
+      {render::FigureKind::CoordinationAxialStrain, "fig5_Z_eps1.png"},
+      {render::FigureKind::AllFour, "figs2-5.png"}};
+  std::vector<std::string> written;
+  if (kind == "each") {
+    std::filesystem::create_directories(out);
+    for (const auto& [k, name] : all) {
+      const std::string path = out + "/" + name;
+      render::render_figure_png(runs, k, w, h, path);
+      written.push_back(path);
+    }
+    return written;
+  }
+  render::FigureKind k;
+  if (kind == "all") k = render::FigureKind::AllFour;
+  else if (kind == "2") k = render::FigureKind::StressRatioAxialStrain;
+  else if (kind == "3") k = render::FigureKind::StressRatioShearStrain;
+  else if (kind == "4") k = render::FigureKind::StressRatioVolumetricStrain;
+  else if (kind == "5") k = render::FigureKind::CoordinationAxialStrain;
+  else throw Error("unknown figure kind '" + kind + "': use all, 2, 3, 4 or 5");
+  render::render_figure_png(runs, k, w, h, out);
+  written.push_back(out);
+  return written;
+}
+#else
+struct FrameRecorder::Impl {};
+FrameRecorder::FrameRecorder(const FrameSettings&) {
+  throw Error("this ovallab was built without the renderer (OVALLAB_RENDER=OFF): no frames");
+}
+FrameRecorder::~FrameRecorder() = default;
+bool FrameRecorder::available() { return false; }
+void FrameRecorder::record(const render::Frame&, const std::string&) {}
+void FrameRecorder::wait() {}
+std::vector<std::string> draw_figures(const std::vector<std::string>&, const std::vector<std::vector<render::SeriesPoint>>&,
+                                      const std::string&, const std::string&, int, int) {
+  throw Error("this ovallab was built without the renderer (OVALLAB_RENDER=OFF): no figures");
+}
+#endif
+
+}  // namespace ovallab::cli

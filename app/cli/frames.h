@@ -1,0 +1,38 @@
+// Headless PNG frames: rendered through OSMesa on the calling thread, encoded to PNG on a
+// worker (encoding costs several times the drawing), in simulation order.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "frame_builder.h"
+
+namespace ovallab::cli {
+
+struct FrameSettings {
+  int width = 1920, height = 1080;
+  std::string layout = "scene+plots";  // or "scene"
+  std::string colour = "force";        // force, coordination, rotation, velocity
+  bool strong_only = false, periodic_images = false;
+};
+
+class FrameRecorder {
+ public:
+  explicit FrameRecorder(const FrameSettings& s);
+  ~FrameRecorder();  // waits for every queued PNG
+  // renders the frame and queues frames/frame_%05d.png-style path for encoding
+  void record(const render::Frame& frame, const std::string& path);
+  void wait();
+  static bool available();  // built with the renderer
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Figs. 2-5 and the 2x2 panel of a set of runs into dir (fig2_qp_eps1.png, ...); returns the
+// paths written. kind: "all", "2", "3", "4", "5" or "each" (the four and the panel).
+std::vector<std::string> draw_figures(const std::vector<std::string>& labels,
+                                      const std::vector<std::vector<render::SeriesPoint>>& series,
+                                      const std::string& kind, const std::string& out, int w, int h);
+
+}  // namespace ovallab::cli

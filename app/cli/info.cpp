@@ -1,0 +1,114 @@
+// ovallab info and ovallab bench: what a scene models and costs, and how fast it runs.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include "commands.h"
+#include "ovallab/engine/error.h"
+#include "ovallab/protocol/protocol.h"
+
+namespace ovallab::cli {
+
+int info(const std::string& path) {
+  const Scene scene = load_scene(path);
+  std::printf("# resolved scene (every default filled in)\n%s\n", scene_to_toml(scene).c_str());
+  const Sample sample = build_sample(scene);
+  const CriticalStep crit = critical_time_step(sample.particles, scene.material);
+  const double dt = scene.dt_fraction > 0 ? scene.dt_fraction * crit.dt_s : scene.dt_s;
+  std::printf("# time step\n");
+  std::printf("critical step   %.4g s (translation %.4g s, rotation %.4g s, grain %d)\n", crit.dt_s,
+              crit.translation_s, crit.rotation_s, crit.grain);
+  std::printf("dt              %.4g s = %.3f of critical%s\n", dt, dt / crit.dt_s,
+              dt > crit.dt_s ? "  ** UNSTABLE: refused unless [time] force_unstable = true" :
+              dt > 0.3 * crit.dt_s ? "  (above 0.3 of critical: expect noisy contacts)" : "");
+  // what the scene turns on
+  bool disks = true;
+  for (const auto& s : sample.particles.shape) disks = disks && s.disk;
+  std::printf("\n# what this scene models\n");
+  std::printf("grains          %zu %s\n", sample.particles.size(), disks ? "disks (disk contact path)" : "ovals (four-arc contact)");
+  const char* damping[] = {"none", "local (Cundall)", "contact dashpot", "global (mass-proportional)"};
+  std::printf("damping         %s, coefficient %g\n", damping[static_cast<int>(scene.material.damping)],
+              scene.material.damping_coefficient);
+  std::int64_t shear_steps = 0;
+  for (const auto& st : scene.stages) {
+    if (st.kind == Stage::Kind::Compression) {
+      std::printf("stage           %s: servo to", st.name.c_str());
+      for (double p : st.compression.pressures_Pa) std::printf(" %g", p / 1e3);
+      std::printf(" kPa, friction %g%s\n", st.compression.friction,
+                  st.compression.friction == 0 ? " (no tangential history carried)" : "");
+    } else {
+      const auto& c = st.shear;
+      std::printf("stage           %s: friction %g, d eps_1 = %g per step, sxx = %g kPa, %d cycles, reversal at %s\n",
+                  st.name.c_str(), c.friction, c.strain_increment, c.lateral_stress_Pa / 1e3, c.cycles,
+                  c.amplitude > 0 ? ("|eps_1| = " + std::to_string(c.amplitude)).c_str()
+                                  : ("|q/p| = " + std::to_string(c.q_over_p_limit)).c_str());
+      if (c.amplitude > 0) shear_steps += static_cast<std::int64_t>(c.cycles * 4 * c.amplitude / c.strain_increment);
+    }
+  }
+  const auto& o = scene.output;
+  std::printf("output          series every %lld steps; snapshots %s%s; checkpoints every %lld steps; frames %s\n",
+              static_cast<long long>(o.series_every),
+              o.snapshot_every ? ("every " + std::to_string(o.snapshot_every) + " steps").c_str() : "at reversals and stage ends",
+              o.vtk ? " (+VTK)" : "", static_cast<long long>(o.checkpoint_every),
+              o.frame_every ? ("every " + std::to_string(o.frame_every) + " steps, " + std::to_string(o.frame_width) + "x" +
+                               std::to_string(o.frame_height) + " " + o.frame_layout).c_str()
+                            : "off");
+  // the compression stages end at equilibrium: their length is only estimated
+  const std::int64_t compression_guess = 60000;
+  const double rate = 2.5e6 * std::min(scene.threads, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  const double total = static_cast<double>(shear_steps + compression_guess) * static_cast<double>(sample.particles.size());
+  std::printf("\n# cost\nsteps           ~%lld (shear %lld exactly; compression ~%lld, ends at equilibrium)\n",
+              static_cast<long long>(shear_steps + compression_guess), static_cast<long long>(shear_steps),
+              static_cast<long long>(compression_guess));
+  std::printf("run time        ~%.0f s at ~%.2g particle-steps/s (dense ovals, %d threads; measure with ovallab bench)\n",
+              total / rate, rate, scene.threads);
+  return 0;
+}
+
+int bench(const std::string& path, int steps, int repeats) {
+  Scene scene = load_scene(path);
+  Simulation sim = build_simulation(scene);
+  Protocol protocol(scene, sim);
+  std::vector<ProtocolEvent> events;
+  // prepare: run the protocol until shearing has begun
+  std::fprintf(stderr, "preparing the sheared state of %s ...\n", scene.name.c_str());
+  while (!protocol.done()) {
+    events.clear();
+    protocol.step(events);
+    const Stage* s = protocol.stage();
+    if (s && s->kind == Stage::Kind::CyclicShear && protocol.state().started && sim.step_count() % 1000 == 0) break;
+  }
+  if (protocol.done()) throw Error("the scene has no cyclic_shear stage to benchmark");
+  protocol.step(events);
+  sim.run(1000);  // into the shear
+  const Simulation::Snapshot snap = sim.save();
+  const ProtocolState pstate = protocol.state();
+  std::printf("scene %s: %zu grains, Z = %.2f, %zu candidate pairs; machine: %u hardware threads\n", scene.name.c_str(),
+              sim.particles().size(), coordination(sim.state(), sim.stress().n_contacts).Z, sim.pairs().size(),
+              std::thread::hardware_concurrency());
+  for (int threads : {1, 2}) {
+    std::vector<double> rates;
+    for (int r = 0; r < repeats; ++r) {
+      Scene s2 = scene;
+      s2.threads = threads;
+      Simulation run = build_simulation(s2);
+      Protocol p2(s2, run);
+      run.restore(snap);
+      p2.resume(pstate);
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < steps && !p2.done(); ++k) {
+        events.clear();
+        p2.step(events);
+      }
+      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      rates.push_back(static_cast<double>(steps) * static_cast<double>(run.particles().size()) / sec);
+    }
+    std::sort(rates.begin(), rates.end());
+    std::printf("threads %d: median %.3g particle-steps/s (min %.3g, max %.3g; %d runs of %d steps)\n", threads,
+                rates[rates.size() / 2], rates.front(), rates.back(), repeats, steps);
+  }
+  return 0;
+}
+
+}  // namespace ovallab::cli

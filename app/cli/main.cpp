@@ -1,0 +1,80 @@
+// ovallab: the headless command line. run a scene, resume it, inspect it, benchmark it,
+// re-render its snapshots and draw the paper's figures.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "commands.h"
+#include "ovallab/engine/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"ovallab: an interactive visual lab for DEM of ovals in a periodic cell"};
+  app.require_subcommand(1);
+
+  ovallab::cli::RunOptions run;
+  auto* r = app.add_subcommand("run", "run a scene's protocol headless: series, snapshots, checkpoints, frames, figures");
+  r->add_option("scene", run.scene_path, "scene file (TOML), e.g. assets/scenes/quick.toml");
+  r->add_option("--out", run.out_dir, "output directory");
+  r->add_option("--resume", run.out_dir, "continue the run in this directory from its last checkpoint");
+  r->add_option("--threads", run.threads, "engine threads (default: the scene's)");
+  r->add_flag("--no-frames{false}", run.frames, "do not render PNG frames");
+  r->add_flag("--no-figures{false}", run.figures, "do not draw the report figures");
+  r->add_flag("--quiet", run.quiet, "no progress output");
+  r->add_option("--stop-after", run.stop_after, "stop after this many steps with a checkpoint (tests)");
+
+  std::string info_scene;
+  auto* i = app.add_subcommand("info", "the resolved scene, critical step, what it models, estimated cost");
+  i->add_option("scene", info_scene, "scene file")->required();
+
+  std::string bench_scene;
+  int bench_steps = 2000, bench_repeats = 5;
+  auto* b = app.add_subcommand("bench", "particle-steps per second on the scene's sheared state");
+  b->add_option("scene", bench_scene, "scene file")->required();
+  b->add_option("--steps", bench_steps, "steps per timed run");
+  b->add_option("--repeats", bench_repeats, "timed runs (the median is reported)");
+
+  std::string render_dir, layout = "scene+plots", colour = "force";
+  int rw = 1920, rh = 1080;
+  bool strong = false, images = false;
+  auto* re = app.add_subcommand("render", "re-render a run's snapshots to PNG with other settings");
+  re->add_option("run_dir", render_dir, "a run directory")->required();
+  re->add_option("--layout", layout, "scene+plots or scene");
+  re->add_option("--colour", colour, "force, coordination, rotation or velocity");
+  re->add_option("--width", rw);
+  re->add_option("--height", rh);
+  re->add_flag("--strong", strong, "strong force network only (fn > mean)");
+  re->add_flag("--images", images, "draw periodic images around the cell");
+
+  std::vector<std::string> fig_dirs, fig_labels;
+  std::string fig_out, fig_kind = "all";
+  int fw = 1600, fh = 1200;
+  auto* f = app.add_subcommand("figure", "the paper's Figs. 2-5 overlaying several runs");
+  f->add_option("run_dirs", fig_dirs, "run directories")->required();
+  f->add_option("--out", fig_out, "PNG file")->required();
+  f->add_option("--kind", fig_kind, "all, 2 (q/p-eps1), 3 (q/p-gamma), 4 (q/p-epsv), 5 (Z-eps1)");
+  f->add_option("--label", fig_labels, "legend label per run (default: the scene name)");
+  f->add_option("--width", fw);
+  f->add_option("--height", fh);
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*r) {
+      run.resume = r->count("--resume") > 0;
+      if (run.out_dir.empty() || (!run.resume && run.scene_path.empty())) {
+        std::fprintf(stderr, "ovallab run: give SCENE --out DIR, or --resume DIR\n");
+        return 2;
+      }
+      return ovallab::cli::run(run);
+    }
+    if (*i) return ovallab::cli::info(info_scene);
+    if (*b) return ovallab::cli::bench(bench_scene, bench_steps, bench_repeats);
+    if (*re) return ovallab::cli::render_snapshots(render_dir, layout, colour, rw, rh, strong, images);
+    if (*f) return ovallab::cli::figure(fig_dirs, fig_labels, fig_out, fig_kind, fw, fh);
+  } catch (const ovallab::Error& e) {
+    std::fprintf(stderr, "ovallab: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ovallab: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

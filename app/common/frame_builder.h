@@ -1,0 +1,32 @@
+// Engine state and run records to the renderer's immutable Frame: the one bridge between
+// engine/ and render/, shared by the CLI and the GUI.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ovallab/protocol/protocol.h"
+#include "ovallab/render/frame.h"
+
+namespace ovallab {
+
+render::SeriesPoint series_point(const SeriesRow& row);
+
+// the points of one protocol stage: the live plots show the stage under way, so that the
+// large strains of compression do not squash the shear loops
+std::vector<render::SeriesPoint> stage_points(const std::vector<render::SeriesPoint>& all, int stage);
+
+// A frame of the current state (grains wrapped into the cell, chains as branch vectors).
+render::Frame frame_from_simulation(const Simulation& sim, const Protocol& protocol,
+                                    const std::vector<render::SeriesPoint>& series,
+                                    const std::string& title);
+
+// A frame from a saved snapshot directory (snapshots/<step>/) and the run's series.csv.
+render::Frame frame_from_snapshot(const std::string& snapshot_dir,
+                                  const std::vector<render::SeriesPoint>& series,
+                                  const std::string& title);
+
+// series.csv of a run as plot points; up_to_step < 0 reads all rows. Throws ovallab::Error.
+std::vector<render::SeriesPoint> read_series_csv(const std::string& path, long long up_to_step = -1);
+
+}  // namespace ovallab

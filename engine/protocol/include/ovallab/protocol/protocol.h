@@ -1,0 +1,83 @@
+// The paper's protocol as a state machine over the engine: isotropic compression in stages
+// to equilibrium, then cyclic biaxial shear with reversals. The CLI, the GUI and the tests
+// advance it one step at a time.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ovallab/protocol/scene.h"
+
+namespace ovallab {
+
+struct ProtocolState {
+  std::int32_t stage = 0;     // index into scene.stages
+  std::int32_t level = 0;     // compression: index into pressures_Pa
+  std::int32_t cycle = 0;     // cyclic shear: completed cycles
+  std::int32_t phase = 0;     // cyclic shear: 0 loading, 1 unloading
+  std::int32_t started = 0;   // the stage's settings are applied
+  std::int32_t done = 0;
+  std::int64_t level_start_step = 0;
+  double eps0_xx = 0, eps0_yy = 0;  // cell strains at the start of the stage
+};
+
+struct ProtocolEvent {
+  enum class Kind { StageStart, LevelReached, Reversal, CycleEnd, StageEnd, Done };
+  Kind kind;
+  std::string text;
+};
+
+// One row of series.csv.
+struct SeriesRow {
+  std::int64_t step = 0;
+  double time_s = 0;
+  int stage = 0, cycle = 0;
+  std::string phase;
+  double eps_1 = 0, eps_2 = 0, eps_v = 0, gamma = 0;
+  double sxx_Pa = 0, syy_Pa = 0, sxy_Pa = 0, p_Pa = 0, q_Pa = 0, q_over_p = 0;
+  double void_ratio = 0, Z = 0, Z_mech = 0;
+  std::int64_t n_contacts = 0, n_sliding = 0;
+  double ke_J = 0, unbalanced = 0, inertial_number = 0, dt_s = 0;
+};
+
+const std::vector<std::string>& series_columns();
+std::string series_header();
+std::string series_line(const SeriesRow& r);
+
+class Protocol {
+ public:
+  Protocol(const Scene& scene, Simulation& sim) : scene_(scene), sim_(sim) {}
+
+  // one engine step, then the protocol's checks; events are appended
+  void step(std::vector<ProtocolEvent>& events);
+  bool done() const { return state_.done != 0; }
+
+  const ProtocolState& state() const { return state_; }
+  // restores a checkpointed state and re-applies its stage's friction and boundary control
+  void resume(const ProtocolState& s);
+  const Stage* stage() const;
+  std::string stage_label() const;   // e.g. "compression 25 kPa", "cyclic shear"
+  std::string phase_label() const;   // "loading", "unloading" or ""
+
+  // strains of the current stage (compression positive): eps_1 axial (y), eps_2 lateral (x)
+  double eps_1() const { return sim_.strains().eps_yy - state_.eps0_yy; }
+  double eps_2() const { return sim_.strains().eps_xx - state_.eps0_xx; }
+
+  SeriesRow measure() const;
+
+ private:
+  void begin_stage(std::vector<ProtocolEvent>& events);
+  void apply_compression_level();
+  void apply_stage_settings();  // friction and boundary control of the current stage and phase
+  void check_compression(std::vector<ProtocolEvent>& events);
+  void check_shear(std::vector<ProtocolEvent>& events);
+  void end_stage(std::vector<ProtocolEvent>& events);
+  std::string summary() const;
+
+  const Scene& scene_;
+  Simulation& sim_;
+  ProtocolState state_;
+};
+
+}  // namespace ovallab

@@ -1,0 +1,81 @@
+// A scene: the sample, the material, the time step, the protocol stages and the output,
+// read from a TOML file. Every key has a default and a unit; unknown keys, wrong types and
+// out-of-range values are errors that name the key, the file and the line.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ovallab/engine/sample.h"
+#include "ovallab/engine/simulation.h"
+
+namespace ovallab {
+
+struct CompressionStage {
+  std::vector<double> pressures_Pa{15e3, 25e3, 50e3, 100e3};  // isotropic targets, in turn
+  double friction = 0.0;               // frictionless preparation, as in the paper
+  double stress_tolerance = 0.01;      // relative error of sxx and syy at equilibrium
+  double unbalanced_tolerance = 0.01;  // unbalanced-force ratio at equilibrium
+  double max_strain_increment = 2e-5;  // servo cap (per step)
+  double servo_gain = 0.2;
+  std::int64_t max_steps = 2000000;    // per pressure; reaching it is an error
+};
+
+struct CyclicShearStage {
+  double friction = 0.5;
+  double strain_increment = 2e-7;      // axial (y) strain per step, the paper's 0.00002 %
+  double lateral_stress_Pa = 1e5;      // sxx held by the servo
+  double amplitude = 0.01;             // reversal at |eps_1| = amplitude (0: use the q/p limit)
+  double q_over_p_limit = 0.0;         // reversal at |q/p| = limit (0: use the amplitude)
+  int cycles = 2;
+  double max_strain_increment = 2e-5;  // servo cap on x
+  double servo_gain = 0.2;
+};
+
+struct Stage {
+  enum class Kind { Compression, CyclicShear };
+  Kind kind = Kind::Compression;
+  std::string name;
+  CompressionStage compression;
+  CyclicShearStage shear;
+};
+
+struct OutputSpec {
+  std::int64_t series_every = 1000;      // steps between series rows
+  std::int64_t snapshot_every = 0;       // steps between snapshots (0: stage and phase ends)
+  std::int64_t checkpoint_every = 50000; // steps between checkpoints
+  bool vtk = true;                       // a VTK file with each snapshot, for ParaView
+  std::int64_t frame_every = 0;          // steps between PNG frames (0: no frames)
+  int frame_width = 1920, frame_height = 1080;
+  std::string frame_layout = "scene+plots";  // or "scene"
+};
+
+struct Scene {
+  std::string path;           // the file it came from
+  std::string name = "scene";
+  std::uint64_t seed = 1;
+  int threads = 2;
+  GridSampleSpec sample;      // the paper's sparse grid
+  std::string import_csv;     // or a packing from another code: id, x, y, theta, a, b[, r_end]
+  double import_cell_x_m = 0, import_cell_y_m = 0;
+  Material material;
+  double dt_s = 1e-6;         // absolute time step, or
+  double dt_fraction = 0.0;   // a fraction of the critical step (used when > 0)
+  bool force_unstable_dt = false;
+  std::vector<Stage> stages;
+  OutputSpec output;
+};
+
+// Reads and checks a scene file. Throws ovallab::Error with "file:line: ..." messages.
+Scene load_scene(const std::string& path);
+// Parses scene text (the path is used in messages only).
+Scene parse_scene(const std::string& text, const std::string& path);
+// The resolved scene with every default filled in, as TOML.
+std::string scene_to_toml(const Scene& scene);
+
+// Builds the sample of a scene (grid or import) and the engine around it.
+Sample build_sample(const Scene& scene);
+Simulation build_simulation(const Scene& scene);
+
+}  // namespace ovallab

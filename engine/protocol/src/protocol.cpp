@@ -1,0 +1,244 @@
+#include "ovallab/protocol/protocol.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "ovallab/engine/error.h"
+
+namespace ovallab {
+
+const std::vector<std::string>& series_columns() {
+  static const std::vector<std::string> c = {
+      "step", "time_s", "stage", "cycle", "phase", "eps_1", "eps_2", "eps_v", "gamma",
+      "sxx_Pa", "syy_Pa", "sxy_Pa", "p_Pa", "q_Pa", "q_over_p", "void_ratio", "Z", "Z_mech",
+      "n_contacts", "n_sliding", "ke_J", "unbalanced", "inertial_number", "dt_s"};
+  return c;
+}
+
+std::string series_header() {
+  std::string h;
+  for (const auto& c : series_columns()) h += (h.empty() ? "" : ",") + c;
+  return h;
+}
+
+std::string series_line(const SeriesRow& r) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "%lld,%.9g,%d,%d,%s,%.10g,%.10g,%.10g,%.10g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
+                "%.6g,%.6g,%lld,%lld,%.6g,%.6g,%.6g,%.6g",
+                static_cast<long long>(r.step), r.time_s, r.stage, r.cycle, r.phase.c_str(), r.eps_1,
+                r.eps_2, r.eps_v, r.gamma, r.sxx_Pa, r.syy_Pa, r.sxy_Pa, r.p_Pa, r.q_Pa, r.q_over_p,
+                r.void_ratio, r.Z, r.Z_mech, static_cast<long long>(r.n_contacts),
+                static_cast<long long>(r.n_sliding), r.ke_J, r.unbalanced, r.inertial_number, r.dt_s);
+  return buf;
+}
+
+const Stage* Protocol::stage() const {
+  if (state_.stage >= static_cast<int>(scene_.stages.size())) return nullptr;
+  return &scene_.stages[static_cast<std::size_t>(state_.stage)];
+}
+
+std::string Protocol::stage_label() const {
+  const Stage* s = stage();
+  if (!s) return "done";
+  if (s->kind == Stage::Kind::Compression) {
+    char buf[128];
+    const auto& p = s->compression.pressures_Pa;
+    std::snprintf(buf, sizeof buf, "%s %g kPa", s->name.c_str(),
+                  p[std::min<std::size_t>(static_cast<std::size_t>(state_.level), p.size() - 1)] / 1e3);
+    return buf;
+  }
+  return s->name;
+}
+
+std::string Protocol::phase_label() const {
+  const Stage* s = stage();
+  if (!s || s->kind != Stage::Kind::CyclicShear) return "";
+  return state_.phase == 0 ? "loading" : "unloading";
+}
+
+SeriesRow Protocol::measure() const {
+  SeriesRow r;
+  const ContactStress& st = sim_.stress();
+  r.step = sim_.step_count();
+  r.time_s = sim_.time_s();
+  r.stage = state_.stage;
+  // cycles count from 1 while shearing; 0 outside the cyclic stages
+  const Stage* s = stage();
+  r.cycle = s && s->kind == Stage::Kind::CyclicShear ? state_.cycle + 1 : 0;
+  r.phase = phase_label();
+  r.eps_1 = eps_1();
+  r.eps_2 = eps_2();
+  r.eps_v = r.eps_1 + r.eps_2;
+  r.gamma = r.eps_1 - r.eps_2;
+  r.sxx_Pa = st.sigma(0, 0);
+  r.syy_Pa = st.sigma(1, 1);
+  r.sxy_Pa = 0.5 * (st.sigma(0, 1) + st.sigma(1, 0));
+  r.p_Pa = mean_stress_p(st.sigma);
+  r.q_Pa = deviator_q(st.sigma);
+  r.q_over_p = r.p_Pa > 0 ? r.q_Pa / r.p_Pa : 0.0;
+  r.void_ratio = void_ratio(sim_.cell(), sim_.particles());
+  const Coordination z = coordination(sim_.state(), st.n_contacts);
+  r.Z = z.Z;
+  r.Z_mech = z.Z_mech;
+  r.n_contacts = st.n_contacts;
+  r.n_sliding = st.n_sliding;
+  r.ke_J = kinetic_energy(sim_.particles(), sim_.state());
+  r.unbalanced = unbalanced_force_ratio(sim_.state(), st);
+  // inertial number I = rate d sqrt(rho / p), rate the larger of the shear and volume rates
+  const auto& e = sim_.strains();
+  const double rate = std::max(std::fabs(e.rate_yy - e.rate_xx), std::fabs(e.rate_yy + e.rate_xx));
+  double d = 0;
+  for (const auto& s : sim_.particles().shape) d += s.a + s.b;  // mean of 2 (a + b)/2
+  d /= static_cast<double>(sim_.particles().size());
+  r.inertial_number = r.p_Pa > 0 ? rate * d * std::sqrt(sim_.material().density_kg_m3 / r.p_Pa) : 0.0;
+  r.dt_s = sim_.dt();
+  return r;
+}
+
+std::string Protocol::summary() const {
+  const SeriesRow r = measure();
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "e = %.4f, Z = %.3f, Z_mech = %.3f, q/p = %+.4f, p = %.1f kPa, eps_1 = %+.4f%%",
+                r.void_ratio, r.Z, r.Z_mech, r.q_over_p, r.p_Pa / 1e3, 100 * r.eps_1);
+  return buf;
+}
+
+void Protocol::apply_compression_level() {
+  const auto& c = stage()->compression;
+  const double P = c.pressures_Pa[static_cast<std::size_t>(state_.level)];
+  BoundaryControl bc;
+  bc.x = AxisControl::stress(P, c.max_strain_increment, c.servo_gain);
+  bc.y = AxisControl::stress(P, c.max_strain_increment, c.servo_gain);
+  sim_.set_control(bc);
+  state_.level_start_step = sim_.step_count();
+}
+
+void Protocol::apply_stage_settings() {
+  const Stage* s = stage();
+  if (s->kind == Stage::Kind::Compression) {
+    sim_.set_friction(s->compression.friction);
+    apply_compression_level();
+    return;
+  }
+  // shear: friction on, x held at the lateral stress, y strained in the current phase's sense
+  const auto& c = s->shear;
+  sim_.set_friction(c.friction);
+  BoundaryControl bc;
+  bc.x = AxisControl::stress(c.lateral_stress_Pa, c.max_strain_increment, c.servo_gain);
+  bc.y = AxisControl::strain(state_.phase == 0 ? c.strain_increment : -c.strain_increment);
+  sim_.set_control(bc);
+}
+
+void Protocol::begin_stage(std::vector<ProtocolEvent>& events) {
+  const Stage* s = stage();
+  state_.started = 1;
+  state_.level = 0;
+  state_.cycle = 0;
+  state_.phase = 0;
+  state_.eps0_xx = sim_.strains().eps_xx;
+  state_.eps0_yy = sim_.strains().eps_yy;
+  apply_stage_settings();
+  state_.level_start_step = sim_.step_count();
+  events.push_back({ProtocolEvent::Kind::StageStart, "start " + stage_label()});
+}
+
+void Protocol::end_stage(std::vector<ProtocolEvent>& events) {
+  events.push_back({ProtocolEvent::Kind::StageEnd, "end of " + stage()->name + ": " + summary()});
+  ++state_.stage;
+  state_.started = 0;
+  if (!stage()) {
+    state_.done = 1;
+    events.push_back({ProtocolEvent::Kind::Done, "protocol complete"});
+    return;
+  }
+  // the next stage starts now, so that a row taken at this step already belongs to it
+  begin_stage(events);
+}
+
+void Protocol::check_compression(std::vector<ProtocolEvent>& events) {
+  const auto& c = stage()->compression;
+  const double P = c.pressures_Pa[static_cast<std::size_t>(state_.level)];
+  const auto& st = sim_.stress();
+  const bool at_stress = std::fabs(st.sigma(0, 0) / P - 1.0) < c.stress_tolerance &&
+                         std::fabs(st.sigma(1, 1) / P - 1.0) < c.stress_tolerance;
+  // the unbalanced force is an O(N) sum: only look when the stress is there
+  if (at_stress && sim_.step_count() % 20 == 0 &&
+      unbalanced_force_ratio(sim_.state(), st) < c.unbalanced_tolerance) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g kPa reached: ", P / 1e3);
+    events.push_back({ProtocolEvent::Kind::LevelReached, buf + summary()});
+    if (++state_.level >= static_cast<int>(c.pressures_Pa.size())) {
+      end_stage(events);
+      return;
+    }
+    apply_compression_level();
+    return;
+  }
+  if (sim_.step_count() - state_.level_start_step > c.max_steps) {
+    std::ostringstream m;
+    m << "compression to " << P / 1e3 << " kPa did not reach equilibrium in " << c.max_steps
+      << " steps (sxx = " << st.sigma(0, 0) / 1e3 << " kPa, syy = " << st.sigma(1, 1) / 1e3
+      << " kPa, unbalanced = " << unbalanced_force_ratio(sim_.state(), st)
+      << "); raise max_steps or stress_tolerance / unbalanced_tolerance in the stage";
+    throw Error(m.str());
+  }
+}
+
+void Protocol::check_shear(std::vector<ProtocolEvent>& events) {
+  const auto& c = stage()->shear;
+  // only the cheap measures here: this runs every step
+  const Eigen::Matrix2d& sigma = sim_.stress().sigma;
+  const double p = mean_stress_p(sigma);
+  const double q_over_p = p > 0 ? deviator_q(sigma) / p : 0.0;
+  const double e1 = eps_1();
+  bool reverse;
+  if (c.amplitude > 0) reverse = state_.phase == 0 ? e1 >= c.amplitude : e1 <= -c.amplitude;
+  else reverse = state_.phase == 0 ? q_over_p >= c.q_over_p_limit : q_over_p <= -c.q_over_p_limit;
+  if (!reverse && std::fabs(e1) > 0.5) {
+    std::ostringstream m;
+    m << "cyclic shear: q/p = " << q_over_p << " never reached the reversal limit "
+      << c.q_over_p_limit << " within 50% axial strain; lower q_over_p_limit or use amplitude";
+    throw Error(m.str());
+  }
+  if (!reverse) return;
+  const char* what = state_.phase == 0 ? "end of loading" : "end of unloading";
+  char head[96];
+  std::snprintf(head, sizeof head, "cycle %d %s: ", state_.cycle + 1, what);
+  events.push_back({ProtocolEvent::Kind::Reversal, head + summary()});
+  BoundaryControl bc = sim_.control();
+  if (state_.phase == 0) {
+    state_.phase = 1;
+    bc.y = AxisControl::strain(-c.strain_increment);
+  } else {
+    state_.phase = 0;
+    ++state_.cycle;
+    bc.y = AxisControl::strain(c.strain_increment);
+    events.push_back({ProtocolEvent::Kind::CycleEnd, "cycle " + std::to_string(state_.cycle) + " done"});
+    if (state_.cycle >= c.cycles) {
+      end_stage(events);
+      return;
+    }
+  }
+  sim_.set_control(bc);
+}
+
+void Protocol::resume(const ProtocolState& s) {
+  state_ = s;
+  const Stage* st = stage();
+  if (!st || !state_.started) return;
+  const std::int64_t level_start = state_.level_start_step;
+  apply_stage_settings();
+  state_.level_start_step = level_start;
+}
+
+void Protocol::step(std::vector<ProtocolEvent>& events) {
+  if (done()) return;
+  if (!state_.started) begin_stage(events);
+  sim_.step();
+  if (stage()->kind == Stage::Kind::Compression) check_compression(events);
+  else check_shear(events);
+}
+
+}  // namespace ovallab

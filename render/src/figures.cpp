@@ -1,0 +1,88 @@
+// The paper's Figs. 2-5 for several runs overlaid, and the live plots' axes.
+#include <algorithm>
+#include <cmath>
+
+#include "layout.h"
+
+namespace ovallab::render::detail {
+
+PlotSpec series_plot(FigureKind kind, float font_px) {
+  PlotSpec spec;
+  spec.font_px = font_px;
+  switch (kind) {
+    case FigureKind::StressRatioShearStrain: spec.x_label = "shear strain γ (%)"; break;
+    case FigureKind::StressRatioVolumetricStrain: spec.x_label = "volumetric strain ε_v (%)"; break;
+    default: spec.x_label = "axial strain ε_1 (%)"; break;
+  }
+  spec.y_label = kind == FigureKind::CoordinationAxialStrain ? "coordination number Z" : "stress ratio q/p";
+  return spec;
+}
+
+Point series_point(FigureKind kind, const SeriesPoint& s) {
+  // strains in per cent, compression positive as in the series
+  switch (kind) {
+    case FigureKind::StressRatioShearStrain: return {float(100.0 * s.gamma), float(s.q_over_p)};
+    case FigureKind::StressRatioVolumetricStrain: return {float(100.0 * s.eps_v), float(s.q_over_p)};
+    case FigureKind::CoordinationAxialStrain: return {float(100.0 * s.eps_1), float(s.Z)};
+    default: return {float(100.0 * s.eps_1), float(s.q_over_p)};
+  }
+}
+
+namespace {
+
+const char* figure_title(FigureKind kind) {
+  switch (kind) {
+    case FigureKind::StressRatioAxialStrain: return "Stress ratio against axial strain";
+    case FigureKind::StressRatioShearStrain: return "Stress ratio against shear strain";
+    case FigureKind::StressRatioVolumetricStrain: return "Stress ratio against volumetric strain";
+    case FigureKind::CoordinationAxialStrain: return "Coordination number against axial strain";
+    default: return "";
+  }
+}
+
+void draw_one(Canvas& canvas, const std::vector<RunSeries>& runs, FigureKind kind, const PixelRect& box, float fs,
+              const std::string& tag, bool title, bool legend) {
+  PlotSpec spec = series_plot(kind, fs);
+  spec.panel_tag = tag;
+  spec.legend = legend;
+  for (size_t r = 0; r < runs.size(); ++r) {
+    PlotLine line;
+    line.colour = to_rgba(run_colour(static_cast<int>(r)));
+    line.width_px = std::max(1.5f, 0.1f * fs);
+    line.label = runs[r].label.empty() ? "run " + std::to_string(r + 1) : runs[r].label;
+    for (const SeriesPoint& s : runs[r].series) line.data.push_back(series_point(kind, s));
+    spec.lines.push_back(std::move(line));
+  }
+  PixelRect plot = box;
+  if (title) {
+    const int th = static_cast<int>(std::lround(1.9f * fs));
+    canvas.text(figure_title(kind), box.x + 0.5f * box.w, box.y + 0.35f * fs, 1.1f * fs, grey(20), Align::Centre,
+                Align::Start);
+    plot = {box.x, box.y + th, box.w, box.h - th};
+  }
+  draw_plot(canvas, plot, spec);
+}
+
+}  // namespace
+
+void draw_figure_canvas(Canvas& canvas, const std::vector<RunSeries>& runs, FigureKind kind, int width,
+                        int height) {
+  const float m = 0.02f * std::min(width, height);
+  if (kind != FigureKind::AllFour) {
+    const float fs = std::clamp(std::min(width, height) / 38.0f, 11.0f, 48.0f);
+    draw_one(canvas, runs, kind, {int(m), int(m), int(width - 2 * m), int(height - 2 * m)}, fs, "", true, true);
+    return;
+  }
+  // 2x2 panel: (a) Fig. 2, (b) Fig. 3, (c) Fig. 4, (d) Fig. 5; one legend in (a)
+  const float fs = std::clamp(std::min(width, height) / 60.0f, 10.0f, 40.0f);
+  static const FigureKind kinds[4] = {FigureKind::StressRatioAxialStrain, FigureKind::StressRatioShearStrain,
+                                      FigureKind::StressRatioVolumetricStrain, FigureKind::CoordinationAxialStrain};
+  static const char* tags[4] = {"(a)", "(b)", "(c)", "(d)"};
+  const int cw = static_cast<int>((width - 2 * m) / 2), ch = static_cast<int>((height - 2 * m) / 2);
+  for (int k = 0; k < 4; ++k) {
+    const PixelRect box{int(m) + (k % 2) * cw, int(m) + (k / 2) * ch, cw, ch};
+    draw_one(canvas, runs, kinds[k], box, fs, tags[k], false, k == 0);
+  }
+}
+
+}  // namespace ovallab::render::detail

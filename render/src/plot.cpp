@@ -1,0 +1,184 @@
+#include "plot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace ovallab::render::detail {
+
+PixelRect plot_frame(const PixelRect& outer, float font_px) {
+  // left: rotated axis label + tick labels; bottom: tick labels + axis label
+  const int left = static_cast<int>(std::lround(font_px * 4.6f));
+  const int bottom = static_cast<int>(std::lround(font_px * 3.0f));
+  const int top = static_cast<int>(std::lround(font_px * 0.9f));
+  const int right = static_cast<int>(std::lround(font_px * 0.9f));
+  return {outer.x + left, outer.y + top, std::max(1, outer.w - left - right), std::max(1, outer.h - top - bottom)};
+}
+
+std::vector<double> nice_ticks(double lo, double hi, int target, int* decimals) {
+  if (!(hi > lo)) {
+    lo -= 0.5;
+    hi += 0.5;
+  }
+  const double raw = (hi - lo) / std::max(1, target);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double f = raw / mag;
+  const double m = f < 1.5 ? 1.0 : f < 2.25 ? 2.0 : f < 3.5 ? 2.5 : f < 7.5 ? 5.0 : 10.0;
+  const double step = m * mag;
+  int d = std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9)));
+  if (m == 2.5) d += 1;
+  std::vector<double> ticks;
+  for (double k = std::ceil(lo / step - 1e-9); k * step <= hi + 1e-9 * step; k += 1.0)
+    ticks.push_back(k == 0.0 ? 0.0 : k * step);
+  // a coarse step can leave one tick in view: ask for more
+  if (ticks.size() < 3 && target < 12) return nice_ticks(lo, hi, target + 2, decimals);
+  if (decimals) *decimals = d;
+  return ticks;
+}
+
+std::string tick_label(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", std::min(decimals, 9), std::abs(v));
+  std::string s = buf;
+  if (v < 0 && s.find_first_not_of("0.") != std::string::npos) s = "\u2212" + s;  // true minus
+  return s;
+}
+
+namespace {
+
+// liang-barsky: clip segment a-b to the box; false when fully outside
+bool clip_segment(Point& a, Point& b, float x0, float y0, float x1, float y1) {
+  float t0 = 0, t1 = 1;
+  const float dx = b.x - a.x, dy = b.y - a.y;
+  const float p[4] = {-dx, dx, -dy, dy}, q[4] = {a.x - x0, x1 - a.x, a.y - y0, y1 - a.y};
+  for (int k = 0; k < 4; ++k) {
+    if (p[k] == 0) {
+      if (q[k] < 0) return false;
+    } else {
+      const float t = q[k] / p[k];
+      if (p[k] < 0) t0 = std::max(t0, t);
+      else t1 = std::min(t1, t);
+    }
+  }
+  if (t0 > t1) return false;
+  const Point a0 = a;
+  a = {a0.x + t0 * dx, a0.y + t0 * dy};
+  b = {a0.x + t1 * dx, a0.y + t1 * dy};
+  return true;
+}
+
+}  // namespace
+
+void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& spec) {
+  const PixelRect f = plot_frame(outer, spec.font_px);
+  const float fs = spec.font_px, tick_fs = 0.86f * fs;
+  const Rgba ink = grey(30), grid = grey(228), frame = grey(90);
+
+  // data range, padded so curves do not run along the frame
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const PlotLine& l : spec.lines)
+    for (const Point& p : l.data)
+      if (std::isfinite(p.x) && std::isfinite(p.y)) {
+        x0 = std::min<double>(x0, p.x), x1 = std::max<double>(x1, p.x);
+        y0 = std::min<double>(y0, p.y), y1 = std::max<double>(y1, p.y);
+      }
+  if (x0 > x1) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  auto pad = [](double& lo, double& hi) {
+    const double span = hi - lo;
+    const double e = span > 0 ? 0.05 * span : std::max(0.05 * std::abs(lo), 1e-3);
+    lo -= e, hi += e;
+  };
+  pad(x0, x1);
+  pad(y0, y1);
+  auto px = [&](double x) { return static_cast<float>(f.x + (x - x0) / (x1 - x0) * f.w); };
+  auto py = [&](double y) { return static_cast<float>(f.y + f.h - (y - y0) / (y1 - y0) * f.h); };
+
+  // grid and ticks
+  canvas.rect(f.x, f.y, f.w, f.h, grey(255));
+  int dx = 0, dy = 0;
+  const int nx = std::max(2, f.w / static_cast<int>(fs * 5.5f)), ny = std::max(2, f.h / static_cast<int>(fs * 3.0f));
+  const auto xt = nice_ticks(x0, x1, std::min(nx, 7), &dx), yt = nice_ticks(y0, y1, std::min(ny, 8), &dy);
+  const float tick_len = 0.35f * fs;
+  for (double t : xt) {
+    const float x = px(t);
+    canvas.line({x, float(f.y)}, {x, float(f.y + f.h)}, 1.0f, grid);
+    canvas.line({x, float(f.y + f.h)}, {x, f.y + f.h - tick_len}, 1.0f, frame);
+    canvas.text(tick_label(t, dx), x, f.y + f.h + 0.3f * fs, tick_fs, ink, Align::Centre, Align::Start);
+  }
+  for (double t : yt) {
+    const float y = py(t);
+    canvas.line({float(f.x), y}, {float(f.x + f.w), y}, 1.0f, grid);
+    canvas.line({float(f.x), y}, {f.x + tick_len, y}, 1.0f, frame);
+    canvas.text(tick_label(t, dy), f.x - 0.35f * fs, y, tick_fs, ink, Align::End, Align::Centre);
+  }
+  // a zero line helps read loading against unloading
+  if (y0 < 0 && y1 > 0) canvas.line({float(f.x), py(0)}, {float(f.x + f.w), py(0)}, 1.0f, grey(180));
+
+  // series, clipped to the frame; long runs are thinned to ~4000 points (a few per pixel),
+  // keeping the last one, so a million-row series still draws in a few milliseconds
+  for (const PlotLine& l : spec.lines) {
+    const size_t n = l.data.size(), stride = std::max<size_t>(1, n / 4000);
+    for (size_t k = stride; k < n + stride - 1; k += stride) {
+      const size_t i = std::min(k, n - 1);
+      Point a{px(l.data[k - stride].x), py(l.data[k - stride].y)}, b{px(l.data[i].x), py(l.data[i].y)};
+      if (clip_segment(a, b, f.x, f.y, f.x + f.w, f.y + f.h)) canvas.line(a, b, l.width_px, l.colour);
+    }
+  }
+  if (spec.has_marker) {
+    const Point m{px(spec.marker.x), py(spec.marker.y)};
+    canvas.disk(m, 0.42f * fs, grey(255));
+    canvas.disk(m, 0.3f * fs, spec.marker_colour);
+  }
+  canvas.rect_outline(f.x, f.y, f.w, f.h, 1.0f, frame);
+
+  // axis labels
+  canvas.text(spec.x_label, f.x + 0.5f * f.w, f.y + f.h + 1.55f * fs, fs, ink, Align::Centre, Align::Start);
+  const float widest = [&] {
+    float w = 0;
+    for (double t : yt) w = std::max(w, canvas.text_width(tick_label(t, dy), tick_fs));
+    return w;
+  }();
+  const float label_x = std::max<float>(outer.x + 0.1f * fs, f.x - 0.7f * fs - widest - 1.25f * fs);
+  canvas.text(spec.y_label, label_x, f.y + 0.5f * f.h, fs, ink, Align::Centre, Align::Start, true);
+  if (!spec.panel_tag.empty())
+    canvas.text(spec.panel_tag, outer.x + 0.1f * fs, outer.y, fs, ink, Align::Start, Align::Start);
+
+  // legend: inside the frame on a white card, in the corner that hides the fewest data points
+  if (!spec.legend) return;
+  std::vector<const PlotLine*> entries;
+  for (const PlotLine& l : spec.lines)
+    if (!l.label.empty()) entries.push_back(&l);
+  const int rows = static_cast<int>(entries.size()) + (spec.has_marker ? 1 : 0);
+  if (rows == 0) return;
+  const float lfs = 0.86f * fs, row_h = 1.3f * lfs, swatch = 1.6f * lfs;
+  float text_w = spec.has_marker ? canvas.text_width(spec.marker_label, lfs, true) : 0.0f;
+  for (const PlotLine* l : entries) text_w = std::max(text_w, canvas.text_width(l->label, lfs, true));
+  const float lw = swatch + 1.2f * lfs + text_w, lh = rows * row_h + 0.5f * lfs;
+  float lx = f.x + 0.5f * fs, ly = f.y + 0.5f * fs;
+  int fewest = -1;
+  for (int corner = 0; corner < 4; ++corner) {
+    const float cx = corner % 2 == 0 ? f.x + 0.5f * fs : f.x + f.w - 0.5f * fs - lw;
+    const float cy = corner / 2 == 0 ? f.y + 0.5f * fs : f.y + f.h - 0.5f * fs - lh;
+    int hidden = 0;
+    for (const PlotLine& l : spec.lines)
+      for (const Point& p : l.data) {
+        const float x = px(p.x), y = py(p.y);
+        hidden += x >= cx && x <= cx + lw && y >= cy && y <= cy + lh;
+      }
+    if (fewest < 0 || hidden < fewest) fewest = hidden, lx = cx, ly = cy;
+  }
+  canvas.rect(lx, ly, lw, lh, {255, 255, 255, 225});
+  canvas.rect_outline(lx, ly, lw, lh, 1.0f, grey(200));
+  float y = ly + 0.25f * lfs + 0.5f * row_h;
+  for (const PlotLine* l : entries) {
+    canvas.line({lx + 0.4f * lfs, y}, {lx + 0.4f * lfs + swatch, y}, std::max(2.5f, l->width_px + 1.0f), l->colour);
+    canvas.text(l->label, lx + 0.8f * lfs + swatch, y, lfs, ink, Align::Start, Align::Centre, false, l->plain_label);
+    y += row_h;
+  }
+  if (spec.has_marker) {
+    canvas.disk({lx + 0.4f * lfs + 0.5f * swatch, y}, 0.3f * fs, spec.marker_colour);
+    canvas.text(spec.marker_label, lx + 0.8f * lfs + swatch, y, lfs, ink, Align::Start, Align::Centre, false, true);
+  }
+}
+
+}  // namespace ovallab::render::detail
