@@ -124,7 +124,7 @@ void Simulation::compute_forces() {
       hot_[p] = {state_.sx[p], state_.sy[p], c, s, state_.vx[p], state_.vy[p], state_.omega[p],
                  particles_.mass_kg[p]};
     }
-  });
+  }, ThreadPool::kMinItems);
 
   // each pair: geometry, contact law, force on j and torques; pairs are independent
   const Eigen::Matrix2d H = cell_.H, L = cell_.L;
@@ -183,7 +183,7 @@ void Simulation::compute_forces() {
       pair_tqi_[e] = -(g.cx * fy - g.cy * fx);
       pair_tqj_[e] = rjx * fy - rjy * fx;
     }
-  });
+  }, ThreadPool::kMinItems);
 
   // each grain sums its pairs in increasing pair order: the same bits for any thread count
   pool_->parallel_for(n, [&](std::size_t b, std::size_t e) {
@@ -210,7 +210,7 @@ void Simulation::compute_forces() {
       state_.torque[p] = tq;
       state_.n_contacts[p] = touching;
     }
-  });
+  }, ThreadPool::kMinItems);
   stress_ = love_weber_stress(pairs_, cell_, law_.kn, pool_.get());
 }
 

@@ -1,5 +1,6 @@
 #include "ovallab/engine/thread_pool.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace ovallab {
@@ -25,9 +26,10 @@ void ThreadPool::run_range(int index) {
   if (begin < end) (*job_)(begin, end);
 }
 
-void ThreadPool::parallel_for(std::size_t n,
-                              const std::function<void(std::size_t, std::size_t)>& fn) {
-  if (workers_.empty() || n < 2) {
+void ThreadPool::parallel_for(std::size_t n, const std::function<void(std::size_t, std::size_t)>& fn,
+                              std::size_t min_per_thread) {
+  // small loops are cheaper inline than a wake-up of the workers
+  if (workers_.empty() || n < 2 * std::max<std::size_t>(1, min_per_thread)) {
     if (n > 0) fn(0, n);
     return;
   }

@@ -132,7 +132,6 @@ void Protocol::apply_stage_settings() {
 }
 
 void Protocol::begin_stage(std::vector<ProtocolEvent>& events) {
-  const Stage* s = stage();
   state_.started = 1;
   state_.level = 0;
   state_.cycle = 0;

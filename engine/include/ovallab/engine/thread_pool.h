@@ -24,9 +24,13 @@ class ThreadPool {
   ThreadPool& operator=(const ThreadPool&) = delete;
 
   int size() const { return static_cast<int>(workers_.size()) + 1; }
+  // items per thread below which a loop over single grains or pairs runs inline
+  static constexpr std::size_t kMinItems = 256;
 
-  // fn(begin, end) for contiguous ranges covering [0, n); returns when all are done
-  void parallel_for(std::size_t n, const std::function<void(std::size_t, std::size_t)>& fn);
+  // fn(begin, end) for contiguous ranges covering [0, n); returns when all are done. Runs
+  // inline when n < 2 min_per_thread.
+  void parallel_for(std::size_t n, const std::function<void(std::size_t, std::size_t)>& fn,
+                    std::size_t min_per_thread = 1);
 
  private:
   void worker_loop(int index);

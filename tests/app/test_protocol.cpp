@@ -1,0 +1,76 @@
+// The protocol: compression ends within its tolerances, shear reverses at the amplitude.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ovallab/engine/error.h"
+#include "ovallab/protocol/protocol.h"
+
+namespace ovallab {
+namespace {
+
+TEST(Protocol, CompressionEndsWithinTolerancesAndShearReversesAtAmplitude) {
+  const Scene scene = load_scene(OVALLAB_TESTDATA "/tiny.toml");
+  Simulation sim = build_simulation(scene);
+  Protocol protocol(scene, sim);
+  std::vector<ProtocolEvent> events;
+  int levels = 0, reversals = 0;
+  const auto& shear = scene.stages[1].shear;
+  while (!protocol.done()) {
+    events.clear();
+    protocol.step(events);
+    for (const auto& e : events) {
+      if (e.kind == ProtocolEvent::Kind::LevelReached) {
+        const double P = scene.stages[0].compression.pressures_Pa[static_cast<std::size_t>(levels)];
+        const auto& s = sim.stress().sigma;
+        EXPECT_LT(std::fabs(s(0, 0) / P - 1), scene.stages[0].compression.stress_tolerance);
+        EXPECT_LT(std::fabs(s(1, 1) / P - 1), scene.stages[0].compression.stress_tolerance);
+        EXPECT_LT(unbalanced_force_ratio(sim.state(), sim.stress()), scene.stages[0].compression.unbalanced_tolerance);
+        ++levels;
+      }
+      if (e.kind == ProtocolEvent::Kind::Reversal) {
+        // reversal at the amplitude, to within one strain increment
+        const double e1 = protocol.eps_1();
+        const double target = reversals % 2 == 0 ? shear.amplitude : -shear.amplitude;
+        EXPECT_NEAR(e1, target, shear.strain_increment * 1.01) << e.text;
+        ++reversals;
+      }
+    }
+    ASSERT_LT(sim.step_count(), 2000000) << "protocol did not finish";
+  }
+  EXPECT_EQ(levels, 2);
+  EXPECT_EQ(reversals, 2);
+  // the stage's strains start from zero and the lateral stress is held while shearing
+  EXPECT_NEAR(sim.stress().sigma(0, 0) / 1e5, 1.0, 0.05);
+}
+
+TEST(Protocol, SeriesHeaderHasTheNamedColumns) {
+  const std::string h = series_header();
+  for (const char* c : {"step", "time_s", "stage", "cycle", "eps_1", "eps_2", "eps_v", "gamma", "sxx_Pa",
+                        "syy_Pa", "sxy_Pa", "p_Pa", "q_Pa", "q_over_p", "void_ratio", "Z", "Z_mech",
+                        "n_contacts", "n_sliding", "ke_J", "unbalanced", "dt_s"})
+    EXPECT_NE(("," + h + ",").find(std::string(",") + c + ","), std::string::npos) << c;
+  SeriesRow r;
+  r.q_over_p = -0.25;
+  const std::string line = series_line(r);
+  EXPECT_EQ(std::count(line.begin(), line.end(), ','), std::count(h.begin(), h.end(), ','));
+  EXPECT_NE(line.find("-0.25"), std::string::npos);
+}
+
+TEST(Protocol, UnreachableCompressionStopsWithAClearMessage) {
+  Scene scene = load_scene(OVALLAB_TESTDATA "/tiny.toml");
+  scene.stages[0].compression.max_steps = 500;
+  Simulation sim = build_simulation(scene);
+  Protocol protocol(scene, sim);
+  std::vector<ProtocolEvent> events;
+  try {
+    while (!protocol.done()) protocol.step(events);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("did not reach equilibrium in 500 steps"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("raise max_steps"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace ovallab

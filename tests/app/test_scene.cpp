@@ -1,0 +1,123 @@
+// Scene files: every error path names the key, the file and the line; defaults resolve.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "ovallab/engine/error.h"
+#include "ovallab/protocol/scene.h"
+
+namespace ovallab {
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scene(text, "bad.toml");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kStages = R"(
+[[stage]]
+type = "compression"
+[[stage]]
+type = "cyclic_shear"
+)";
+
+TEST(Scene, UnknownKeyNamesKeyFileAndLine) {
+  const std::string m = error_of(std::string("name = \"x\"\n[material]\nkn_N_m = 1e8\nstifness = 3\n") + kStages);
+  EXPECT_NE(m.find("bad.toml:4"), std::string::npos) << m;
+  EXPECT_NE(m.find("'stifness'"), std::string::npos) << m;
+  EXPECT_NE(m.find("not a known key"), std::string::npos) << m;
+  EXPECT_NE(m.find("kn_N_m"), std::string::npos) << m;  // lists the known keys
+}
+
+TEST(Scene, WrongTypeIsAnError) {
+  const std::string m = error_of(std::string("[sample]\nrows = \"many\"\n") + kStages);
+  EXPECT_NE(m.find("bad.toml:2"), std::string::npos) << m;
+  EXPECT_NE(m.find("'rows' must be an integer"), std::string::npos) << m;
+}
+
+TEST(Scene, OutOfRangeIsAnError) {
+  const std::string m = error_of(std::string("[material]\ndamping_coefficient = 1.5\n") + kStages);
+  EXPECT_NE(m.find("bad.toml:2"), std::string::npos) << m;
+  EXPECT_NE(m.find("out of range"), std::string::npos) << m;
+  const std::string s = error_of("[[stage]]\ntype = \"cyclic_shear\"\namplitude = 0.01\nq_over_p_limit = 0.5\n");
+  EXPECT_NE(s.find("exactly one reversal rule"), std::string::npos) << s;
+  const std::string d = error_of(std::string("[material]\ndamping = \"viscous\"\n") + kStages);
+  EXPECT_NE(d.find("not one of"), std::string::npos) << d;
+}
+
+TEST(Scene, MalformedTomlAndMissingFile) {
+  const std::string m = error_of("name = \n");
+  EXPECT_NE(m.find("bad.toml:1"), std::string::npos) << m;
+  EXPECT_NE(m.find("malformed TOML"), std::string::npos) << m;
+  try {
+    load_scene("/nonexistent/scene.toml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open scene file"), std::string::npos);
+  }
+  EXPECT_NE(error_of("name = \"no stages\"\n").find("no [[stage]]"), std::string::npos);
+}
+
+TEST(Scene, MalformedCsvNamesTheLine) {
+  const auto dir = std::filesystem::temp_directory_path() / "ovallab_csv_test";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream(dir / "pack.csv") << "id,x,y,theta,a,b\n0,0.01,0.01,0,0.002,0.0015\n1,0.03,zero,0,0.002,0.0015\n";
+    std::ofstream(dir / "short.csv") << "id,x,y,theta,a,b\n0,0.01,0.01,0\n";
+  }
+  for (const auto& [file, want] : {std::pair{"pack.csv", "pack.csv:3"}, std::pair{"short.csv", "short.csv:2"}}) {
+    const std::string text = std::string("[sample]\nimport_csv = \"") + (dir / file).string() +
+                             "\"\ncell_x_m = 0.1\ncell_y_m = 0.1\n" + kStages;
+    try {
+      build_sample(parse_scene(text, (dir / "scene.toml").string()));
+      FAIL() << file;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Scene, ImportedPackingKeepsPositionsAndShapes) {
+  const auto dir = std::filesystem::temp_directory_path() / "ovallab_csv_ok";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "pack.csv") << "id,x,y,theta,a,b,r_end\n0,0.01,0.02,0.5,0.002,0.0015,0.001\n1,0.05,0.06,1.0,0.002,0.002\n";
+  const std::string text = "[sample]\nimport_csv = \"pack.csv\"\ncell_x_m = 0.1\ncell_y_m = 0.2\n" + std::string(kStages);
+  const Sample s = build_sample(parse_scene(text, (dir / "scene.toml").string()));
+  ASSERT_EQ(s.particles.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.state.sx[0] * 0.1, 0.01);
+  EXPECT_DOUBLE_EQ(s.state.sy[1] * 0.2, 0.06);
+  EXPECT_DOUBLE_EQ(s.particles.shape[0].end_radius, 0.001);
+  EXPECT_TRUE(s.particles.shape[1].disk);
+}
+
+TEST(Scene, ResolvedSceneRoundTrips) {
+  const Scene a = load_scene(OVALLAB_ASSETS "/scenes/quick.toml");
+  const Scene b = parse_scene(scene_to_toml(a), "resolved.toml");
+  EXPECT_EQ(scene_to_toml(a), scene_to_toml(b));
+  EXPECT_EQ(b.sample.columns, 16);
+  EXPECT_EQ(b.stages.size(), 2u);
+  EXPECT_DOUBLE_EQ(b.stages[1].shear.strain_increment, 2e-7);
+}
+
+TEST(Scene, ReferenceScenesLoad) {
+  for (const auto& e : std::filesystem::directory_iterator(OVALLAB_ASSETS "/scenes")) {
+    if (e.path().extension() != ".toml") continue;
+    EXPECT_NO_THROW(load_scene(e.path().string())) << e.path();
+  }
+}
+
+TEST(Scene, GeneratedSampleHasNoOverlaps) {
+  Scene s = load_scene(OVALLAB_ASSETS "/scenes/quick.toml");
+  Simulation sim = build_simulation(s);
+  sim.evaluate();
+  EXPECT_EQ(sim.stress().n_contacts, 0);
+  EXPECT_EQ(sim.particles().size(), 512u);
+}
+
+}  // namespace
+}  // namespace ovallab
