@@ -13,6 +13,7 @@ void PairList::resize(std::size_t n) {
   ft.resize(n);
   touching.resize(n);
   sliding.resize(n);
+  arcs.resize(n, 0xFF);
   for (auto* v : {&overlap, &fn, &nx, &ny, &cx, &cy, &lx, &ly}) v->resize(n);
 }
 
@@ -139,6 +140,7 @@ void build_pairs(const ParticleTable& particles, ParticleState& state, const Per
       next.ft[e] = pairs.ft[o];
       next.touching[e] = pairs.touching[o];
       next.sliding[e] = pairs.sliding[o];
+      next.arcs[e] = pairs.arcs[o];
       next.overlap[e] = pairs.overlap[o];
       next.fn[e] = pairs.fn[o];
       next.nx[e] = pairs.nx[o];

@@ -144,7 +144,7 @@ void Simulation::compute_forces() {
       ContactGeometry g;
       g.overlap = -1.0;
       if (lx * lx + ly * ly < reach * reach)
-        g = oval_contact(gi, hi.cos_t, hi.sin_t, gj, hj.cos_t, hj.sin_t, lx, ly);
+        g = oval_contact(gi, hi.cos_t, hi.sin_t, gj, hj.cos_t, hj.sin_t, lx, ly, &pairs_.arcs[e]);
       pairs_.lx[e] = lx;
       pairs_.ly[e] = ly;
       if (!(g.overlap > 0.0)) {

@@ -107,3 +107,35 @@ TEST(Assembly, CellThreeGrainsWideFindsEveryContact) {
 
 }  // namespace
 }  // namespace ovallab
+
+namespace ovallab {
+namespace {
+
+TEST(Assembly, RememberedArcPairsGiveTheExhaustiveContact) {
+  // after many steps of shear with arc hints, every contact equals a full scan of its arcs
+  Simulation sim = test::dense_packing(10, 10, 1.67, 1e5, 1, 9, 0.5);
+  BoundaryControl c = sim.control();
+  c.y = AxisControl::strain(2e-6);
+  sim.set_control(c);
+  sim.run(3000);
+  const auto& pr = sim.pairs();
+  const auto& st = sim.state();
+  // evaluate at the current positions and compare pair by pair
+  sim.evaluate();
+  int checked = 0;
+  for (std::size_t e = 0; e < pr.size(); ++e) {
+    const int i = pr.i[e], j = pr.j[e];
+    const ContactGeometry g = oval_contact<true>(sim.particles().geometry[i], std::cos(st.theta[i]), std::sin(st.theta[i]),
+                                                 sim.particles().geometry[j], std::cos(st.theta[j]), std::sin(st.theta[j]),
+                                                 pr.lx[e], pr.ly[e]);
+    ASSERT_EQ(pr.touching[e] != 0, g.overlap > 0) << "pair " << e;
+    if (!pr.touching[e]) continue;
+    ASSERT_DOUBLE_EQ(pr.overlap[e], g.overlap) << "pair " << e;
+    ASSERT_DOUBLE_EQ(pr.nx[e], g.nx) << "pair " << e;
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+}
+
+}  // namespace
+}  // namespace ovallab

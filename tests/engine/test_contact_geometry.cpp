@@ -83,8 +83,9 @@ struct Trial {
   Vec c;  // centre of B
 };
 
+template <bool Exhaustive = false>
 ContactGeometry engine_contact(const Trial& t) {
-  return oval_contact(grain_geometry(t.sa), std::cos(t.ta), std::sin(t.ta), grain_geometry(t.sb),
+  return oval_contact<Exhaustive>(grain_geometry(t.sa), std::cos(t.ta), std::sin(t.ta), grain_geometry(t.sb),
                       std::cos(t.tb), std::sin(t.tb), t.c.x(), t.c.y());
 }
 
@@ -147,11 +148,34 @@ TEST(ContactGeometry, TwoKeptArcPairsTakeTheSmallestOverlap) {
   int found = 0;
   for (int attempt = 0; attempt < 200000 && found < 60; ++attempt) {
     const Trial t = random_trial(rng, 2.2, 3.0, false);
-    if (engine_contact(t).kept_pairs < 2) continue;
+    if (engine_contact<true>(t).kept_pairs < 2) continue;
     ++found;
     EXPECT_TRUE(check_against_brute_force(t, attempt));
   }
   EXPECT_EQ(found, 60);
+}
+
+TEST(ContactGeometry, EarlyExitAgreesWithTheExhaustiveScan) {
+  // the rolling-disk early exit returns the same contact as scanning every arc pair, for
+  // shallow, deep and separated configurations
+  Random rng(7);
+  for (int k = 0; k < 20000; ++k) {
+    const auto shape = [&] {
+      const double a = rng.uniform(1.0, 3.0), ar = rng.uniform(1.0, 3.0);
+      return OvalShape::make(a, a / ar, rng.uniform() < 0.5 ? 0.0 : rng.uniform(0.2, 0.95) * a / ar);
+    };
+    const OvalShape sa = shape(), sb = shape();
+    const double ta = rng.uniform(0, 2 * M_PI), tb = rng.uniform(0, 2 * M_PI), dir = rng.uniform(0, 2 * M_PI);
+    const double dist = rng.uniform(0.2, 1.0) * (sa.a + sb.a);
+    const Trial t{sa, sb, ta, tb, Vec(dist * std::cos(dir), dist * std::sin(dir))};
+    const ContactGeometry fast = engine_contact(t), full = engine_contact<true>(t);
+    ASSERT_EQ(fast.overlap > 0, full.overlap > 0) << k;
+    if (full.overlap > 0) {
+      ASSERT_DOUBLE_EQ(fast.overlap, full.overlap) << k;
+      ASSERT_DOUBLE_EQ(fast.nx, full.nx) << k;
+      ASSERT_DOUBLE_EQ(fast.ny, full.ny) << k;
+    }
+  }
 }
 
 TEST(ContactGeometry, SmallestOverlapPairIsTheContact) {

@@ -196,6 +196,7 @@ void visit(IO& io, S& s, P& pr) {
   io.vec(pr.ft);
   io.vec(pr.touching);
   io.vec(pr.sliding);
+  io.vec(pr.arcs);
   for (auto* v : {&pr.overlap, &pr.fn, &pr.nx, &pr.ny, &pr.cx, &pr.cy, &pr.lx, &pr.ly}) io.vec(*v);
 }
 

@@ -2,10 +2,13 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 
 #include "ovallab/engine/particles.h"
 
 namespace ovallab {
+
+constexpr std::uint8_t kNoArcs = 0xFF;  // no remembered arc pair
 
 // Geometry of one contact, in a frame centred on grain A.
 struct ContactGeometry {
@@ -19,29 +22,54 @@ namespace detail {
 
 struct WorldArc {
   double cx, cy, radius, ux, uy, cos_half;
+  int index;  // 0 right end, 1 top side, 2 left end, 3 bottom side (a disk: 0)
 };
+
+// arc `index` of a grain centred at (ox, oy) with orientation cos/sin c, s
+inline WorldArc arc_in_world(const GrainGeometry& g, double c, double s, double ox, double oy, int index) {
+  const double eo = g.end_offset, so = g.side_offset;
+  switch (index) {
+    case 0: return {ox + eo * c, oy + eo * s, g.end_radius, c, s, g.disk ? -1.0 : g.cos_alpha, 0};
+    case 1: return {ox + so * s, oy - so * c, g.side_radius, -s, c, g.sin_alpha, 1};
+    case 2: return {ox - eo * c, oy - eo * s, g.end_radius, -c, -s, g.cos_alpha, 2};
+    default: return {ox - so * s, oy + so * c, g.side_radius, s, -c, g.sin_alpha, 3};
+  }
+}
 
 // the arcs of a grain that can face direction (dx, dy): only those whose normal range
 // meets the half plane n.d > 0 (a contact normal always points from A towards B)
 inline int facing_arcs(const GrainGeometry& g, double c, double s, double ox, double oy,
                        double dx, double dy, WorldArc* out) {
   if (g.disk) {
-    out[0] = {ox, oy, g.end_radius, dx, dy, -1.0};
+    out[0] = arc_in_world(g, c, s, ox, oy, 0);
     return 1;
   }
   const double e1d = c * dx + s * dy;   // long axis . d
   const double e2d = -s * dx + c * dy;  // short axis . d
   int n = 0;
-  const double eo = g.end_offset, so = g.side_offset;
-  if (e1d > -g.sin_alpha)
-    out[n++] = {ox + eo * c, oy + eo * s, g.end_radius, c, s, g.cos_alpha};
-  if (e1d < g.sin_alpha)
-    out[n++] = {ox - eo * c, oy - eo * s, g.end_radius, -c, -s, g.cos_alpha};
-  if (e2d > -g.cos_alpha)
-    out[n++] = {ox + so * s, oy - so * c, g.side_radius, -s, c, g.sin_alpha};
-  if (e2d < g.cos_alpha)
-    out[n++] = {ox - so * s, oy + so * c, g.side_radius, s, -c, g.sin_alpha};
+  if (e1d > -g.sin_alpha) out[n++] = arc_in_world(g, c, s, ox, oy, 0);
+  if (e2d > -g.cos_alpha) out[n++] = arc_in_world(g, c, s, ox, oy, 1);
+  if (e1d < g.sin_alpha) out[n++] = arc_in_world(g, c, s, ox, oy, 2);
+  if (e2d < g.cos_alpha) out[n++] = arc_in_world(g, c, s, ox, oy, 3);
   return n;
+}
+
+// the one arc whose normal range holds direction d
+inline int primary_arc(const GrainGeometry& g, double c, double s, double dx, double dy) {
+  if (g.disk) return 0;
+  const double e1d = c * dx + s * dy, e2d = -s * dx + c * dy;
+  if (std::fabs(e1d) >= g.cos_alpha) return e1d >= 0 ? 0 : 2;
+  return e2d >= 0 ? 1 : 3;
+}
+
+// the angle test n.u >= cos_half without the square root: cos_half >= 0 for oval arcs, so it
+// reads D.u >= 0 and (D.u)^2 >= cos_half^2 |D|^2; a small slack keeps a normal that lies
+// exactly on a junction
+inline bool inside_range(const WorldArc& a, double Dx, double Dy, double D2) {
+  constexpr double kSlack = 1e-12;
+  if (a.cos_half < 0.0) return true;
+  const double du = Dx * a.ux + Dy * a.uy;
+  return du >= 0.0 && du * du >= (a.cos_half * a.cos_half - kSlack) * D2;
 }
 
 }  // namespace detail
@@ -50,11 +78,50 @@ inline int facing_arcs(const GrainGeometry& g, double c, double s, double ox, do
 // at the branch vector (lx, ly), orientation cb, sb). Over the arc pairs whose line of centres
 // lies inside both arcs' normal ranges, the contact is the one with the smallest overlap
 // rho_A + rho_B - |c_B - c_A|: the others are spurious stationary points of the overlap.
+//
+// Early exit, exact: a kept pair with overlap delta puts the point delta n of the boundary of
+// S = A - B at distance delta from the origin, with n its normal. The smallest curvature
+// radii of A and B are their end radii, so by Blaschke's rolling theorem a disk of radius
+// r_A + r_B rolls inside S; when delta <= r_A + r_B the origin lies in the disk tangent at
+// that point, no point of the boundary of S is closer, and delta is the penetration depth.
+// A kept pair with delta <= 0 likewise proves the minimum is not positive: no contact.
+// Only deeper overlaps scan every pair. Exhaustive = true always scans (tests, diagnostics).
+template <bool Exhaustive = false>
 inline ContactGeometry oval_contact(const GrainGeometry& A, double ca, double sa,
                                     const GrainGeometry& B, double cb, double sb, double lx,
-                                    double ly) {
+                                    double ly, std::uint8_t* arc_hint = nullptr) {
   ContactGeometry out;
   out.overlap = -INFINITY;
+  const double rolling = A.end_radius + B.end_radius;
+  const auto record = [&](const detail::WorldArc& u, const detail::WorldArc& v, double Dx, double Dy, double D2) {
+    const double dist = std::sqrt(D2);
+    out.overlap = u.radius + v.radius - dist;
+    out.nx = Dx / dist;
+    out.ny = Dy / dist;
+    // midway between the two surface points along the normal
+    const double s = 0.5 * (u.radius + dist - v.radius);
+    out.cx = u.cx + s * out.nx;
+    out.cy = u.cy + s * out.ny;
+  };
+  // a kept pair with an overlap below the rolling radius is the contact (see above)
+  const auto try_pair = [&](int ia, int ib) {
+    const detail::WorldArc u = detail::arc_in_world(A, ca, sa, 0.0, 0.0, ia);
+    const detail::WorldArc v = detail::arc_in_world(B, cb, sb, lx, ly, ib);
+    const double Dx = v.cx - u.cx, Dy = v.cy - u.cy, D2 = Dx * Dx + Dy * Dy;
+    if (!(D2 > 0.0) || !detail::inside_range(u, Dx, Dy, D2) || !detail::inside_range(v, -Dx, -Dy, D2)) return false;
+    record(u, v, Dx, Dy, D2);
+    if (out.overlap <= rolling) {
+      out.kept_pairs = 1;
+      if (arc_hint) *arc_hint = static_cast<std::uint8_t>(ia << 2 | ib);
+      return true;
+    }
+    out.overlap = -INFINITY;
+    return false;
+  };
+  // the arcs of the last step's contact: a contact keeps its arcs for many steps
+  if (!Exhaustive && arc_hint && *arc_hint != kNoArcs && !(A.disk && B.disk) &&
+      try_pair(*arc_hint >> 2, *arc_hint & 3))
+    return out;
   const double l = std::sqrt(lx * lx + ly * ly);
   if (l == 0.0) return out;
   const double dx = lx / l, dy = ly / l;
@@ -69,13 +136,13 @@ inline ContactGeometry oval_contact(const GrainGeometry& A, double ca, double sa
     out.cy = s * dy;
     return out;
   }
+  if (!Exhaustive) {
+    // most new contacts are between the arcs that face along the branch vector
+    if (try_pair(detail::primary_arc(A, ca, sa, dx, dy), detail::primary_arc(B, cb, sb, -dx, -dy))) return out;
+  }
   detail::WorldArc arcs_a[4], arcs_b[4];
   const int na = detail::facing_arcs(A, ca, sa, 0.0, 0.0, dx, dy, arcs_a);
   const int nb = detail::facing_arcs(B, cb, sb, lx, ly, -dx, -dy, arcs_b);
-  // the angle test n.u >= cos_half without the square root: cos_half >= 0 for oval arcs, so
-  // it reads D.u >= 0 and (D.u)^2 >= cos_half^2 |D|^2; a small slack keeps a normal that
-  // lies exactly on a junction
-  constexpr double kSlack = 1e-12;
   double best = INFINITY;
   for (int p = 0; p < na; ++p) {
     const auto& u = arcs_a[p];
@@ -84,22 +151,15 @@ inline ContactGeometry oval_contact(const GrainGeometry& A, double ca, double sa
       const double Dx = v.cx - u.cx, Dy = v.cy - u.cy;
       const double D2 = Dx * Dx + Dy * Dy;
       if (D2 == 0.0) continue;
-      const double du = Dx * u.ux + Dy * u.uy, dv = -(Dx * v.ux + Dy * v.uy);
-      if (u.cos_half >= 0.0 && (du < 0.0 || du * du < (u.cos_half * u.cos_half - kSlack) * D2)) continue;
-      if (v.cos_half >= 0.0 && (dv < 0.0 || dv * dv < (v.cos_half * v.cos_half - kSlack) * D2)) continue;
-      const double dist = std::sqrt(D2);
-      const double delta = u.radius + v.radius - dist;
+      if (!detail::inside_range(u, Dx, Dy, D2) || !detail::inside_range(v, -Dx, -Dy, D2)) continue;
       ++out.kept_pairs;
+      const double delta = u.radius + v.radius - std::sqrt(D2);
       if (delta < best) {
         best = delta;
-        out.overlap = delta;
-        out.nx = Dx / dist;
-        out.ny = Dy / dist;
-        // midway between the two surface points along the normal
-        const double s = 0.5 * (u.radius + dist - v.radius);
-        out.cx = u.cx + s * out.nx;
-        out.cy = u.cy + s * out.ny;
+        record(u, v, Dx, Dy, D2);
+        if (arc_hint) *arc_hint = static_cast<std::uint8_t>(u.index << 2 | v.index);
       }
+      if (!Exhaustive && delta <= rolling) return out;
     }
   }
   return out;

@@ -15,6 +15,9 @@ struct PairList {
   std::vector<double> ft;              // tangential force along the current tangent (N)
   std::vector<std::uint8_t> touching;  // in contact at the last evaluation
   std::vector<std::uint8_t> sliding;
+  // the arc pair of the last contact (4 * arc of i + arc of j), a hint that saves the
+  // narrow phase its search; 0xFF: none
+  std::vector<std::uint8_t> arcs;
   // the last evaluation (valid where touching)
   std::vector<double> overlap, fn, nx, ny;
   std::vector<double> cx, cy;          // contact point relative to the centre of i (m)
