@@ -15,6 +15,7 @@ struct RunOptions {
   bool figures = true;
   bool quiet = false;
   long long stop_after = -1;  // stop (with a checkpoint) after this many steps, for tests
+  int stages = -1;            // stop (with a checkpoint) when this many stages are done
 };
 
 int run(const RunOptions& o);

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   r->add_flag("--no-figures{false}", run.figures, "do not draw the report figures");
   r->add_flag("--quiet", run.quiet, "no progress output");
   r->add_option("--stop-after", run.stop_after, "stop after this many steps with a checkpoint (tests)");
+  r->add_option("--stages", run.stages, "stop with a checkpoint when this many stages are done (prepare once, shear later)");
 
   std::string info_scene;
   auto* i = app.add_subcommand("info", "the resolved scene, critical step, what it models, estimated cost");

@@ -148,6 +148,12 @@ int run(const RunOptions& o) {
       const std::int64_t step = sim.step_count();
       for (const auto& e : events) {
         if (e.kind == ProtocolEvent::Kind::StageStart) continue;
+        if (e.kind == ProtocolEvent::Kind::Restart) {
+          // a target-void-ratio trial restarts from the initial sample (first stage only):
+          // the series keeps the trial that is under way
+          series.truncate(static_cast<std::int64_t>(series_header().size() + 1));
+          points.clear();
+        }
         progress.say("  " + e.text);
         if (scene.output.snapshot_every == 0 &&
             (e.kind == ProtocolEvent::Kind::Reversal || e.kind == ProtocolEvent::Kind::StageEnd))
@@ -166,7 +172,9 @@ int run(const RunOptions& o) {
                          dir + name);
       }
       if (step % scene.output.checkpoint_every == 0) checkpoint();
-      if (g_interrupted.load() || (o.stop_after >= 0 && step >= o.stop_after)) {
+      const bool stages_done = o.stages >= 0 && protocol.state().stage >= o.stages && !protocol.done();
+      if (g_interrupted.load() || (o.stop_after >= 0 && step >= o.stop_after) || stages_done) {
+        if (stages_done) snapshot();
         checkpoint();
         if (recorder) recorder->wait();
         progress.say("stopped at step " + std::to_string(step) + " with a checkpoint; continue with: ovallab run --resume " + dir);

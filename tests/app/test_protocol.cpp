@@ -74,3 +74,54 @@ TEST(Protocol, UnreachableCompressionStopsWithAClearMessage) {
 
 }  // namespace
 }  // namespace ovallab
+
+namespace ovallab {
+namespace {
+
+Scene target_scene(double target) {
+  Scene s = load_scene(OVALLAB_TESTDATA "/tiny.toml");
+  auto& c = s.stages[0].compression;
+  c.pressures_Pa = {100e3};
+  c.target_void_ratio = target;
+  c.void_ratio_tolerance = 1e-3;
+  return s;
+}
+
+// runs the first stage; returns the void ratio at its end
+double prepare(const Scene& scene, int* restarts) {
+  Simulation sim = build_simulation(scene);
+  Protocol protocol(scene, sim);
+  std::vector<ProtocolEvent> events;
+  while (protocol.state().stage == 0) {
+    events.clear();
+    protocol.step(events);
+    for (const auto& e : events) *restarts += e.kind == ProtocolEvent::Kind::Restart;
+  }
+  return void_ratio(sim.cell(), sim.particles());
+}
+
+TEST(Protocol, TargetVoidRatioIsReachedByPreparationFriction) {
+  int restarts = 0;
+  const double e0 = prepare(target_scene(0.0), &restarts);  // frictionless reference
+  EXPECT_EQ(restarts, 0);
+  const double target = e0 + 0.015;
+  const double e = prepare(target_scene(target), &restarts);
+  EXPECT_NEAR(e, target, 1e-3);
+  EXPECT_GE(restarts, 2);  // frictionless, the upper bracket, then bisection
+}
+
+TEST(Protocol, UnreachableTargetVoidRatioGivesTheReachableRange) {
+  int restarts = 0;
+  const double e0 = prepare(target_scene(0.0), &restarts);
+  try {
+    prepare(target_scene(e0 - 0.02), &restarts);
+    FAIL() << "a target denser than the frictionless packing was accepted";
+  } catch (const Error& err) {
+    const std::string m = err.what();
+    EXPECT_NE(m.find("out of reach"), std::string::npos) << m;
+    EXPECT_NE(m.find("reachable e >="), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace ovallab

@@ -257,7 +257,7 @@ Checkpoint read_checkpoint(const std::string& run_dir) {
 
 SeriesWriter::SeriesWriter(const std::string& path, bool resume, std::int64_t keep_bytes) : path_(path) {
   if (resume) {
-    if (truncate(path.c_str(), keep_bytes) != 0)
+    if (::truncate(path.c_str(), keep_bytes) != 0)
       throw Error("cannot cut " + path + " back to the checkpoint: " + std::strerror(errno));
     file_ = std::fopen(path.c_str(), "ab");
   } else {
@@ -272,6 +272,12 @@ SeriesWriter::~SeriesWriter() {
 }
 
 void SeriesWriter::append(const SeriesRow& row) { std::fprintf(file_, "%s\n", series_line(row).c_str()); }
+
+void SeriesWriter::truncate(std::int64_t bytes) {
+  std::fflush(file_);
+  if (ftruncate(fileno(file_), bytes) != 0) throw Error("cannot cut " + path_ + ": " + std::strerror(errno));
+  std::fseek(file_, 0, SEEK_END);
+}
 
 std::int64_t SeriesWriter::bytes() {
   std::fflush(file_);

@@ -118,7 +118,8 @@ void Protocol::apply_compression_level() {
 void Protocol::apply_stage_settings() {
   const Stage* s = stage();
   if (s->kind == Stage::Kind::Compression) {
-    sim_.set_friction(s->compression.friction);
+    const bool target = s->compression.target_void_ratio > 0;
+    sim_.set_friction(target ? state_.trial_friction : s->compression.friction);
     apply_compression_level();
     return;
   }
@@ -138,6 +139,8 @@ void Protocol::begin_stage(std::vector<ProtocolEvent>& events) {
   state_.phase = 0;
   state_.eps0_xx = sim_.strains().eps_xx;
   state_.eps0_yy = sim_.strains().eps_yy;
+  state_.trial = 0;
+  if (stage()->kind == Stage::Kind::Compression) state_.trial_friction = stage()->compression.friction;
   apply_stage_settings();
   state_.level_start_step = sim_.step_count();
   events.push_back({ProtocolEvent::Kind::StageStart, "start " + stage_label()});
@@ -169,6 +172,7 @@ void Protocol::check_compression(std::vector<ProtocolEvent>& events) {
     std::snprintf(buf, sizeof buf, "%g kPa reached: ", P / 1e3);
     events.push_back({ProtocolEvent::Kind::LevelReached, buf + summary()});
     if (++state_.level >= static_cast<int>(c.pressures_Pa.size())) {
+      if (c.target_void_ratio > 0 && next_trial(events)) return;
       end_stage(events);
       return;
     }
@@ -183,6 +187,78 @@ void Protocol::check_compression(std::vector<ProtocolEvent>& events) {
       << "); raise max_steps or stress_tolerance / unbalanced_tolerance in the stage";
     throw Error(m.str());
   }
+}
+
+bool Protocol::next_trial(std::vector<ProtocolEvent>& events) {
+  const auto& c = stage()->compression;
+  const double e = void_ratio(sim_.cell(), sim_.particles());
+  const double target = c.target_void_ratio, tol = c.void_ratio_tolerance;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "trial %d, preparation friction %.4f: e = %.5f (target %.5f)", state_.trial + 1,
+                state_.trial_friction, e, target);
+  events.push_back({ProtocolEvent::Kind::LevelReached, buf});
+  const auto accept = [&] {
+    std::snprintf(buf, sizeof buf, "target void ratio %.5f reached: e = %.5f with preparation friction %.4f (%d trials)",
+                  target, e, state_.trial_friction, state_.trial + 1);
+    events.push_back({ProtocolEvent::Kind::LevelReached, buf});
+    return false;
+  };
+  if (std::fabs(e - target) <= tol) return accept();
+  double next;
+  if (state_.trial == 0) {
+    // frictionless: the densest packing this preparation makes
+    state_.mu_lo = state_.trial_friction;
+    state_.e_lo = e;
+    if (e > target + tol) {
+      std::ostringstream m;
+      m << "target void ratio " << target << " is out of reach: the packing prepared with friction "
+        << state_.trial_friction << " is already looser (e = " << e
+        << ") and friction only loosens it; reachable e >= " << e
+        << ". Lower target_void_ratio, or change the sample (size distribution, aspect ratio)";
+      throw Error(m.str());
+    }
+    next = c.max_preparation_friction;
+  } else if (state_.trial == 1) {
+    state_.mu_hi = state_.trial_friction;
+    state_.e_hi = e;
+    if (e < target - tol) {
+      std::ostringstream m;
+      m << "target void ratio " << target << " is out of reach: preparation friction 0 .. "
+        << c.max_preparation_friction << " gives e from " << state_.e_lo << " to " << e
+        << ". Raise max_preparation_friction or lower target_void_ratio";
+      throw Error(m.str());
+    }
+    next = 0.5 * (state_.mu_lo + state_.mu_hi);
+  } else {
+    // e grows with the preparation friction: keep the bracket around the target
+    if (e < target) {
+      state_.mu_lo = state_.trial_friction;
+      state_.e_lo = e;
+    } else {
+      state_.mu_hi = state_.trial_friction;
+      state_.e_hi = e;
+    }
+    next = 0.5 * (state_.mu_lo + state_.mu_hi);
+  }
+  if (state_.trial + 1 >= c.max_trials) {
+    std::ostringstream m;
+    m << "target void ratio " << target << " not reached within " << c.max_trials << " trials (last e = " << e
+      << ", bracket e " << state_.e_lo << " .. " << state_.e_hi << "); raise max_trials or void_ratio_tolerance";
+    throw Error(m.str());
+  }
+  // start again from the initial sample with the next friction
+  ProtocolState keep = state_;
+  sim_.restore(initial_);
+  state_ = keep;
+  ++state_.trial;
+  state_.trial_friction = next;
+  state_.level = 0;
+  state_.eps0_xx = sim_.strains().eps_xx;
+  state_.eps0_yy = sim_.strains().eps_yy;
+  apply_stage_settings();
+  std::snprintf(buf, sizeof buf, "restart from the initial sample with preparation friction %.4f", next);
+  events.push_back({ProtocolEvent::Kind::Restart, buf});
+  return true;
 }
 
 void Protocol::check_shear(std::vector<ProtocolEvent>& events) {

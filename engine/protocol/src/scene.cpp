@@ -50,7 +50,17 @@ Stage read_stage(const toml::table& t, const std::string& path, int index) {
     c.max_strain_increment = r.number("max_strain_increment", c.max_strain_increment, 1e-9, 1e-3);
     c.servo_gain = r.number("servo_gain", c.servo_gain, 1e-3, 1.0);
     c.max_steps = r.integer("max_steps", c.max_steps, 1, kMaxSteps);
+    c.target_void_ratio = r.number("target_void_ratio", c.target_void_ratio, 0.0, 10.0);
+    c.void_ratio_tolerance = r.number("void_ratio_tolerance", c.void_ratio_tolerance, 1e-6, 1.0);
+    c.max_preparation_friction = r.number("max_preparation_friction", c.max_preparation_friction, 1e-3, 10.0);
+    c.max_trials = static_cast<int>(r.integer("max_trials", c.max_trials, 2, 100));
     s.name = r.text("name", "compression");
+    if (c.target_void_ratio > 0 && index != 0) {
+      std::ostringstream m;
+      m << path << ":" << t.source().begin.line << ": [[stage]] " << index + 1
+        << ": target_void_ratio is only possible in the first stage (it restarts from the initial sample)";
+      throw Error(m.str());
+    }
   } else {
     s.kind = Stage::Kind::CyclicShear;
     auto& c = s.shear;
@@ -215,7 +225,9 @@ std::string scene_to_toml(const Scene& s) {
       o << "]\nfriction = " << c.friction << "\nstress_tolerance = " << c.stress_tolerance
         << "\nunbalanced_tolerance = " << c.unbalanced_tolerance
         << "\nmax_strain_increment = " << c.max_strain_increment << "\nservo_gain = " << c.servo_gain
-        << "\nmax_steps = " << c.max_steps << "\n";
+        << "\nmax_steps = " << c.max_steps << "\ntarget_void_ratio = " << c.target_void_ratio
+        << "  # 0: off\nvoid_ratio_tolerance = " << c.void_ratio_tolerance
+        << "\nmax_preparation_friction = " << c.max_preparation_friction << "\nmax_trials = " << c.max_trials << "\n";
     } else {
       const auto& c = st.shear;
       o << "type = \"cyclic_shear\"\nfriction = " << c.friction << "\nstrain_increment = "

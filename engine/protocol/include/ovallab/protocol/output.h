@@ -39,6 +39,8 @@ class SeriesWriter {
   SeriesWriter(const std::string& path, bool resume, std::int64_t keep_bytes);
   ~SeriesWriter();
   void append(const SeriesRow& row);
+  // drops every row after the first `bytes` (a discarded preparation trial)
+  void truncate(std::int64_t bytes);
   std::int64_t bytes();  // flushed length
  private:
   std::FILE* file_ = nullptr;

@@ -20,10 +20,16 @@ struct ProtocolState {
   std::int32_t done = 0;
   std::int64_t level_start_step = 0;
   double eps0_xx = 0, eps0_yy = 0;  // cell strains at the start of the stage
+  // preparation to a target void ratio: trial number, friction of this trial, bracket
+  std::int32_t trial = 0;
+  double trial_friction = 0;
+  double mu_lo = 0, e_lo = 0, mu_hi = 0, e_hi = 0;
 };
 
 struct ProtocolEvent {
-  enum class Kind { StageStart, LevelReached, Reversal, CycleEnd, StageEnd, Done };
+  // Restart: the preparation starts again from the initial sample (a target void ratio
+  // trial); what was recorded since the stage start belongs to a discarded trial
+  enum class Kind { StageStart, LevelReached, Reversal, CycleEnd, StageEnd, Done, Restart };
   Kind kind;
   std::string text;
 };
@@ -47,7 +53,8 @@ std::string series_line(const SeriesRow& r);
 
 class Protocol {
  public:
-  Protocol(const Scene& scene, Simulation& sim) : scene_(scene), sim_(sim) {}
+  // sim must be in its initial state (target void ratio trials restart from it)
+  Protocol(const Scene& scene, Simulation& sim) : scene_(scene), sim_(sim), initial_(sim.save()) {}
 
   // one engine step, then the protocol's checks; events are appended
   void step(std::vector<ProtocolEvent>& events);
@@ -73,11 +80,14 @@ class Protocol {
   void check_compression(std::vector<ProtocolEvent>& events);
   void check_shear(std::vector<ProtocolEvent>& events);
   void end_stage(std::vector<ProtocolEvent>& events);
+  // after the last pressure of a stage with a target void ratio: accept, or start a trial
+  bool next_trial(std::vector<ProtocolEvent>& events);
   std::string summary() const;
 
   const Scene& scene_;
   Simulation& sim_;
   ProtocolState state_;
+  Simulation::Snapshot initial_;
 };
 
 }  // namespace ovallab

@@ -20,6 +20,14 @@ struct CompressionStage {
   double max_strain_increment = 2e-5;  // servo cap (per step)
   double servo_gain = 0.2;
   std::int64_t max_steps = 2000000;    // per pressure; reaching it is an error
+  // preparation to a target void ratio at the last pressure (0: off), first stage only: the
+  // compression is repeated from the initial sample with a preparation friction found by
+  // bisection in [0, max_preparation_friction] (friction makes looser packings); a target
+  // outside [e(0), e(max)] stops the run with the reachable range
+  double target_void_ratio = 0.0;
+  double void_ratio_tolerance = 5e-4;
+  double max_preparation_friction = 0.5;
+  int max_trials = 10;
 };
 
 struct CyclicShearStage {
