@@ -39,10 +39,12 @@ class Progress {
     char eta[32] = "?";
     if (steps_total_estimate > sim.step_count() && rate > 0)
       std::snprintf(eta, sizeof eta, "%.0f s", (steps_total_estimate - sim.step_count()) / rate);
-    std::fprintf(stderr, "%s%-24s cycle %d %-9s step %9lld  eps_1 %+.4f%%  q/p %+.3f  p %7.1f kPa  %.2g p-steps/s  left ~%s%s",
-                 tty_ ? "\r" : "", p.stage_label().c_str(), p.state().cycle + 1, p.phase_label().c_str(),
-                 static_cast<long long>(sim.step_count()), 100 * p.eps_1(), qp, pm / 1e3,
-                 rate * static_cast<double>(sim.particles().size()), eta, tty_ ? "   " : "\n");
+    char cycle[48] = "";
+    if (!p.phase_label().empty()) std::snprintf(cycle, sizeof cycle, "cycle %d %s", p.state().cycle + 1, p.phase_label().c_str());
+    std::fprintf(stderr, "%s%-24s %-17s step %9lld  eps_1 %+.4f%%  q/p %+.3f  p %7.1f kPa  %.2g p-steps/s  left ~%s%s",
+                 tty_ ? "\r" : "", p.stage_label().c_str(), cycle, static_cast<long long>(sim.step_count()),
+                 100 * p.eps_1(), qp, pm / 1e3, rate * static_cast<double>(sim.particles().size()), eta,
+                 tty_ ? "   " : "\n");
     std::fflush(stderr);
     dirty_ = tty_;
   }

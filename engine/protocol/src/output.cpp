@@ -188,6 +188,18 @@ struct BinIn {
   }
 };
 
+// field by field: ContactStress has tail padding (Eigen aligns its 2x2 matrix), and padding
+// bytes would make two checkpoints of one state differ
+template <class IO, class C>
+void visit_stress(IO& io, C& c) {
+  io.pod(c.sigma);
+  io.pod(c.stiffness_xx);
+  io.pod(c.stiffness_yy);
+  io.pod(c.n_contacts);
+  io.pod(c.n_sliding);
+  io.pod(c.sum_fn);
+}
+
 template <class IO, class S, class P>
 void visit(IO& io, S& s, P& pr) {
   for (auto* v : {&s.sx, &s.sy, &s.theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.torque}) io.vec(*v);
@@ -211,7 +223,7 @@ void write_checkpoint(const std::string& run_dir, const Checkpoint& c) {
   o.pod(e.cell.L);
   o.pod(e.cell.thickness_m);
   o.pod(e.strains);
-  o.pod(e.stress);
+  visit_stress(o, e.stress);
   o.vec(e.disp_x);
   o.vec(e.disp_y);
   o.pod(e.H_build);
@@ -241,7 +253,7 @@ Checkpoint read_checkpoint(const std::string& run_dir) {
   r.pod(e.cell.thickness_m);
   e.cell.set(e.cell.H);
   r.pod(e.strains);
-  r.pod(e.stress);
+  visit_stress(r, e.stress);
   r.vec(e.disp_x);
   r.vec(e.disp_y);
   r.pod(e.H_build);

@@ -25,7 +25,7 @@ class ThreadPool {
 
   int size() const { return static_cast<int>(workers_.size()) + 1; }
   // items per thread below which a loop over single grains or pairs runs inline
-  static constexpr std::size_t kMinItems = 256;
+  static constexpr std::size_t kMinItems = 2048;
 
   // fn(begin, end) for contiguous ranges covering [0, n); returns when all are done. Runs
   // inline when n < 2 min_per_thread.

@@ -22,9 +22,12 @@ struct ProtocolState {
   double eps0_xx = 0, eps0_yy = 0;  // cell strains at the start of the stage
   // preparation to a target void ratio: trial number, friction of this trial, bracket
   std::int32_t trial = 0;
+  std::int32_t padding = 0;  // explicit, so checkpoints written as raw bytes are deterministic
   double trial_friction = 0;
   double mu_lo = 0, e_lo = 0, mu_hi = 0, e_hi = 0;
 };
+// checkpoints write it as raw bytes: no padding allowed
+static_assert(sizeof(ProtocolState) == 6 * 4 + 8 + 2 * 8 + 2 * 4 + 5 * 8);
 
 struct ProtocolEvent {
   // Restart: the preparation starts again from the initial sample (a target void ratio

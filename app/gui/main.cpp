@@ -1,0 +1,315 @@
+// ovallab-gui [SCENE] [--screenshot PATH --after-steps N --quit]
+//
+// The window: GLFW + Dear ImGui around the renderer. The engine runs in gui::Worker's thread;
+// this thread takes its latest snapshot each frame, draws it without holding a lock, and sends
+// edits as commands. The window redraws when a new snapshot arrives (<= 30/s) or on input, so
+// on a small machine it leaves the cores to the engine.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ovallab/render/glfw_hook.h"
+#include "ovallab/render/renderer.h"
+#include "panels.h"
+#include "view.h"
+#include "worker.h"
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using namespace ovallab;
+
+namespace {
+
+struct Args {
+  std::string scene, screenshot;
+  long long after_steps = -1;
+  bool quit = false;
+  int width = 1600, height = 900;
+  double refresh_hz = 10;  // window redraws while the engine runs and the user is idle
+};
+
+int usage(const char* why) {
+  std::fprintf(stderr, "ovallab-gui: %s\nusage: ovallab-gui [SCENE.toml] [--screenshot PATH --after-steps N --quit]"
+                       " [--size WxH] [--refresh HZ]\n", why);
+  return 2;
+}
+
+// the scenes directory: beside the sources (build tree), else relative to the working directory
+fs::path assets_dir() {
+  for (const fs::path& p : {fs::path(OVALLAB_ASSETS_DIR), fs::path("assets"), fs::path("../assets")})
+    if (fs::is_directory(p / "scenes")) return p;
+  return fs::path(OVALLAB_ASSETS_DIR);
+}
+
+std::vector<fs::path> list_scenes() {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(assets_dir() / "scenes", ec))
+    if (e.path().extension() == ".toml") out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+Clock::time_point g_last_input = Clock::now();
+void note_input() { g_last_input = Clock::now(); }
+
+void save_screenshot(render::Renderer& r, GLFWwindow* w, const std::string& path, gui::UiState& ui) {
+  int fw, fh;
+  glfwGetFramebufferSize(w, &fw, &fh);
+  if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path());
+  gui::write_window_png(r, fw, fh, path);
+  ui.note("screenshot " + path);
+}
+
+void save_figure(render::Renderer& r, const render::Frame& f, const std::string& path, gui::UiState& ui) {
+  if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path());
+  gui::Offscreen target;  // the figure at report size, independent of the window
+  const int w = 1600, h = 1200;
+  target.bind(w, h);
+  r.draw_figure({render::RunSeries{f.title, f.series}}, render::FigureKind::AllFour, w, h);
+  render::write_png(path, w, h, r.read_pixels(w, h));
+  gui::Offscreen::bind_window();
+  ui.note("figure " + path);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  for (int k = 1; k < argc; ++k) {
+    const std::string s = argv[k];
+    auto next = [&]() -> const char* { return k + 1 < argc ? argv[++k] : nullptr; };
+    if (s == "--screenshot") { const char* v = next(); if (!v) return usage("--screenshot needs a path"); a.screenshot = v; }
+    else if (s == "--after-steps") { const char* v = next(); if (!v) return usage("--after-steps needs N"); a.after_steps = std::atoll(v); }
+    else if (s == "--quit") a.quit = true;
+    else if (s == "--refresh") { const char* v = next(); if (!v || std::atof(v) <= 0) return usage("--refresh HZ"); a.refresh_hz = std::atof(v); }
+    else if (s == "--size") { const char* v = next(); if (!v || std::sscanf(v, "%dx%d", &a.width, &a.height) != 2) return usage("--size WxH"); }
+    else if (s == "-h" || s == "--help") return usage("the ovallab lab window");
+    else if (!s.empty() && s[0] == '-') return usage(("unknown option " + s).c_str());
+    else a.scene = s;
+  }
+  const bool automated = !a.screenshot.empty() || a.quit;
+  if (automated && a.scene.empty()) return usage("--screenshot/--quit need a scene");
+
+  glfwSetErrorCallback([](int code, const char* what) { std::fprintf(stderr, "glfw error %d: %s\n", code, what); });
+  if (!glfwInit()) { std::fprintf(stderr, "ovallab-gui: cannot initialise GLFW (no display?)\n"); return 1; }
+  render::request_glfw_core_profile();
+  glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_TRUE);  // high-DPI: logical size follows the monitor
+  GLFWwindow* window = glfwCreateWindow(a.width, a.height, "ovallab", nullptr, nullptr);
+  if (!window) { std::fprintf(stderr, "ovallab-gui: cannot open an OpenGL 3.3 core window\n"); glfwTerminate(); return 1; }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(automated ? 0 : 1);
+  // input callbacks first: ImGui's backend chains them, and they tell us when to redraw
+  glfwSetCursorPosCallback(window, [](GLFWwindow*, double, double) { note_input(); });
+  glfwSetMouseButtonCallback(window, [](GLFWwindow*, int, int, int) { note_input(); });
+  glfwSetScrollCallback(window, [](GLFWwindow*, double, double) { note_input(); });
+  glfwSetKeyCallback(window, [](GLFWwindow*, int, int, int, int) { note_input(); });
+  glfwSetCharCallback(window, [](GLFWwindow*, unsigned) { note_input(); });
+  glfwSetFramebufferSizeCallback(window, [](GLFWwindow*, int, int) { note_input(); });
+
+  float xs = 1, ys = 1;
+  glfwGetWindowContentScale(window, &xs, &ys);
+  const float ui_scale = std::max(1.0f, std::max(xs, ys));
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  if (automated) io.ConfigFlags |= ImGuiConfigFlags_NoMouse;  // no tooltip where Xvfb's pointer sits
+  io.IniFilename = nullptr;  // the layout follows the window; nothing to remember
+  ImGui::StyleColorsDark();
+  ImGui::GetStyle().ScaleAllSizes(ui_scale);
+  const char* font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+  if (fs::exists(font)) io.Fonts->AddFontFromFileTTF(font, 15.0f * ui_scale);
+  else io.FontGlobalScale = ui_scale;
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+
+  int rc = 0;
+  {
+    render::Renderer renderer(render::glfw_loader());
+    gui::UiState ui;
+    ui.settings.layout = render::Layout::ScenePlots;
+    gui::SceneViewPanel view;
+    std::unique_ptr<gui::Worker> worker;
+    std::string load_error;
+    auto open_scene = [&](const std::string& path) {
+      try {
+        worker.reset();  // joins the previous run first
+        worker = std::make_unique<gui::Worker>(path, /*play=*/!automated);
+        ui = gui::UiState{};
+        ui.settings.layout = render::Layout::ScenePlots;
+        ui.refresh_hz = float(a.refresh_hz);
+        view.reset_zoom();
+        if (automated && a.after_steps > 0) worker->send({gui::Command::Kind::Step, 0, a.after_steps, {}});
+        load_error.clear();
+      } catch (const std::exception& e) {
+        load_error = e.what();
+        std::fprintf(stderr, "ovallab-gui: %s\n", e.what());
+      }
+    };
+    if (!a.scene.empty()) open_scene(a.scene);
+    if (automated && !worker) rc = 1;
+    const std::vector<fs::path> scenes = list_scenes();
+
+    std::uint64_t drawn_serial = 0;
+    int frames_after_target = 0;   // automation: frames drawn showing the requested step
+    long long frames = 0;
+    const auto t_start = Clock::now();
+    auto fps_t0 = t_start;
+    long long fps_frames0 = 0;
+    double fps = 0;
+    auto last_frame = t_start;
+    // OVALLAB_GUI_PROFILE=1: wait for the GL after each part, and report where the frame time goes
+    const bool profile = std::getenv("OVALLAB_GUI_PROFILE") != nullptr;
+    double ui_ms_total = 0, swap_ms_total = 0;
+    while (rc == 0 && !glfwWindowShouldClose(window)) {
+      std::shared_ptr<const gui::Snapshot> snap = worker ? worker->latest() : nullptr;
+      const bool fresh = snap && snap->serial != drawn_serial;
+      const bool active = Clock::now() - g_last_input < std::chrono::milliseconds(400);
+      // A new snapshot is drawn at most refresh_hz times a second unless the user is busy with the
+      // window (then up to 60): on a software GL every frame costs the engine a share of the cores.
+      const auto since = Clock::now() - last_frame;
+      const auto min_gap = std::chrono::duration<double>(active || ui.settings_changed ? 1.0 / 60 : 1.0 / std::max(1.0f, ui.refresh_hz));
+      const bool settling = automated && frames_after_target > 0;  // frames around the final snapshot
+      const bool due = (fresh || active || ui.settings_changed || settling) && since >= min_gap;
+      if (!due) {
+        glfwWaitEventsTimeout(0.01);  // wake on input, or soon for the next snapshot
+        continue;
+      }
+      last_frame = Clock::now();
+      glfwPollEvents();
+
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+      const ImVec2 disp = io.DisplaySize;
+      const float left_w = std::min(430.0f * ui_scale, disp.x * 0.4f);
+      const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse;
+      if (!worker) {
+        ImGui::SetNextWindowPos(ImVec2(0, 0));
+        ImGui::SetNextWindowSize(disp);
+        ImGui::Begin("ovallab: choose a scene", nullptr, fixed);
+        ImGui::Text("scenes in %s:", (assets_dir() / "scenes").string().c_str());
+        for (const auto& s : scenes)
+          if (ImGui::Button(s.filename().string().c_str())) open_scene(s.string());
+        if (scenes.empty()) ImGui::Text("none found; start as ovallab-gui SCENE.toml");
+        if (!load_error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%s", load_error.c_str());
+        ImGui::End();
+      } else {
+        gui::collect_messages(ui, *snap);
+        const float numbers_h = std::min(470.0f * ui_scale, disp.y * 0.5f);
+        ImGui::SetNextWindowPos(ImVec2(0, 0));
+        ImGui::SetNextWindowSize(ImVec2(left_w, disp.y - numbers_h));
+        ImGui::Begin("Controls", nullptr, fixed);
+        gui::draw_controls(ui, *worker, *snap);
+        if (const auto& g = view.picked()) {
+          if (ImGui::CollapsingHeader("Picked grain", ImGuiTreeNodeFlags_DefaultOpen)) gui::draw_grain(*g);
+        }
+        ImGui::End();
+        ImGui::SetNextWindowPos(ImVec2(0, disp.y - numbers_h));
+        ImGui::SetNextWindowSize(ImVec2(left_w, numbers_h));
+        ImGui::Begin("State", nullptr, fixed);
+        gui::draw_numbers(*snap, fps);
+        ImGui::End();
+        ImGui::SetNextWindowPos(ImVec2(left_w, 0));
+        ImGui::SetNextWindowSize(ImVec2(disp.x - left_w, disp.y));
+        ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+        ImGui::Begin("Scene", nullptr,
+                     fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBackground);
+        view.show(renderer, *snap->frame, snap->serial, ui.settings, ui.settings_changed, io.DisplayFramebufferScale.x);
+        if (const auto& g = view.hovered()) {
+          ImGui::BeginTooltip();
+          gui::draw_grain(*g);
+          ImGui::EndTooltip();
+        }
+        ImGui::End();
+        ImGui::PopStyleVar();
+        ui.settings_changed = false;
+        drawn_serial = snap->serial;
+      }
+      ImGui::Render();
+      int fw, fh;
+      glfwGetFramebufferSize(window, &fw, &fh);
+      gui::clear_window(0.1f, 0.1f, 0.1f);
+      if (worker) view.blit_to_window(fh);
+      const auto t_ui = Clock::now();
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      if (profile) {
+        renderer.finish();
+        ui_ms_total += std::chrono::duration<double, std::milli>(Clock::now() - t_ui).count();
+      }
+
+      // requests that need the finished picture, before the swap
+      try {
+        const std::string out = ui.out_dir;
+        const long long step = snap ? snap->panel.row.step : 0;
+        if (ui.want_screenshot) save_screenshot(renderer, window, out + "/screenshot_" + std::to_string(step) + ".png", ui);
+        if (ui.want_figure && snap) save_figure(renderer, *snap->frame, out + "/figure_" + std::to_string(step) + ".png", ui);
+      } catch (const std::exception& e) {
+        ui.note(std::string("failed: ") + e.what());
+      }
+      ui.want_screenshot = ui.want_figure = false;
+      if (automated && snap) {
+        const auto& p = snap->panel;
+        const bool reached = (p.row.step >= a.after_steps || p.done || !p.error.empty()) && !p.running;
+        frames_after_target = reached ? frames_after_target + 1 : 0;
+        // a few frames, so ImGui's windows have settled around the final snapshot
+        if (frames_after_target >= 3) {
+          if (!a.screenshot.empty()) {
+            try {
+              save_screenshot(renderer, window, a.screenshot, ui);
+            } catch (const std::exception& e) {
+              std::fprintf(stderr, "ovallab-gui: %s\n", e.what());
+              rc = 1;
+            }
+          }
+          if (!p.error.empty()) { std::fprintf(stderr, "ovallab-gui: engine stopped: %s\n", p.error.c_str()); rc = 1; }
+          if (a.quit) glfwSetWindowShouldClose(window, GLFW_TRUE);
+        }
+      }
+      const auto t_swap = Clock::now();
+      glfwSwapBuffers(window);
+      if (profile) swap_ms_total += std::chrono::duration<double, std::milli>(Clock::now() - t_swap).count();
+      ++frames;
+      const auto now = Clock::now();
+      const double dt = std::chrono::duration<double>(now - fps_t0).count();
+      if (dt >= 1.0) {
+        fps = double(frames - fps_frames0) / dt;
+        fps_t0 = now;
+        fps_frames0 = frames;
+      }
+    }
+    // closing while running: the worker applies what is queued, stops and joins
+    if (worker) {
+      worker->stop();
+      const auto s = worker->latest();
+      const double sec = std::chrono::duration<double>(Clock::now() - t_start).count();
+      std::printf("ovallab-gui: %lld steps of %lld grains, engine %.3g particle-steps/s (mean while running); "
+                  "window %.1f frames/s (%lld frames in %.1f s)\n",
+                  static_cast<long long>(s->panel.steps_done), static_cast<long long>(s->panel.n_particles),
+                  s->panel.mean_particle_steps_per_s, frames / sec, frames, sec);
+      if (profile && frames > 0)
+        std::printf("ovallab-gui: scene redraws %lld, %.1f ms each; imgui %.1f ms, swap %.1f ms per frame\n",
+                    view.draws(), view.mean_draw_ms(), ui_ms_total / frames, swap_ms_total / frames);
+    }
+    worker.reset();
+  }  // renderer and framebuffers go while the context is current
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return rc;
+}

@@ -1,0 +1,233 @@
+#include "panels.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ovallab::gui {
+
+namespace {
+using K = Command::Kind;
+
+Command cmd(K kind, double value = 0, std::int64_t count = 0, std::string path = {}) {
+  Command c;
+  c.kind = kind;
+  c.value = value;
+  c.count = count;
+  c.path = std::move(path);
+  return c;
+}
+
+void row(const char* label, const char* fmt, double v) {
+  ImGui::TextUnformatted(label);
+  ImGui::SameLine(150);
+  ImGui::Text(fmt, v);
+}
+}  // namespace
+
+void UiState::note(std::string m) {
+  log.push_back(std::move(m));
+  while (log.size() > 200) log.pop_front();
+}
+
+void collect_messages(UiState& ui, const Snapshot& snap) {
+  if (snap.message_count <= ui.messages_seen) return;
+  const std::uint64_t fresh = snap.message_count - ui.messages_seen;
+  const std::size_t n = snap.messages.size();
+  for (std::size_t k = n - std::min<std::size_t>(n, fresh); k < n; ++k) ui.note(snap.messages[k]);
+  ui.messages_seen = snap.message_count;
+}
+
+void draw_controls(UiState& ui, Worker& worker, const Snapshot& snap) {
+  const PanelNumbers& p = snap.panel;
+  ImGui::TextWrapped("%s", p.scene_name.c_str());
+  // --- run
+  if (ImGui::CollapsingHeader("Run", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (p.running) {
+      if (ImGui::Button("Pause")) worker.send(cmd(K::Pause));
+    } else if (ImGui::Button(" Play ")) {
+      worker.send(cmd(K::Play));
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Step")) worker.send(cmd(K::Step, 0, ui.step_n));
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(110);
+    ImGui::InputInt("steps", &ui.step_n, 100, 1000);
+    ui.step_n = std::max(1, ui.step_n);
+    bool fast = ui.speed == 0;
+    if (ImGui::Checkbox("as fast as possible", &fast)) {
+      ui.speed = fast ? 0 : 100;
+      worker.send(cmd(K::Speed, 0, ui.speed));
+    }
+    if (!fast) {
+      ImGui::SetNextItemWidth(200);
+      if (ImGui::SliderInt("steps/frame", &ui.speed, 1, 5000, "%d", ImGuiSliderFlags_Logarithmic))
+        worker.send(cmd(K::Speed, 0, ui.speed));
+      ImGui::SameLine();
+      ImGui::TextDisabled("(%g/s)", ui.speed * Worker::publish_hz);
+    }
+    ImGui::SetNextItemWidth(200);
+    ImGui::SliderFloat("redraws/s", &ui.refresh_hz, 1, 60, "%.0f", ImGuiSliderFlags_Logarithmic);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("while the engine runs: each redraw costs it CPU time on a software GL");
+    if (ImGui::Button("Restart")) worker.send(cmd(K::Restart));
+    ImGui::SameLine();
+    if (ImGui::Button("Reload scene file")) worker.send(cmd(K::Reload));
+  }
+  // --- display
+  if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) {
+    render::RenderSettings& s = ui.settings;
+    bool ch = false;
+    int q = static_cast<int>(s.colour_by);
+    ch |= ImGui::Combo("colour by", &q, "normal force sum\0coordination\0angular velocity\0fluctuating speed\0");
+    s.colour_by = static_cast<render::ColourQuantity>(q);
+    int m = static_cast<int>(s.colour_map);
+    ch |= ImGui::Combo("colour map", &m, "viridis\0magma\0cividis\0");
+    s.colour_map = static_cast<render::ColourMap>(m);
+    ch |= ImGui::Checkbox("auto range (0 .. 98th pct)", &s.auto_range);
+    if (!s.auto_range) {
+      float r[2] = {float(s.range_min), float(s.range_max)};
+      ImGui::SetNextItemWidth(200);
+      if (ImGui::InputFloat2("range", r, "%.4g")) {
+        s.range_min = r[0];
+        s.range_max = std::max(r[1], r[0] + 1e-12f);
+        ch = true;
+      }
+    }
+    ch |= ImGui::Checkbox("force chains", &s.draw_chains);
+    ImGui::SameLine();
+    ch |= ImGui::Checkbox("strong only (fn > <fn>)", &s.strong_chains_only);
+    float wpx = float(s.chain_width_px);
+    ImGui::SetNextItemWidth(200);
+    if (ImGui::SliderFloat("chain width (px)", &wpx, 0.5f, 8.0f, "%.1f")) {
+      s.chain_width_px = wpx;
+      s.chain_max_width_px = std::max(7.0, 3.5 * wpx);
+      ch = true;
+    }
+    bool by_force = s.chain_colour == render::ChainColour::ByForce;
+    if (ImGui::Checkbox("chains coloured by force", &by_force)) {
+      s.chain_colour = by_force ? render::ChainColour::ByForce : render::ChainColour::Dark;
+      ch = true;
+    }
+    ch |= ImGui::Checkbox("periodic images", &s.periodic_images);
+    bool plots = s.layout == render::Layout::ScenePlots;
+    ImGui::SameLine();
+    if (ImGui::Checkbox("plots", &plots)) {
+      s.layout = plots ? render::Layout::ScenePlots : render::Layout::Scene;
+      ch = true;
+    }
+    ui.settings_changed |= ch;
+    ImGui::TextDisabled("wheel: zoom, drag: pan, double-click: reset, click: pick");
+  }
+  // --- live parameters
+  if (ImGui::CollapsingHeader("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (ui.params_from_worker && p.lateral_stress_Pa > 0) {
+      ui.lateral_kPa = float(p.lateral_stress_Pa / 1e3);
+      ui.strain_increment = float(p.strain_increment);
+      ui.amplitude = float(p.amplitude);
+    }
+    ImGui::TextDisabled("cyclic shear, applied between steps:");
+    ImGui::SetNextItemWidth(140);
+    if (ImGui::InputFloat("lateral stress (kPa)", &ui.lateral_kPa, 0, 0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue))
+      worker.send(cmd(K::SetLateralStress, double(ui.lateral_kPa) * 1e3));
+    ImGui::SetNextItemWidth(140);
+    if (ImGui::InputFloat("strain / step", &ui.strain_increment, 0, 0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue))
+      worker.send(cmd(K::SetStrainIncrement, ui.strain_increment));
+    ImGui::SetNextItemWidth(140);
+    if (ImGui::InputFloat("amplitude eps_1", &ui.amplitude, 0, 0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue))
+      worker.send(cmd(K::SetAmplitude, ui.amplitude));
+    ui.params_from_worker = !ImGui::IsAnyItemActive();
+    ImGui::TextDisabled("not live (refused, or checked against the critical step):");
+    ImGui::SetNextItemWidth(140);
+    if (ImGui::InputInt("grain count", &ui.grain_count, 0, 0, ImGuiInputTextFlags_EnterReturnsTrue))
+      worker.send(cmd(K::SetGrainCount, ui.grain_count));
+    ImGui::SetNextItemWidth(140);
+    if (ImGui::InputFloat("kn = kt (N/m)", &ui.kn, 0, 0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue))
+      worker.send(cmd(K::SetStiffness, ui.kn));
+    ImGui::SetNextItemWidth(140);
+    if (ImGui::InputFloat("dt (s)", &ui.dt, 0, 0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue))
+      worker.send(cmd(K::SetTimeStep, ui.dt));
+  }
+  // --- output
+  if (ImGui::CollapsingHeader("Output", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::SetNextItemWidth(240);
+    ImGui::InputText("folder", ui.out_dir, sizeof ui.out_dir);
+    if (ImGui::Button("Save checkpoint")) worker.send(cmd(K::SaveCheckpoint, 0, 0, std::string(ui.out_dir) + "/checkpoint"));
+    ImGui::SameLine();
+    if (ImGui::Button("Screenshot")) ui.want_screenshot = true;
+    ImGui::SameLine();
+    if (ImGui::Button("Figure")) ui.want_figure = true;
+    ImGui::SetNextItemWidth(240);
+    ImGui::InputText("##open", ui.open_dir, sizeof ui.open_dir);
+    ImGui::SameLine();
+    if (ImGui::Button("Open checkpoint")) worker.send(cmd(K::OpenCheckpoint, 0, 0, ui.open_dir));
+  }
+  // --- messages
+  if (ImGui::CollapsingHeader("Messages", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::BeginChild("log", ImVec2(0, 120), true);
+    for (const auto& m : ui.log) {
+      const bool refusal = m.rfind("refused", 0) == 0 || m.rfind("failed", 0) == 0 || m.rfind("engine stopped", 0) == 0;
+      if (refusal) ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 90, 255));
+      ImGui::TextWrapped("%s", m.c_str());
+      if (refusal) ImGui::PopStyleColor();
+    }
+    if (ImGui::GetScrollY() >= ImGui::GetScrollMaxY() - 4) ImGui::SetScrollHereY(1.0f);
+    ImGui::EndChild();
+  }
+}
+
+void draw_numbers(const Snapshot& snap, double window_fps) {
+  const PanelNumbers& p = snap.panel;
+  const SeriesRow& r = p.row;
+  if (!p.error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "engine stopped: %s", p.error.c_str());
+  ImGui::Text("%s%s", p.done ? "done" : p.running ? "running" : "paused",
+              p.steps_left > 0 ? "  (stepping)" : "");
+  ImGui::Text("stage %d/%d  %s", p.stage_index + 1, p.n_stages, p.stage.c_str());
+  if (p.in_shear) ImGui::Text("cycle %d/%d  %s", p.cycle + 1, p.cycles, p.phase.c_str());
+  row("step", "%.0f", double(r.step));
+  row("time (s)", "%.5f", r.time_s);
+  row("eps_1 (%)", "%+.4f", 100 * r.eps_1);
+  row("eps_2 (%)", "%+.4f", 100 * r.eps_2);
+  row("eps_v (%)", "%+.4f", 100 * r.eps_v);
+  row("gamma (%)", "%+.4f", 100 * r.gamma);
+  row("p (kPa)", "%.3f", r.p_Pa / 1e3);
+  row("q/p", "%+.4f", r.q_over_p);
+  row("void ratio e", "%.5f", r.void_ratio);
+  row("Z", "%.3f", r.Z);
+  row("Z_mech", "%.3f", r.Z_mech);
+  row("contacts", "%.0f", double(r.n_contacts));
+  row("sliding", "%.0f", double(r.n_sliding));
+  row("inertial number", "%.2e", r.inertial_number);
+  row("unbalanced", "%.2e", r.unbalanced);
+  ImGui::Separator();
+  row("grains", "%.0f", double(p.n_particles));
+  row("particle-steps/s", "%.3g", p.particle_steps_per_s);
+  row("  mean", "%.3g", p.mean_particle_steps_per_s);
+  ImGui::TextUnformatted("dt / critical");
+  ImGui::SameLine(150);
+  const double ratio = p.dt_critical_s > 0 ? p.dt_s / p.dt_critical_s : 0;
+  ImGui::TextColored(ratio < 0.5 ? ImVec4(0.5f, 0.9f, 0.5f, 1) : ImVec4(1, 0.7f, 0.3f, 1), "%.3g / %.3g s (%.2f)",
+                     p.dt_s, p.dt_critical_s, ratio);
+  row("threads", "%.0f", double(p.threads));
+  row("window fps", "%.1f", window_fps);
+}
+
+void draw_grain(const GrainInfo& g) {
+  const auto& v = g.grain;
+  ImGui::Text("grain %d", g.id);
+  ImGui::Text("a = %.3f mm, b = %.3f mm, r_end = %.3f mm, AR = %.3f", v.a * 1e3, v.b * 1e3, v.r_end * 1e3, v.a / v.b);
+  ImGui::Text("x = %.2f mm, y = %.2f mm, theta = %.1f deg", v.x * 1e3, v.y * 1e3, v.theta * 180 / M_PI);
+  ImGui::Text("omega = %.3g rad/s, contacts %d, sum fn = %.4g N", v.omega_rad_s, v.n_contacts, v.fn_sum_N);
+  int shown = 0;
+  for (const auto& c : g.contacts) {
+    if (++shown > 10) {
+      ImGui::TextDisabled("...");
+      break;
+    }
+    ImGui::Text("  with %5d: fn = %9.4g N  ft = %+9.4g N%s", c.i == g.id ? c.j : c.i, c.fn_N, c.ft_N,
+                c.sliding ? "  sliding" : "");
+  }
+}
+
+}  // namespace ovallab::gui

@@ -1,0 +1,127 @@
+// The engine thread of ovallab-gui and its exchange with the window, independent of ImGui.
+//
+// The worker thread alone owns the Scene, the Simulation and the Protocol (MuJoCo simulate's
+// pattern). It publishes finished snapshots (a render::Frame plus the panel numbers) by swapping
+// a shared_ptr under a short lock; the window takes the latest and draws it with no lock held.
+// Edits from the window are Commands queued here and applied by the worker between steps. The
+// worker never waits for the window: publishing is a pointer swap, at most ~30 times a second.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ovallab/protocol/protocol.h"
+#include "ovallab/render/frame.h"
+
+namespace ovallab::gui {
+
+struct Command {
+  enum class Kind {
+    Play,
+    Pause,
+    Step,               // count steps, then pause
+    Speed,              // count steps per publish tick; 0 = as fast as possible
+    Restart,            // the scene as loaded, from step 0
+    Reload,             // read the scene file again, then restart
+    SaveCheckpoint,     // path = run directory (checkpoint.bin, series.csv, manifest.json)
+    OpenCheckpoint,     // path = run directory written by SaveCheckpoint or `ovallab run`
+    // live parameters of the cyclic shear stage (safe: they only steer the boundary control)
+    SetLateralStress,   // value = sigma_xx target (Pa)
+    SetStrainIncrement, // value = axial strain per step
+    SetAmplitude,       // value = reversal amplitude of eps_1
+    // edits that are not safe live: refused with a message, or checked against the critical step
+    SetGrainCount,
+    SetStiffness,
+    SetTimeStep,        // value = dt (s); accepted only below the critical step
+  };
+  Kind kind = Kind::Pause;
+  double value = 0;
+  std::int64_t count = 0;
+  std::string path;
+};
+
+// The numbers of the panels, measured by the worker when it publishes.
+struct PanelNumbers {
+  std::string scene_name, scene_path;
+  std::string stage, phase;
+  int stage_index = 0, n_stages = 0;
+  int cycle = 0, cycles = 0;   // cycles of the current (or next) cyclic shear stage
+  bool in_shear = false;
+  SeriesRow row;               // step, strains, p, q/p, e, Z, contacts, sliding, inertial number
+  std::int64_t n_particles = 0;
+  int threads = 1;
+  double particle_steps_per_s = 0;  // while running, over the last publish interval
+  double mean_particle_steps_per_s = 0;  // over all stepping time since the (re)start
+  std::int64_t steps_done = 0;      // steps taken since the (re)start
+  double dt_s = 0, dt_critical_s = 0;
+  // live parameters as the worker holds them (the UI shows these, not its own guesses)
+  double lateral_stress_Pa = 0, strain_increment = 0, amplitude = 0;
+  std::int64_t speed = 0;           // steps per tick, 0 = as fast as possible
+  bool running = false, done = false;
+  std::int64_t steps_left = -1;     // of a Step command, -1 when playing freely
+  std::string error;                // the engine's last error (it pauses on one)
+};
+
+struct Snapshot {
+  std::uint64_t serial = 0;         // increases with every publish
+  std::shared_ptr<const render::Frame> frame;
+  PanelNumbers panel;
+  std::vector<std::string> messages;  // the last messages (events, refusals, errors)
+  std::uint64_t message_count = 0;    // messages ever posted
+};
+
+class Worker {
+ public:
+  static constexpr double publish_hz = 30.0;
+
+  // Loads the scene and builds the engine (throws ovallab::Error); the thread starts paused
+  // unless `play`.
+  explicit Worker(const std::string& scene_path, bool play = false);
+  ~Worker();  // stops and joins
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+
+  void send(Command c);
+  // the latest published snapshot (never null); a short lock, then the caller owns a reference
+  std::shared_ptr<const Snapshot> latest() const;
+  // applies the queued commands, publishes once more and joins; idempotent
+  void stop();
+
+  // engine steps taken since construction or the last restart, including ones not yet published
+  std::int64_t steps_done() const { return steps_done_.load(std::memory_order_relaxed); }
+
+ private:
+  struct Engine;  // scene, simulation, protocol, series: touched by the worker thread only
+
+  void loop();
+  void apply(const Command& c);
+  void publish();
+  void post(std::string message);
+  void restart_engine(const Scene& scene);
+  void set_shear_parameter(Command::Kind kind, double value);
+
+  std::unique_ptr<Engine> engine_;
+  std::thread thread_;
+
+  // the command queue (window -> worker)
+  mutable std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
+  std::deque<Command> queue_;
+  bool quit_ = false;
+  std::atomic<bool> pending_{false};  // checked every step, so the queue lock is not
+
+  // the published snapshot (worker -> window)
+  mutable std::mutex snapshot_mutex_;
+  std::shared_ptr<const Snapshot> snapshot_;
+
+  std::atomic<std::int64_t> steps_done_{0};
+};
+
+}  // namespace ovallab::gui

@@ -1,0 +1,161 @@
+// The worker/window exchange of ovallab-gui: the engine thread publishes snapshots while
+// readers take them and send commands. Built twice: plainly (gui_tests) and with
+// -fsanitize=thread (gui_worker_tsan_test), where any data race fails the run.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <thread>
+
+#include "worker.h"
+
+using namespace ovallab::gui;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+#ifdef OVALLAB_TSAN_BUILD
+constexpr auto slow = 10;  // TSan runs the engine about ten times slower
+#else
+constexpr auto slow = 1;
+#endif
+
+Command cmd(Command::Kind k, double value = 0, std::int64_t count = 0, std::string path = {}) {
+  return Command{k, value, count, std::move(path)};
+}
+
+// polls the published snapshots until pred holds; the latest snapshot either way
+std::shared_ptr<const Snapshot> wait_for(const Worker& w, const std::function<bool(const Snapshot&)>& pred,
+                                         std::chrono::milliseconds timeout = 20s) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  auto s = w.latest();
+  while (!pred(*s) && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(2ms);
+    s = w.latest();
+  }
+  return s;
+}
+
+bool has_message(const Snapshot& s, const std::string& start) {
+  for (const auto& m : s.messages)
+    if (m.rfind(start, 0) == 0) return true;
+  return false;
+}
+
+std::string temp_dir(const std::string& name) {
+  const fs::path p = fs::path(testing::TempDir()) / ("ovallab_gui_" + name);
+  fs::remove_all(p);
+  return p.string();
+}
+
+}  // namespace
+
+TEST(GuiWorker, StepCountIsExactAndPublished) {
+  Worker w(OVALLAB_QUICK_SCENE);
+  EXPECT_FALSE(w.latest()->panel.running);
+  ASSERT_EQ(w.latest()->frame->particles.size(), 512u);
+  w.send(cmd(Command::Kind::Step, 0, 300));
+  const auto s = wait_for(w, [](const Snapshot& s) { return s.panel.row.step == 300 && !s.panel.running; });
+  EXPECT_EQ(s->panel.row.step, 300);
+  EXPECT_EQ(s->frame->step, 300);
+  EXPECT_FALSE(s->panel.running);
+  EXPECT_EQ(w.steps_done(), 300);
+  EXPECT_GT(s->panel.dt_critical_s, s->panel.dt_s);
+}
+
+// a reader thread takes snapshots and sends commands while this thread sends its own
+TEST(GuiWorker, ReadersAndCommandsWhileRunning) {
+  Worker w(OVALLAB_QUICK_SCENE, /*play=*/true);
+  std::atomic<bool> stop{false};
+  std::atomic<int> taken{0};
+  std::thread reader([&] {
+    std::uint64_t last = 0;
+    std::int64_t last_step = -1;
+    int k = 0;
+    while (!stop.load()) {
+      const auto s = w.latest();
+      EXPECT_GE(s->serial, last);
+      last = s->serial;
+      ASSERT_TRUE(s->frame);
+      EXPECT_EQ(s->frame->particles.size(), 512u);
+      EXPECT_GE(s->panel.row.step, last_step);  // no restart in this test: steps only grow
+      last_step = s->panel.row.step;
+      // touch what the window draws: every grain and contact of the frame
+      double sum = 0;
+      for (const auto& p : s->frame->particles) sum += p.x + p.fn_sum_N;
+      for (const auto& c : s->frame->contacts) sum += c.fn_N;
+      EXPECT_TRUE(sum == sum);
+      if (++k % 7 == 0) w.send(cmd(Command::Kind::Speed, 0, (k / 7) % 2 ? 20 : 0));
+      if (k % 150 == 0) w.send(cmd(Command::Kind::SetLateralStress, 1e5));  // few: messages are a ring
+      ++taken;
+      std::this_thread::sleep_for(1ms);
+    }
+  });
+  w.send(cmd(Command::Kind::SetAmplitude, 0.003));
+  w.send(cmd(Command::Kind::SetStrainIncrement, 3e-7));
+  w.send(cmd(Command::Kind::SetGrainCount, 1000));
+  w.send(cmd(Command::Kind::SetStiffness, 1e9));
+  w.send(cmd(Command::Kind::SetTimeStep, 1.0));
+  std::this_thread::sleep_for(300ms);
+  w.send(cmd(Command::Kind::Pause));
+  w.send(cmd(Command::Kind::Step, 0, 50));
+  std::this_thread::sleep_for(200ms);
+  w.send(cmd(Command::Kind::Play));
+  std::this_thread::sleep_for(500ms);
+  stop = true;
+  reader.join();
+  const auto s = w.latest();
+  EXPECT_GT(taken.load(), 10);
+  EXPECT_GT(w.steps_done(), 50);
+  EXPECT_TRUE(has_message(*s, "set cycle amplitude"));
+  EXPECT_TRUE(has_message(*s, "set strain increment"));
+  EXPECT_TRUE(has_message(*s, "refused: the grain count"));
+  EXPECT_TRUE(has_message(*s, "refused: kn and kt"));
+  EXPECT_TRUE(has_message(*s, "refused: dt = 1 s"));
+  EXPECT_DOUBLE_EQ(s->panel.amplitude, 0.003);
+  EXPECT_DOUBLE_EQ(s->panel.strain_increment, 3e-7);
+  w.stop();
+  w.stop();  // idempotent
+}
+
+TEST(GuiWorker, CheckpointRoundTripAndRestart) {
+  const std::string dir = temp_dir("checkpoint");
+  Worker w(OVALLAB_QUICK_SCENE);
+  w.send(cmd(Command::Kind::Step, 0, 600));
+  auto s = wait_for(w, [](const Snapshot& s) { return s.panel.row.step == 600 && !s.panel.running; });
+  ASSERT_EQ(s->panel.row.step, 600);
+  const double e600 = s->panel.row.void_ratio;
+  w.send(cmd(Command::Kind::SaveCheckpoint, 0, 0, dir));
+  w.send(cmd(Command::Kind::Step, 0, 400));
+  s = wait_for(w, [](const Snapshot& s) { return s.panel.row.step == 1000 && !s.panel.running; });
+  ASSERT_EQ(s->panel.row.step, 1000);
+  EXPECT_TRUE(fs::exists(dir + "/checkpoint.bin"));
+  EXPECT_TRUE(fs::exists(dir + "/series.csv"));
+  w.send(cmd(Command::Kind::OpenCheckpoint, 0, 0, dir));
+  s = wait_for(w, [](const Snapshot& s) { return s.panel.row.step == 600; });
+  ASSERT_EQ(s->panel.row.step, 600);
+  EXPECT_DOUBLE_EQ(s->panel.row.void_ratio, e600);  // the restored state, bit for bit
+  EXPECT_EQ(s->frame->series.size(), 2u);           // rows at 250 and 500 (series_every 250)
+  w.send(cmd(Command::Kind::OpenCheckpoint, 0, 0, dir + "/missing"));
+  w.send(cmd(Command::Kind::Restart));
+  s = wait_for(w, [](const Snapshot& s) { return s.panel.row.step == 0 && has_message(s, "restarted"); });
+  EXPECT_EQ(s->panel.row.step, 0);
+  EXPECT_TRUE(has_message(*s, "failed: "));  // the missing checkpoint, named
+  EXPECT_TRUE(s->frame->series.empty());
+}
+
+// closing the window while running: what was queued before the close is still carried out
+TEST(GuiWorker, StopAppliesQueuedCommands) {
+  const std::string dir = temp_dir("on_close");
+  {
+    Worker w(OVALLAB_QUICK_SCENE, /*play=*/true);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50 * slow));
+    w.send(cmd(Command::Kind::SaveCheckpoint, 0, 0, dir));
+  }  // the destructor stops and joins
+  EXPECT_TRUE(fs::exists(dir + "/checkpoint.bin"));
+  EXPECT_TRUE(fs::exists(dir + "/manifest.json"));
+}
