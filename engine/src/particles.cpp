@@ -42,7 +42,8 @@ double ParticleTable::total_area() const {
 }
 
 void ParticleState::resize(std::size_t n) {
-  for (auto* v : {&sx, &sy, &theta, &vx, &vy, &omega, &fx, &fy, &torque}) v->assign(n, 0.0);
+  for (auto* v : {&sx, &sy, &theta, &vx, &vy, &omega, &fx, &fy, &torque, &sin_theta}) v->assign(n, 0.0);
+  cos_theta.assign(n, 1.0);
   n_contacts.assign(n, 0);
 }
 

@@ -56,6 +56,13 @@ Simulation::Simulation(ParticleTable particles, ParticleState state, const Perio
   mean_radius /= static_cast<double>(n);
   skin_ = usable_skin(particles_, cell_, options.skin_fraction * mean_radius);
   hot_.resize(n);
+  state_.cos_theta.resize(n);
+  state_.sin_theta.resize(n);
+  for (std::size_t p = 0; p < n; ++p) sincos(state_.theta[p], &state_.sin_theta[p], &state_.cos_theta[p]);
+  max_radius_ = particles_.max_bounding_radius();
+  runaway2_.resize(n);
+  // a grain that moves a tenth of its half-height in one step has blown up
+  for (std::size_t p = 0; p < n; ++p) runaway2_[p] = 0.01 * particles_.shape[p].b * particles_.shape[p].b;
   disp_x_.assign(n, 0.0);
   disp_y_.assign(n, 0.0);
 }
@@ -119,10 +126,8 @@ void Simulation::compute_forces() {
   const std::size_t n = particles_.size();
   pool_->parallel_for(n, [&](std::size_t b, std::size_t e) {
     for (std::size_t p = b; p < e; ++p) {
-      double c, s;
-      sincos(state_.theta[p], &s, &c);
-      hot_[p] = {state_.sx[p], state_.sy[p], c, s, state_.vx[p], state_.vy[p], state_.omega[p],
-                 particles_.mass_kg[p]};
+      hot_[p] = {state_.sx[p], state_.sy[p], state_.cos_theta[p], state_.sin_theta[p], state_.vx[p],
+                 state_.vy[p], state_.omega[p], particles_.mass_kg[p]};
     }
   }, ThreadPool::kMinItems);
 
@@ -261,15 +266,30 @@ void Simulation::integrate(double dex, double dey) {
         state_.omega[p] = w;
         state_.sx[p] += H_new_inv(0, 0) * dx + H_new_inv(0, 1) * dy;
         state_.sy[p] += H_new_inv(1, 0) * dx + H_new_inv(1, 1) * dy;
-        state_.theta[p] += w * dt;
+        const double turn = w * dt;
+        state_.theta[p] += turn;
+        // turn the orientation by the step's rotation: Taylor series to round-off for the
+        // small angles of quasi-static steps, sincos otherwise; one Newton step keeps it unit
+        double ct, st;
+        if (std::fabs(turn) < 1e-3) {
+          const double t2 = turn * turn;
+          ct = 1.0 - t2 * (0.5 - t2 * (1.0 / 24.0));
+          st = turn * (1.0 - t2 * (1.0 / 6.0 - t2 * (1.0 / 120.0)));
+        } else {
+          sincos(turn, &st, &ct);
+        }
+        const double c0 = state_.cos_theta[p], s0 = state_.sin_theta[p];
+        double c1 = c0 * ct - s0 * st, s1 = s0 * ct + c0 * st;
+        const double k = 1.5 - 0.5 * (c1 * c1 + s1 * s1);
+        state_.cos_theta[p] = c1 * k;
+        state_.sin_theta[p] = s1 * k;
         disp_x_[p] += dx;
         disp_y_[p] += dy;
         const double d2 = disp_x_[p] * disp_x_[p] + disp_y_[p] * disp_y_[p];
         worst = std::max(worst, d2);
         // a NaN, or a grain that jumps a tenth of its half-height in one step, is a blow-up
-        const double b = particles_.shape[p].b;
         if (bad[c] < 0 && (!std::isfinite(vx + vy + w + state_.sx[p] + state_.sy[p]) ||
-                           dx * dx + dy * dy > 0.01 * b * b))
+                           dx * dx + dy * dy > runaway2_[p]))
           bad[c] = static_cast<std::int32_t>(p);
       }
       max_disp[c] = worst;
@@ -301,7 +321,7 @@ void Simulation::integrate(double dex, double dey) {
 
   // rebuild before any pair can have closed in by the skin: twice the largest fluctuating
   // displacement plus the affine stretch of the longest candidate branch
-  const double reach = 2.0 * particles_.max_bounding_radius() + skin_;
+  const double reach = 2.0 * max_radius_ + skin_;
   const double affine = (H_new * H_build_.inverse() - Eigen::Matrix2d::Identity()).norm() * reach;
   if (2.0 * std::sqrt(worst) + affine >= skin_) need_build_ = true;
 }

@@ -92,8 +92,8 @@ TEST(Assembly, CellThreeGrainsWideFindsEveryContact) {
           const Eigen::Vector2d l = H * Eigen::Vector2d(st.sx[j] + kx - st.sx[i], st.sy[j] + ky - st.sy[i]);
           const auto& gi = sim.particles().geometry[i];
           const auto& gj = sim.particles().geometry[j];
-          const ContactGeometry g = oval_contact(gi, std::cos(st.theta[i]), std::sin(st.theta[i]), gj,
-                                                 std::cos(st.theta[j]), std::sin(st.theta[j]), l.x(), l.y());
+          const ContactGeometry g = oval_contact(gi, st.cos_theta[i], st.sin_theta[i], gj,
+                                                 st.cos_theta[j], st.sin_theta[j], l.x(), l.y());
           brute += g.overlap > 0;
         }
   EXPECT_EQ(sim.stress().n_contacts, brute);
@@ -125,8 +125,8 @@ TEST(Assembly, RememberedArcPairsGiveTheExhaustiveContact) {
   int checked = 0;
   for (std::size_t e = 0; e < pr.size(); ++e) {
     const int i = pr.i[e], j = pr.j[e];
-    const ContactGeometry g = oval_contact<true>(sim.particles().geometry[i], std::cos(st.theta[i]), std::sin(st.theta[i]),
-                                                 sim.particles().geometry[j], std::cos(st.theta[j]), std::sin(st.theta[j]),
+    const ContactGeometry g = oval_contact<true>(sim.particles().geometry[i], st.cos_theta[i], st.sin_theta[i],
+                                                 sim.particles().geometry[j], st.cos_theta[j], st.sin_theta[j],
                                                  pr.lx[e], pr.ly[e]);
     ASSERT_EQ(pr.touching[e] != 0, g.overlap > 0) << "pair " << e;
     if (!pr.touching[e]) continue;
@@ -135,6 +135,32 @@ TEST(Assembly, RememberedArcPairsGiveTheExhaustiveContact) {
     ++checked;
   }
   EXPECT_GT(checked, 100);
+}
+
+}  // namespace
+}  // namespace ovallab
+
+namespace ovallab {
+namespace {
+
+TEST(Assembly, TurnedOrientationStaysWithTheta) {
+  // cos/sin of theta are turned step by step, not recomputed: they must stay unit and agree
+  // with the accumulated angle
+  Simulation sim = test::dense_packing(8, 8, 1.43, 1e5, 1, 4, 0.5);
+  auto& st = sim.mutable_state();
+  for (std::size_t p = 0; p < st.size(); ++p) st.omega[p] = (p % 2 ? 1.0 : -1.0) * (5.0 + p);  // large spins too
+  sim.set_damping(DampingMode::None, 0.0);
+  sim.run(2000);
+  double worst = 0.0, spun = 0.0;
+  for (std::size_t p = 0; p < st.size(); ++p) {
+    worst = std::max({worst, std::fabs(st.cos_theta[p] - std::cos(st.theta[p])),
+                      std::fabs(st.sin_theta[p] - std::sin(st.theta[p])),
+                      std::fabs(std::hypot(st.cos_theta[p], st.sin_theta[p]) - 1.0)});
+    spun = std::max(spun, std::fabs(st.theta[p]));
+  }
+  // both carry the round-off of their own sums: a random walk of ~1e-16 per step
+  EXPECT_LT(worst, 1e-10);
+  EXPECT_GT(spun, 1e-3);
 }
 
 }  // namespace

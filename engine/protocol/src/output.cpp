@@ -202,7 +202,8 @@ void visit_stress(IO& io, C& c) {
 
 template <class IO, class S, class P>
 void visit(IO& io, S& s, P& pr) {
-  for (auto* v : {&s.sx, &s.sy, &s.theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.torque}) io.vec(*v);
+  for (auto* v : {&s.sx, &s.sy, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.torque})
+    io.vec(*v);
   io.vec(s.n_contacts);
   for (auto* v : {&pr.i, &pr.j, &pr.kx, &pr.ky, &pr.adj_start, &pr.adj}) io.vec(*v);
   io.vec(pr.ft);

@@ -117,6 +117,8 @@ void Protocol::apply_compression_level() {
 
 void Protocol::apply_stage_settings() {
   const Stage* s = stage();
+  const double alpha = s->damping_coefficient >= 0 ? s->damping_coefficient : scene_.material.damping_coefficient;
+  sim_.set_damping(scene_.material.damping, alpha);
   if (s->kind == Stage::Kind::Compression) {
     const bool target = s->compression.target_void_ratio > 0;
     sim_.set_friction(target ? state_.trial_friction : s->compression.friction);

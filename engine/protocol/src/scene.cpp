@@ -34,6 +34,7 @@ Stage read_stage(const toml::table& t, const std::string& path, int index) {
   detail::TableReader r(t, "stage " + std::to_string(index + 1), path);
   Stage s;
   const std::string type = r.text("type", "", {"compression", "cyclic_shear"});
+  s.damping_coefficient = r.number("damping_coefficient", -1.0, -1.0, 0.99);
   if (type.empty()) {
     std::ostringstream m;
     m << path << ":" << t.source().begin.line << ": [[stage]] " << index + 1
@@ -217,7 +218,8 @@ std::string scene_to_toml(const Scene& s) {
   o << "\n[time]\ndt_s = " << s.dt_s << "\ndt_fraction = " << s.dt_fraction
     << "\nforce_unstable = " << (s.force_unstable_dt ? "true" : "false") << "\n";
   for (const auto& st : s.stages) {
-    o << "\n[[stage]]\nname = \"" << st.name << "\"\n";
+    o << "\n[[stage]]\nname = \"" << st.name << "\"\ndamping_coefficient = " << st.damping_coefficient
+      << "  # < 0: the material's\n";
     if (st.kind == Stage::Kind::Compression) {
       const auto& c = st.compression;
       o << "type = \"compression\"\npressures_Pa = [";

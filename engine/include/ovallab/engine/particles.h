@@ -41,6 +41,9 @@ struct ParticleTable {
 struct ParticleState {
   std::vector<double> sx, sy;        // fractional position
   std::vector<double> theta;         // orientation of the long axis (rad)
+  // cos and sin of theta, turned with each step's rotation rather than recomputed: a sincos
+  // per grain per step was a tenth of the step. The engine sets them from theta when built.
+  std::vector<double> cos_theta, sin_theta;
   std::vector<double> vx, vy;        // fluctuating velocity at t - dt/2 (m/s)
   std::vector<double> omega;         // angular velocity at t - dt/2 (rad/s)
   std::vector<double> fx, fy;        // net contact force at t, before damping (N)

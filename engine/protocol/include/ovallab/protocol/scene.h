@@ -45,6 +45,9 @@ struct Stage {
   enum class Kind { Compression, CyclicShear };
   Kind kind = Kind::Compression;
   std::string name;
+  // the stage's damping coefficient (same mode as [material]); < 0: the material's. A
+  // preparation can settle faster with more damping than the test itself uses
+  double damping_coefficient = -1.0;
   CompressionStage compression;
   CyclicShearStage shear;
 };
