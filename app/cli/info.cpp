@@ -56,7 +56,7 @@ int info(const std::string& path) {
                             : "off");
   // the compression stages end at equilibrium: their length is only estimated
   const std::int64_t compression_guess = 60000;
-  const double rate = 2.5e6 * std::min(scene.threads, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  const double rate = 7e6 * std::min(scene.threads, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   const double total = static_cast<double>(shear_steps + compression_guess) * static_cast<double>(sample.particles.size());
   std::printf("\n# cost\nsteps           ~%lld (shear %lld exactly; compression ~%lld, ends at equilibrium)\n",
               static_cast<long long>(shear_steps + compression_guess), static_cast<long long>(shear_steps),

@@ -1,5 +1,6 @@
 #include "frame_builder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -26,9 +27,14 @@ render::SeriesPoint series_point(const SeriesRow& r) {
 }
 
 std::vector<render::SeriesPoint> stage_points(const std::vector<render::SeriesPoint>& all, int stage) {
+  // q/p of a gas of grains (p below 1 % of the stage's largest p, a few contacts) is noise
+  // between -1 and 1, not a stress ratio: those rows are not plotted
+  double p_max = 0.0;
+  for (const auto& p : all)
+    if (p.stage == stage) p_max = std::max(p_max, p.p_Pa);
   std::vector<render::SeriesPoint> out;
   for (const auto& p : all)
-    if (p.stage == stage) out.push_back(p);
+    if (p.stage == stage && p.p_Pa >= 0.01 * p_max) out.push_back(p);
   return out;
 }
 

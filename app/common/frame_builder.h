@@ -13,7 +13,8 @@ namespace ovallab {
 render::SeriesPoint series_point(const SeriesRow& row);
 
 // the points of one protocol stage: the live plots show the stage under way, so that the
-// large strains of compression do not squash the shear loops
+// large strains of compression do not squash the shear loops; rows of a grain gas (p below
+// 1 % of the stage's largest) are left out
 std::vector<render::SeriesPoint> stage_points(const std::vector<render::SeriesPoint>& all, int stage);
 
 // A frame of the current state (grains wrapped into the cell, chains as branch vectors).

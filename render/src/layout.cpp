@@ -156,7 +156,8 @@ void draw_live_plots(Canvas& canvas, const Frame& frame, const LayoutBoxes& b, f
       const bool coloured = cycle >= first_coloured;
       line.colour = coloured ? to_rgba(run_colour(cycle - first_coloured)) : grey(175);
       line.width_px = std::max(1.5f, fs * 0.11f);
-      if (coloured) line.label = "cycle " + std::to_string(cycle);
+      // cycles count from 1 in a cyclic stage; 0 is a stage without cycles (compression)
+      if (coloured) line.label = cycle > 0 ? "cycle " + std::to_string(cycle) : frame.stage_name;
       // include the first point of the next cycle so the curve has no gap
       size_t j = i;
       while (j < frame.series.size() && frame.series[j].cycle == cycle) line.data.push_back(series_point(kinds[k], frame.series[j++]));
