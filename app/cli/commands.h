@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "frames.h"
+
 namespace ovallab::cli {
 
 struct RunOptions {
@@ -16,13 +18,13 @@ struct RunOptions {
   bool quiet = false;
   long long stop_after = -1;  // stop (with a checkpoint) after this many steps, for tests
   int stages = -1;            // stop (with a checkpoint) when this many stages are done
+  bool movie = false;         // run ffmpeg on the frames at the end
 };
 
 int run(const RunOptions& o);
 int info(const std::string& scene_path);
 int bench(const std::string& scene_path, int steps, int repeats);
-int render_snapshots(const std::string& run_dir, const std::string& layout, const std::string& colour,
-                     int width, int height, bool strong_only, bool images);
+int render_snapshots(const std::string& run_dir, const FrameSettings& settings, bool movie);
 int figure(const std::vector<std::string>& run_dirs, const std::vector<std::string>& labels,
            const std::string& out, const std::string& kind, int width, int height);
 

@@ -1,6 +1,8 @@
 #include "frames.h"
 
 #include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <filesystem>
 #include <mutex>
@@ -14,6 +16,23 @@
 
 namespace ovallab::cli {
 
+std::string movie_command(const std::string& frames_dir, int framerate) {
+  return "ffmpeg -y -framerate " + std::to_string(framerate) + " -i " + frames_dir +
+         "/frame_%05d.png -c:v libx264 -pix_fmt yuv420p " + frames_dir + "/movie.mp4";
+}
+
+void make_movie(const std::string& frames_dir, int framerate, bool run) {
+  const std::string cmd = movie_command(frames_dir, framerate);
+  std::printf("  movie: %s\n", cmd.c_str());
+  if (!run) return;
+  if (std::system("command -v ffmpeg > /dev/null 2>&1") != 0) {
+    std::printf("  (ffmpeg is not installed: apt-get install ffmpeg, then run the command above)\n");
+    return;
+  }
+  if (std::system((cmd + " -loglevel error").c_str()) != 0) throw Error("ffmpeg failed: " + cmd);
+  std::printf("  wrote %s/movie.mp4\n", frames_dir.c_str());
+}
+
 #ifdef OVALLAB_HAVE_RENDER
 namespace {
 
@@ -26,6 +45,15 @@ render::RenderSettings to_render(const FrameSettings& s) {
   else if (s.colour != "force") throw Error("unknown colour '" + s.colour + "': use force, coordination, rotation or velocity");
   r.strong_chains_only = s.strong_only;
   r.periodic_images = s.periodic_images;
+  if (s.colour_map == "magma") r.colour_map = render::ColourMap::Magma;
+  else if (s.colour_map == "cividis") r.colour_map = render::ColourMap::Cividis;
+  else if (s.colour_map != "viridis") throw Error("unknown colour map '" + s.colour_map + "': use viridis, magma or cividis");
+  if (s.fixed_range) {
+    if (!(s.range_max > s.range_min)) throw Error("colour range: give MIN < MAX");
+    r.auto_range = false;
+    r.range_min = s.range_min;
+    r.range_max = s.range_max;
+  }
   return r;
 }
 

@@ -14,7 +14,14 @@ struct FrameSettings {
   std::string layout = "scene+plots";  // or "scene"
   std::string colour = "force";        // force, coordination, rotation, velocity
   bool strong_only = false, periodic_images = false;
+  std::string colour_map = "viridis";  // viridis, magma, cividis
+  bool fixed_range = false;            // else 0 .. 98th percentile
+  double range_min = 0, range_max = 1; // in the quantity's unit
 };
+
+// the ffmpeg command for a frame sequence; runs it when asked and ffmpeg is on the PATH
+std::string movie_command(const std::string& frames_dir, int framerate);
+void make_movie(const std::string& frames_dir, int framerate, bool run);
 
 class FrameRecorder {
  public:

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   r->add_flag("--no-figures{false}", run.figures, "do not draw the report figures");
   r->add_flag("--quiet", run.quiet, "no progress output");
   r->add_option("--stop-after", run.stop_after, "stop after this many steps with a checkpoint (tests)");
+  r->add_flag("--movie", run.movie, "turn the frames into movie.mp4 with ffmpeg at the end (if installed)");
   r->add_option("--stages", run.stages, "stop with a checkpoint when this many stages are done (prepare once, shear later)");
 
   std::string info_scene;
@@ -33,17 +34,22 @@ int main(int argc, char** argv) {
   b->add_option("--steps", bench_steps, "steps per timed run");
   b->add_option("--repeats", bench_repeats, "timed runs (the median is reported)");
 
-  std::string render_dir, layout = "scene+plots", colour = "force";
-  int rw = 1920, rh = 1080;
-  bool strong = false, images = false;
+  std::string render_dir;
+  ovallab::cli::FrameSettings rs;
+  std::vector<double> range;
+  bool render_movie = false;
   auto* re = app.add_subcommand("render", "re-render a run's snapshots to PNG with other settings");
   re->add_option("run_dir", render_dir, "a run directory")->required();
-  re->add_option("--layout", layout, "scene+plots or scene");
-  re->add_option("--colour", colour, "force, coordination, rotation or velocity");
-  re->add_option("--width", rw);
-  re->add_option("--height", rh);
-  re->add_flag("--strong", strong, "strong force network only (fn > mean)");
-  re->add_flag("--images", images, "draw periodic images around the cell");
+  re->add_option("--layout", rs.layout, "scene+plots or scene");
+  re->add_option("--colour", rs.colour, "force, coordination, rotation or velocity");
+  re->add_option("--map", rs.colour_map, "viridis, magma or cividis");
+  re->add_option("--range", range, "fixed colour range MIN MAX in the quantity's unit (default: 0 .. 98th percentile)")
+      ->expected(2);
+  re->add_option("--width", rs.width);
+  re->add_option("--height", rs.height);
+  re->add_flag("--strong", rs.strong_only, "strong force network only (fn > mean)");
+  re->add_flag("--images", rs.periodic_images, "draw periodic images around the cell");
+  re->add_flag("--movie", render_movie, "turn the frames into movie.mp4 with ffmpeg (if installed)");
 
   std::vector<std::string> fig_dirs, fig_labels;
   std::string fig_out, fig_kind = "all";
@@ -68,7 +74,14 @@ int main(int argc, char** argv) {
     }
     if (*i) return ovallab::cli::info(info_scene);
     if (*b) return ovallab::cli::bench(bench_scene, bench_steps, bench_repeats);
-    if (*re) return ovallab::cli::render_snapshots(render_dir, layout, colour, rw, rh, strong, images);
+    if (*re) {
+      if (range.size() == 2) {
+        rs.fixed_range = true;
+        rs.range_min = range[0];
+        rs.range_max = range[1];
+      }
+      return ovallab::cli::render_snapshots(render_dir, rs, render_movie);
+    }
     if (*f) return ovallab::cli::figure(fig_dirs, fig_labels, fig_out, fig_kind, fw, fh);
   } catch (const ovallab::Error& e) {
     std::fprintf(stderr, "ovallab: error: %s\n", e.what());

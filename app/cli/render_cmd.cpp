@@ -33,8 +33,7 @@ std::vector<render::SeriesPoint> shear_points(const std::string& run_dir) {
 
 }  // namespace
 
-int render_snapshots(const std::string& run_dir, const std::string& layout, const std::string& colour, int width,
-                     int height, bool strong_only, bool images) {
+int render_snapshots(const std::string& run_dir, const FrameSettings& settings, bool movie) {
   namespace fs = std::filesystem;
   const fs::path snaps = fs::path(run_dir) / "snapshots";
   if (!fs::is_directory(snaps)) throw Error("'" + run_dir + "' has no snapshots/ directory: is it an ovallab run?");
@@ -42,13 +41,9 @@ int render_snapshots(const std::string& run_dir, const std::string& layout, cons
   for (const auto& d : fs::directory_iterator(snaps))
     if (d.is_directory()) steps.push_back(std::stoll(d.path().filename().string()));
   std::sort(steps.begin(), steps.end());
-  FrameSettings s;
-  s.width = width + width % 2;
-  s.height = height + height % 2;
-  s.layout = layout;
-  s.colour = colour;
-  s.strong_only = strong_only;
-  s.periodic_images = images;
+  FrameSettings s = settings;
+  s.width += s.width % 2;  // even sizes for ffmpeg's yuv420p
+  s.height += s.height % 2;
   FrameRecorder rec(s);
   const std::string out = run_dir + "/rendered";
   fs::create_directories(out);
@@ -63,8 +58,7 @@ int render_snapshots(const std::string& run_dir, const std::string& layout, cons
   }
   rec.wait();
   std::printf("%d frames (one per snapshot) in %s/frame_%%05d.png\n", k, out.c_str());
-  std::printf("movie: ffmpeg -y -framerate 4 -i %s/frame_%%05d.png -c:v libx264 -pix_fmt yuv420p %s/movie.mp4\n",
-              out.c_str(), out.c_str());
+  make_movie(out, 4, movie);
   return 0;
 }
 

@@ -209,8 +209,8 @@ int run(const RunOptions& o) {
       progress.say("  figure: " + f);
   }
   if (want_frames) {
-    progress.say("  frames: " + dir + "/frames/frame_%05d.png (" + std::to_string(frames) + ")\n  movie: ffmpeg -y -framerate 24 -i " +
-                 dir + "/frames/frame_%05d.png -c:v libx264 -pix_fmt yuv420p " + dir + "/movie.mp4");
+    progress.say("  frames: " + dir + "/frames/frame_%05d.png (" + std::to_string(frames) + ")");
+    if (!o.quiet) make_movie(dir + "/frames", 24, o.movie);
   }
   return 0;
 }
