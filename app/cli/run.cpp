@@ -185,6 +185,7 @@ int run(const RunOptions& o) {
       progress.update(protocol, sim, total);
     }
   } catch (const Error& e) {
+    for (const auto& ev : events) progress.say("  " + ev.text);  // what the step found before it stopped
     series.bytes();  // flush what is written
     if (recorder) recorder->wait();
     throw Error(std::string(e.what()) + "\n  the series so far is in " + dir +

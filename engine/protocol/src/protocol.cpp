@@ -215,7 +215,7 @@ bool Protocol::next_trial(std::vector<ProtocolEvent>& events) {
       std::ostringstream m;
       m << "target void ratio " << target << " is out of reach: the packing prepared with friction "
         << state_.trial_friction << " is already looser (e = " << e
-        << ") and friction only loosens it; reachable e >= " << e
+        << ", " << summary() << ") and friction only loosens it; reachable e >= " << e
         << ". Lower target_void_ratio, or change the sample (size distribution, aspect ratio)";
       throw Error(m.str());
     }
