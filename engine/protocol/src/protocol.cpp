@@ -1,5 +1,6 @@
 #include "ovallab/protocol/protocol.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -191,6 +192,17 @@ void Protocol::check_compression(std::vector<ProtocolEvent>& events) {
   }
 }
 
+namespace {
+
+// the friction at which the chord through (mu_lo, e_lo) and (mu_hi, e_hi) meets the target
+double secant(double mu_lo, double e_lo, double mu_hi, double e_hi, double target) {
+  if (!(e_hi > e_lo)) return 0.5 * (mu_lo + mu_hi);
+  const double t = std::clamp((target - e_lo) / (e_hi - e_lo), 0.02, 0.98);
+  return mu_lo + t * (mu_hi - mu_lo);
+}
+
+}  // namespace
+
 bool Protocol::next_trial(std::vector<ProtocolEvent>& events) {
   const auto& c = stage()->compression;
   const double e = void_ratio(sim_.cell(), sim_.particles());
@@ -230,17 +242,22 @@ bool Protocol::next_trial(std::vector<ProtocolEvent>& events) {
         << ". Raise max_preparation_friction or lower target_void_ratio";
       throw Error(m.str());
     }
-    next = 0.5 * (state_.mu_lo + state_.mu_hi);
+    next = secant(state_.mu_lo, state_.e_lo, state_.mu_hi, state_.e_hi, target);
   } else {
-    // e grows with the preparation friction: keep the bracket around the target
+    // e grows with the preparation friction, steeply near 0: keep the bracket around the
+    // target and step by the secant (Illinois: a bracket end kept twice counts half)
     if (e < target) {
+      if (state_.last_moved == -1) state_.e_hi = target + 0.5 * (state_.e_hi - target);
       state_.mu_lo = state_.trial_friction;
       state_.e_lo = e;
+      state_.last_moved = -1;
     } else {
+      if (state_.last_moved == 1) state_.e_lo = target - 0.5 * (target - state_.e_lo);
       state_.mu_hi = state_.trial_friction;
       state_.e_hi = e;
+      state_.last_moved = 1;
     }
-    next = 0.5 * (state_.mu_lo + state_.mu_hi);
+    next = secant(state_.mu_lo, state_.e_lo, state_.mu_hi, state_.e_hi, target);
   }
   if (state_.trial + 1 >= c.max_trials) {
     std::ostringstream m;

@@ -22,7 +22,8 @@ struct ProtocolState {
   double eps0_xx = 0, eps0_yy = 0;  // cell strains at the start of the stage
   // preparation to a target void ratio: trial number, friction of this trial, bracket
   std::int32_t trial = 0;
-  std::int32_t padding = 0;  // explicit, so checkpoints written as raw bytes are deterministic
+  std::int32_t last_moved = 0;  // the bracket end moved last (-1 low, 1 high); it also fills the
+                                // padding, so raw-byte checkpoints are deterministic
   double trial_friction = 0;
   double mu_lo = 0, e_lo = 0, mu_hi = 0, e_hi = 0;
 };
