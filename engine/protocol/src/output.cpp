@@ -215,26 +215,32 @@ void visit(IO& io, S& s, P& pr) {
 
 }  // namespace
 
+// one field list for writing and reading, so the two cannot drift apart
+template <class IO, class C>
+void visit_checkpoint(IO& io, C& c) {
+  auto& e = c.engine;
+  visit(io, e.state, e.pairs);
+  io.pod(e.cell.H);
+  io.pod(e.cell.L);
+  io.pod(e.cell.thickness_m);
+  io.pod(e.strains);
+  visit_stress(io, e.stress);
+  io.vec(e.disp_x);
+  io.vec(e.disp_y);
+  io.pod(e.H_build);
+  io.pod(e.step);
+  io.pod(e.builds);
+  io.pod(e.time);
+  io.pod(e.need_build);
+  io.pod(c.protocol);
+  io.pod(c.series_bytes);
+  io.pod(c.frames_written);
+}
+
 void write_checkpoint(const std::string& run_dir, const Checkpoint& c) {
   BinOut o;
   o.buf.append(kMagic, 8);
-  const auto& e = c.engine;
-  visit(o, e.state, e.pairs);
-  o.pod(e.cell.H);
-  o.pod(e.cell.L);
-  o.pod(e.cell.thickness_m);
-  o.pod(e.strains);
-  visit_stress(o, e.stress);
-  o.vec(e.disp_x);
-  o.vec(e.disp_y);
-  o.pod(e.H_build);
-  o.pod(e.step);
-  o.pod(e.builds);
-  o.pod(e.time);
-  o.pod(e.need_build);
-  o.pod(c.protocol);
-  o.pod(c.series_bytes);
-  o.pod(c.frames_written);
+  visit_checkpoint(o, c);
   write_file_atomic(run_dir + "/checkpoint.bin", o.buf);
 }
 
@@ -247,24 +253,8 @@ Checkpoint read_checkpoint(const std::string& run_dir) {
     throw Error(path + " is not an ovallab checkpoint of this version");
   BinIn r{buf, 8};
   Checkpoint c;
-  auto& e = c.engine;
-  visit(r, e.state, e.pairs);
-  r.pod(e.cell.H);
-  r.pod(e.cell.L);
-  r.pod(e.cell.thickness_m);
-  e.cell.set(e.cell.H);
-  r.pod(e.strains);
-  visit_stress(r, e.stress);
-  r.vec(e.disp_x);
-  r.vec(e.disp_y);
-  r.pod(e.H_build);
-  r.pod(e.step);
-  r.pod(e.builds);
-  r.pod(e.time);
-  r.pod(e.need_build);
-  r.pod(c.protocol);
-  r.pod(c.series_bytes);
-  r.pod(c.frames_written);
+  visit_checkpoint(r, c);
+  c.engine.cell.set(c.engine.cell.H);  // the inverse is derived, not stored
   return c;
 }
 
