@@ -6,4 +6,5 @@ target_compile_definitions(app_tests PRIVATE
   OVALLAB_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   OVALLAB_BIN="$<TARGET_FILE:ovallab>")
 add_dependencies(app_tests ovallab)
-gtest_discover_tests(app_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+gtest_discover_tests(app_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")

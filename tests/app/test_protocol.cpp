@@ -40,6 +40,10 @@ TEST(Protocol, CompressionEndsWithinTolerancesAndShearReversesAtAmplitude) {
   }
   EXPECT_EQ(levels, 2);
   EXPECT_EQ(reversals, 2);
+  // a row measured after the protocol ends still names the last stage and its last cycle
+  const SeriesRow last = protocol.measure();
+  EXPECT_EQ(last.stage, 1);
+  EXPECT_EQ(last.cycle, shear.cycles);
   // the stage's strains start from zero and the lateral stress is held while shearing
   EXPECT_NEAR(sim.stress().sigma(0, 0) / 1e5, 1.0, 0.05);
 }

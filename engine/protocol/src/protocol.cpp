@@ -64,10 +64,11 @@ SeriesRow Protocol::measure() const {
   const ContactStress& st = sim_.stress();
   r.step = sim_.step_count();
   r.time_s = sim_.time_s();
-  r.stage = state_.stage;
+  // after the last stage the rows still belong to it
+  r.stage = std::min<int>(state_.stage, static_cast<int>(scene_.stages.size()) - 1);
   // cycles count from 1 while shearing; 0 outside the cyclic stages
-  const Stage* s = stage();
-  r.cycle = s && s->kind == Stage::Kind::CyclicShear ? state_.cycle + 1 : 0;
+  const Stage* s = &scene_.stages[static_cast<std::size_t>(r.stage)];
+  r.cycle = s->kind == Stage::Kind::CyclicShear ? state_.cycle + (done() ? 0 : 1) : 0;
   r.phase = phase_label();
   r.eps_1 = eps_1();
   r.eps_2 = eps_2();
