@@ -40,7 +40,8 @@ ContactStress love_weber_stress(const PairList& pairs, const PeriodicCell& cell,
       part[c] = s;
     }
   };
-  if (pool) pool->parallel_for(chunks, body);
+  // a chunk is 1024 pairs: fewer than two per thread are cheaper summed inline
+  if (pool) pool->parallel_for(chunks, body, 2);
   else body(0, chunks);
   ContactStress total;
   for (const auto& s : part) {

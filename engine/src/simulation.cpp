@@ -235,7 +235,7 @@ void Simulation::integrate(double dex, double dey) {
   const DampingMode mode = material_.damping;
   const double alpha = mode == DampingMode::Local ? material_.damping_coefficient : 0.0;
   const double c_half = 0.5 * global_damping_rate_ * dt;
-  pool_->parallel_for(chunks, [&](std::size_t c0, std::size_t c1) {
+  pool_->parallel_for(chunks, [&](std::size_t c0, std::size_t c1) {  // chunks of 1024 grains
     for (std::size_t c = c0; c < c1; ++c) {
       double worst = 0.0;
       const std::size_t p1 = std::min(n, (c + 1) * kChunk);
@@ -294,7 +294,7 @@ void Simulation::integrate(double dex, double dey) {
       }
       max_disp[c] = worst;
     }
-  });
+  }, 2);
   for (std::size_t c = 0; c < chunks; ++c) {
     if (bad[c] < 0) continue;
     const auto p = static_cast<std::size_t>(bad[c]);
