@@ -230,8 +230,11 @@ void Simulation::integrate(double dex, double dey) {
   const double dt = dt_;
   const std::size_t n = particles_.size();
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  std::vector<double> max_disp(chunks, 0.0);
-  std::vector<std::int32_t> bad(chunks, -1);
+  // per-chunk scratch, kept between steps
+  std::vector<double>& max_disp = chunk_max_disp_;
+  std::vector<std::int32_t>& bad = chunk_bad_;
+  max_disp.assign(chunks, 0.0);
+  bad.assign(chunks, -1);
   const DampingMode mode = material_.damping;
   const double alpha = mode == DampingMode::Local ? material_.damping_coefficient : 0.0;
   const double c_half = 0.5 * global_damping_rate_ * dt;

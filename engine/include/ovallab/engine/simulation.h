@@ -137,6 +137,8 @@ class Simulation {
   std::vector<GrainHot> hot_;
   double max_radius_ = 0;          // largest bounding radius (m)
   std::vector<double> runaway2_;   // squared step displacement that counts as a blow-up (m^2)
+  std::vector<double> chunk_max_disp_;       // integrate's per-chunk results
+  std::vector<std::int32_t> chunk_bad_;
   std::vector<double> pair_fx_, pair_fy_, pair_tqi_, pair_tqj_;
   std::vector<double> disp_x_, disp_y_;  // fluctuating displacement since the last build
   Eigen::Matrix2d H_build_ = Eigen::Matrix2d::Identity();
