@@ -30,7 +30,6 @@ int info(const std::string& path) {
   const char* damping[] = {"none", "local (Cundall)", "contact dashpot", "global (mass-proportional)"};
   std::printf("damping         %s, coefficient %g\n", damping[static_cast<int>(scene.material.damping)],
               scene.material.damping_coefficient);
-  std::int64_t shear_steps = 0;
   for (const auto& st : scene.stages) {
     if (st.kind == Stage::Kind::Compression) {
       std::printf("stage           %s: servo to", st.name.c_str());
@@ -43,7 +42,6 @@ int info(const std::string& path) {
                   st.name.c_str(), c.friction, c.strain_increment, c.lateral_stress_Pa / 1e3, c.cycles,
                   c.amplitude > 0 ? ("|eps_1| = " + std::to_string(c.amplitude)).c_str()
                                   : ("|q/p| = " + std::to_string(c.q_over_p_limit)).c_str());
-      if (c.amplitude > 0) shear_steps += static_cast<std::int64_t>(c.cycles * 4 * c.amplitude / c.strain_increment);
     }
   }
   const auto& o = scene.output;
@@ -56,6 +54,7 @@ int info(const std::string& path) {
                             : "off");
   // the compression stages end at equilibrium: their length is only estimated
   const std::int64_t compression_guess = 60000;
+  const std::int64_t shear_steps = estimated_steps(scene, 0);
   const double rate = 7e6 * std::min(scene.threads, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   const double total = static_cast<double>(shear_steps + compression_guess) * static_cast<double>(sample.particles.size());
   std::printf("\n# cost\nsteps           ~%lld (shear %lld exactly; compression ~%lld, ends at equilibrium)\n",

@@ -61,17 +61,6 @@ class Progress {
   std::int64_t last_step_ = 0;
 };
 
-// shear steps the scene asks for (amplitude rule); compression is open-ended
-std::int64_t estimated_steps(const Scene& s, std::int64_t compression_guess) {
-  std::int64_t n = 0;
-  for (const auto& st : s.stages) {
-    if (st.kind == Stage::Kind::Compression) n += compression_guess;
-    else if (st.shear.amplitude > 0)
-      n += static_cast<std::int64_t>(st.shear.cycles * 4 * st.shear.amplitude / st.shear.strain_increment);
-  }
-  return n;
-}
-
 }  // namespace
 
 int run(const RunOptions& o) {

@@ -15,11 +15,13 @@ TEST(Protocol, CompressionEndsWithinTolerancesAndShearReversesAtAmplitude) {
   Protocol protocol(scene, sim);
   std::vector<ProtocolEvent> events;
   int levels = 0, reversals = 0;
+  std::int64_t shear_start = -1;
   const auto& shear = scene.stages[1].shear;
   while (!protocol.done()) {
     events.clear();
     protocol.step(events);
     for (const auto& e : events) {
+      if (e.kind == ProtocolEvent::Kind::StageStart && protocol.state().stage == 1) shear_start = sim.step_count();
       if (e.kind == ProtocolEvent::Kind::LevelReached) {
         const double P = scene.stages[0].compression.pressures_Pa[static_cast<std::size_t>(levels)];
         const auto& s = sim.stress().sigma;
@@ -40,6 +42,9 @@ TEST(Protocol, CompressionEndsWithinTolerancesAndShearReversesAtAmplitude) {
   }
   EXPECT_EQ(levels, 2);
   EXPECT_EQ(reversals, 2);
+  // the cost estimate counts the shear steps exactly (compression counted as 0 here)
+  ASSERT_GE(shear_start, 0);
+  EXPECT_NEAR(static_cast<double>(sim.step_count() - shear_start), static_cast<double>(estimated_steps(scene, 0)), 2.0);
   // a row measured after the protocol ends still names the last stage and its last cycle
   const SeriesRow last = protocol.measure();
   EXPECT_EQ(last.stage, 1);

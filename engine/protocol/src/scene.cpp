@@ -1,5 +1,6 @@
 #include "ovallab/protocol/scene.h"
 
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -245,6 +246,18 @@ std::string scene_to_toml(const Scene& s) {
     << "\nframe_every = " << out.frame_every << "\nframe_width = " << out.frame_width
     << "\nframe_height = " << out.frame_height << "\nframe_layout = \"" << out.frame_layout << "\"\n";
   return o.str();
+}
+
+std::int64_t estimated_steps(const Scene& scene, std::int64_t open_ended_guess) {
+  std::int64_t n = 0;
+  for (const auto& st : scene.stages) {
+    const auto& c = st.shear;
+    if (st.kind == Stage::Kind::CyclicShear && c.amplitude > 0)
+      n += static_cast<std::int64_t>(std::llround(c.amplitude * (4.0 * c.cycles - 1.0) / c.strain_increment));
+    else
+      n += open_ended_guess;
+  }
+  return n;
 }
 
 Sample build_sample(const Scene& scene) {

@@ -85,6 +85,11 @@ Scene parse_scene(const std::string& text, const std::string& path);
 // The resolved scene with every default filled in, as TOML.
 std::string scene_to_toml(const Scene& scene);
 
+// Steps of the cyclic stages with an amplitude rule: a first loading 0 -> +A, then 2A per
+// half cycle, A (4 cycles - 1) / increment. Stages that end at equilibrium or at a q/p limit
+// are open-ended and count `open_ended_guess` each.
+std::int64_t estimated_steps(const Scene& scene, std::int64_t open_ended_guess);
+
 // Builds the sample of a scene (grid or import) and the engine around it.
 Sample build_sample(const Scene& scene);
 Simulation build_simulation(const Scene& scene);
