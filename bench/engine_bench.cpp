@@ -1,14 +1,22 @@
 // Particle-steps per second of a dense, sheared 8192-oval periodic packing (the paper's
 // sample size) on 1 and 2 threads: median of several runs, timed side by side.
+//
+//   engine_bench [STEPS [RUNS [AR [CACHE_DIR]]]]
+//
+// CACHE_DIR keeps the prepared, sheared state (checkpoint.bin) so that repeated runs, say of
+// two builds in turn, skip the minute of preparation and time the same state.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "ovallab/engine/sample.h"
 #include "ovallab/engine/simulation.h"
+#include "ovallab/protocol/output.h"
 
 using namespace ovallab;
 
@@ -21,20 +29,35 @@ int main(int argc, char** argv) {
   Sample s = make_grid_sample(spec);
   Material m;
   m.friction = 0.0;
+  const std::string cache = argc > 4 ? argv[4] : "";
   EngineOptions o;
   o.threads = 2;
-  std::printf("preparing: 8192 ovals, AR %.2f, compressing to 100 kPa ...\n", aspect);
   Simulation prep(s.particles, s.state, s.cell, m, o);
   BoundaryControl c;
   c.x = AxisControl::stress(1e5, 3e-5);
   c.y = AxisControl::stress(1e5, 3e-5);
-  prep.set_control(c);
-  prep.run(40000);
-  // then shear as in the paper: friction 0.5, y strained 2e-7 per step, x held at 100 kPa
-  prep.set_friction(0.5);
-  c.y = AxisControl::strain(2e-7);
-  prep.set_control(c);
-  prep.run(2000);
+  if (!cache.empty() && std::filesystem::exists(cache + "/checkpoint.bin")) {
+    std::printf("reading the prepared state from %s/checkpoint.bin\n", cache.c_str());
+    prep.restore(read_checkpoint(cache).engine);
+    prep.set_friction(0.5);
+    c.y = AxisControl::strain(2e-7);
+    prep.set_control(c);
+  } else {
+    std::printf("preparing: 8192 ovals, AR %.2f, compressing to 100 kPa ...\n", aspect);
+    prep.set_control(c);
+    prep.run(40000);
+    // then shear as in the paper: friction 0.5, y strained 2e-7 per step, x held at 100 kPa
+    prep.set_friction(0.5);
+    c.y = AxisControl::strain(2e-7);
+    prep.set_control(c);
+    prep.run(2000);
+    if (!cache.empty()) {
+      std::filesystem::create_directories(cache);
+      Checkpoint cp;
+      cp.engine = prep.save();
+      write_checkpoint(cache, cp);
+    }
+  }
   const auto z = coordination(prep.state(), prep.stress().n_contacts);
   std::printf("sheared state: p = %.1f kPa, Z = %.2f, %zu candidate pairs, e = %.4f\n",
               mean_stress_p(prep.stress().sigma) / 1e3, z.Z, prep.pairs().size(),

@@ -1,6 +1,7 @@
 # the DEM engine: Eigen and the standard library only (no GL, GLFW or ImGui)
 add_library(ovallab_engine STATIC
   src/cell.cpp
+  src/contact_pass.cpp
   src/control.cpp
   src/measures.cpp
   src/neighbours.cpp

@@ -1,53 +1,22 @@
 #include "ovallab/engine/measures.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "ovallab/engine/thread_pool.h"
 
 namespace ovallab {
-namespace {
-constexpr std::size_t kChunk = 1024;  // fixed reduction chunk: bits independent of threads
-}
-
-ContactStress love_weber_stress(const PairList& pairs, const PeriodicCell& cell, double kn,
-                                ThreadPool* pool) {
-  const std::size_t m = pairs.size();
-  const std::size_t chunks = (m + kChunk - 1) / kChunk;
-  std::vector<ContactStress> part(chunks);
-  auto body = [&](std::size_t c0, std::size_t c1) {
-    for (std::size_t c = c0; c < c1; ++c) {
-      ContactStress s;
-      double sxx = 0, sxy = 0, syx = 0, syy = 0;
-      const std::size_t e1 = std::min(m, (c + 1) * kChunk);
-      for (std::size_t e = c * kChunk; e < e1; ++e) {
-        if (!pairs.touching[e]) continue;
-        const double nx = pairs.nx[e], ny = pairs.ny[e];
-        const double fx = pairs.fn[e] * nx - pairs.ft[e] * ny;
-        const double fy = pairs.fn[e] * ny + pairs.ft[e] * nx;
-        const double lx = pairs.lx[e], ly = pairs.ly[e];
-        sxx += fx * lx;
-        sxy += fx * ly;
-        syx += fy * lx;
-        syy += fy * ly;
-        s.stiffness_xx += kn * (nx * lx) * (nx * lx);
-        s.stiffness_yy += kn * (ny * ly) * (ny * ly);
-        s.sum_fn += pairs.fn[e];
-        ++s.n_contacts;
-        s.n_sliding += pairs.sliding[e];
-      }
-      s.sigma << sxx, sxy, syx, syy;
-      part[c] = s;
-    }
-  };
-  // a chunk is 1024 pairs: fewer than two per thread are cheaper summed inline
-  if (pool) pool->parallel_for(chunks, body, 2);
-  else body(0, chunks);
+ContactStress total_stress(const StressSum* chunks, std::size_t count, const PeriodicCell& cell) {
   ContactStress total;
-  for (const auto& s : part) {
-    total.sigma += s.sigma;
-    total.stiffness_xx += s.stiffness_xx;
-    total.stiffness_yy += s.stiffness_yy;
+  for (std::size_t c = 0; c < count; ++c) {
+    const StressSum& s = chunks[c];
+    total.sigma(0, 0) += s.sxx;
+    total.sigma(0, 1) += s.sxy;
+    total.sigma(1, 0) += s.syx;
+    total.sigma(1, 1) += s.syy;
+    total.stiffness_xx += s.kxx;
+    total.stiffness_yy += s.kyy;
     total.sum_fn += s.sum_fn;
     total.n_contacts += s.n_contacts;
     total.n_sliding += s.n_sliding;
@@ -57,6 +26,29 @@ ContactStress love_weber_stress(const PairList& pairs, const PeriodicCell& cell,
   total.stiffness_xx /= volume;
   total.stiffness_yy /= volume;
   return total;
+}
+
+ContactStress love_weber_stress(const PairList& pairs, const PeriodicCell& cell, double kn,
+                                ThreadPool* pool) {
+  const std::size_t m = pairs.size();
+  const std::size_t chunks = (m + kStressChunk - 1) / kStressChunk;
+  std::vector<StressSum> part(chunks);
+  auto body = [&](std::size_t c0, std::size_t c1) {
+    for (std::size_t c = c0; c < c1; ++c) {
+      StressSum s;
+      const std::size_t e1 = std::min(m, (c + 1) * kStressChunk);
+      for (std::size_t e = c * kStressChunk; e < e1; ++e) {
+        if (pairs.touching[e])
+          s.add(pairs.fn[e], pairs.ft[e], pairs.nx[e], pairs.ny[e], pairs.lx[e], pairs.ly[e],
+                pairs.sliding[e] != 0, kn);
+      }
+      part[c] = s;
+    }
+  };
+  // fewer than two chunks per thread are cheaper summed inline
+  if (pool) pool->parallel_for(chunks, body, 2);
+  else body(0, chunks);
+  return total_stress(part.data(), chunks, cell);
 }
 
 Coordination coordination(const ParticleState& state, std::int64_t n_contacts) {

@@ -105,12 +105,8 @@ void Simulation::set_damping(DampingMode mode, double coefficient) {
 
 void Simulation::rebuild_if_needed() {
   if (!need_build_) return;
-  build_pairs(particles_, state_, cell_, skin_, pairs_, neighbour_stats_);
-  const std::size_t m = pairs_.size();
-  pair_fx_.assign(m, 0.0);
-  pair_fy_.assign(m, 0.0);
-  pair_tqi_.assign(m, 0.0);
-  pair_tqj_.assign(m, 0.0);
+  build_pairs(particles_, state_, cell_, skin_, pairs_, neighbour_stats_);  // wraps positions
+  hot_stale_ = true;
   std::fill(disp_x_.begin(), disp_x_.end(), 0.0);
   std::fill(disp_y_.begin(), disp_y_.end(), 0.0);
   H_build_ = cell_.H;
@@ -119,104 +115,37 @@ void Simulation::rebuild_if_needed() {
 
 void Simulation::evaluate() {
   rebuild_if_needed();
-  compute_forces();
+  contact_pass();
+  sum_grain_forces();
 }
 
-void Simulation::compute_forces() {
-  const std::size_t n = particles_.size();
-  pool_->parallel_for(n, [&](std::size_t b, std::size_t e) {
-    for (std::size_t p = b; p < e; ++p) {
-      hot_[p] = {state_.sx[p], state_.sy[p], state_.cos_theta[p], state_.sin_theta[p], state_.vx[p],
-                 state_.vy[p], state_.omega[p], particles_.mass_kg[p]};
+inline void Simulation::net_force(std::size_t p, double& fx, double& fy, double& tq,
+                                  std::int32_t& touching) const {
+  fx = fy = tq = 0.0;
+  touching = 0;
+  for (std::int32_t k = pairs_.adj_start[p]; k < pairs_.adj_start[p + 1]; ++k) {
+    const std::int32_t entry = pairs_.adj[k];
+    const std::int32_t pe = entry >> 1;
+    if (!pairs_.touching[pe]) continue;
+    ++touching;
+    const PairForce& f = pair_force_[pe];
+    if (entry & 1) {
+      fx += f.fx;
+      fy += f.fy;
+      tq += f.tq_j;
+    } else {
+      fx -= f.fx;
+      fy -= f.fy;
+      tq += f.tq_i;
     }
-  }, ThreadPool::kMinItems);
+  }
+}
 
-  // each pair: geometry, contact law, force on j and torques; pairs are independent
-  const Eigen::Matrix2d H = cell_.H, L = cell_.L;
-  const std::size_t m = pairs_.size();
-  const double dt = dt_;
-  pool_->parallel_for(m, [&](std::size_t b, std::size_t e_end) {
-    for (std::size_t e = b; e < e_end; ++e) {
-      const int i = pairs_.i[e], j = pairs_.j[e];
-      const GrainHot& hi = hot_[i];
-      const GrainHot& hj = hot_[j];
-      const double dsx = hj.sx + pairs_.kx[e] - hi.sx;
-      const double dsy = hj.sy + pairs_.ky[e] - hi.sy;
-      const double lx = H(0, 0) * dsx + H(0, 1) * dsy, ly = H(1, 0) * dsx + H(1, 1) * dsy;
-      const GrainGeometry& gi = particles_.geometry[i];
-      const GrainGeometry& gj = particles_.geometry[j];
-      const double reach = gi.bounding_radius + gj.bounding_radius;
-      ContactGeometry g;
-      g.overlap = -1.0;
-      if (lx * lx + ly * ly < reach * reach)
-        g = oval_contact(gi, hi.cos_t, hi.sin_t, gj, hj.cos_t, hj.sin_t, lx, ly, &pairs_.arcs[e]);
-      pairs_.lx[e] = lx;
-      pairs_.ly[e] = ly;
-      if (!(g.overlap > 0.0)) {
-        // an open contact forgets its history
-        pairs_.touching[e] = 0;
-        pairs_.sliding[e] = 0;
-        pairs_.ft[e] = 0.0;
-        pairs_.fn[e] = 0.0;
-        pair_fx_[e] = pair_fy_[e] = pair_tqi_[e] = pair_tqj_[e] = 0.0;
-        continue;
-      }
-      // velocity of j's material point relative to i's: fluctuations, spins and the
-      // affine field across the branch vector
-      const double rjx = g.cx - lx, rjy = g.cy - ly;  // contact point from the centre of j
-      const double vrx = hj.vx - hj.omega * rjy - hi.vx + hi.omega * g.cy + L(0, 0) * lx + L(0, 1) * ly;
-      const double vry = hj.vy + hj.omega * rjx - hi.vy - hi.omega * g.cx + L(1, 0) * lx + L(1, 1) * ly;
-      const double vn = vrx * g.nx + vry * g.ny;
-      const double vt = -vrx * g.ny + vry * g.nx;
-      const double mi = hi.mass, mj = hj.mass;
-      const ContactForce f = linear_spring_slider(law_, g.overlap, vn, vt,
-                                                  pairs_.touching[e] ? pairs_.ft[e] : 0.0,
-                                                  mi * mj / (mi + mj), dt);
-      pairs_.touching[e] = 1;
-      pairs_.sliding[e] = f.sliding ? 1 : 0;
-      pairs_.overlap[e] = g.overlap;
-      pairs_.fn[e] = f.fn;
-      pairs_.ft[e] = f.ft;
-      pairs_.nx[e] = g.nx;
-      pairs_.ny[e] = g.ny;
-      pairs_.cx[e] = g.cx;
-      pairs_.cy[e] = g.cy;
-      // force on j; forces act at the contact point, so normal forces turn ovals
-      const double fx = f.fn * g.nx - f.ft * g.ny, fy = f.fn * g.ny + f.ft * g.nx;
-      pair_fx_[e] = fx;
-      pair_fy_[e] = fy;
-      pair_tqi_[e] = -(g.cx * fy - g.cy * fx);
-      pair_tqj_[e] = rjx * fy - rjy * fx;
-    }
+void Simulation::sum_grain_forces() {
+  pool_->parallel_for(particles_.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t p = b; p < e; ++p)
+      net_force(p, state_.fx[p], state_.fy[p], state_.torque[p], state_.n_contacts[p]);
   }, ThreadPool::kMinItems);
-
-  // each grain sums its pairs in increasing pair order: the same bits for any thread count
-  pool_->parallel_for(n, [&](std::size_t b, std::size_t e) {
-    for (std::size_t p = b; p < e; ++p) {
-      double fx = 0, fy = 0, tq = 0;
-      std::int32_t touching = 0;
-      for (std::int32_t k = pairs_.adj_start[p]; k < pairs_.adj_start[p + 1]; ++k) {
-        const std::int32_t entry = pairs_.adj[k];
-        const std::int32_t pe = entry >> 1;
-        if (!pairs_.touching[pe]) continue;
-        ++touching;
-        if (entry & 1) {
-          fx += pair_fx_[pe];
-          fy += pair_fy_[pe];
-          tq += pair_tqj_[pe];
-        } else {
-          fx -= pair_fx_[pe];
-          fy -= pair_fy_[pe];
-          tq += pair_tqi_[pe];
-        }
-      }
-      state_.fx[p] = fx;
-      state_.fy[p] = fy;
-      state_.torque[p] = tq;
-      state_.n_contacts[p] = touching;
-    }
-  }, ThreadPool::kMinItems);
-  stress_ = love_weber_stress(pairs_, cell_, law_.kn, pool_.get());
 }
 
 void Simulation::integrate(double dex, double dey) {
@@ -243,7 +172,11 @@ void Simulation::integrate(double dex, double dey) {
       double worst = 0.0;
       const std::size_t p1 = std::min(n, (c + 1) * kChunk);
       for (std::size_t p = c * kChunk; p < p1; ++p) {
-        double fx = state_.fx[p], fy = state_.fy[p], tq = state_.torque[p];
+        double fx, fy, tq;
+        net_force(p, fx, fy, tq, state_.n_contacts[p]);
+        state_.fx[p] = fx;
+        state_.fy[p] = fy;
+        state_.torque[p] = tq;
         double vx = state_.vx[p], vy = state_.vy[p], w = state_.omega[p];
         if (alpha > 0.0) {
           // local damping opposes the fluctuating motion, with the force's magnitude
@@ -284,8 +217,12 @@ void Simulation::integrate(double dex, double dey) {
         const double c0 = state_.cos_theta[p], s0 = state_.sin_theta[p];
         double c1 = c0 * ct - s0 * st, s1 = s0 * ct + c0 * st;
         const double k = 1.5 - 0.5 * (c1 * c1 + s1 * s1);
-        state_.cos_theta[p] = c1 * k;
-        state_.sin_theta[p] = s1 * k;
+        c1 *= k;
+        s1 *= k;
+        state_.cos_theta[p] = c1;
+        state_.sin_theta[p] = s1;
+        // the next contact pass reads the grain from here
+        hot_[p] = {state_.sx[p], state_.sy[p], c1, s1, vx, vy, w, particles_.mass_kg[p]};
         disp_x_[p] += dx;
         disp_y_[p] += dy;
         const double d2 = disp_x_[p] * disp_x_[p] + disp_y_[p] * disp_y_[p];
@@ -331,7 +268,7 @@ void Simulation::integrate(double dex, double dey) {
 
 void Simulation::step() {
   rebuild_if_needed();
-  compute_forces();
+  contact_pass();
   const double dex = axis_strain_increment(control_.x, stress_.sigma(0, 0), stress_.stiffness_xx);
   const double dey = axis_strain_increment(control_.y, stress_.sigma(1, 1), stress_.stiffness_yy);
   integrate(dex, dey);
@@ -371,11 +308,7 @@ void Simulation::restore(const Snapshot& s) {
   neighbour_stats_.builds = s.builds;
   time_ = s.time;
   need_build_ = s.need_build;
-  const std::size_t m = pairs_.size();
-  pair_fx_.assign(m, 0.0);
-  pair_fy_.assign(m, 0.0);
-  pair_tqi_.assign(m, 0.0);
-  pair_tqj_.assign(m, 0.0);
+  hot_stale_ = true;
 }
 
 }  // namespace ovallab

@@ -56,6 +56,36 @@ TEST(Stress, DenseOvalPackingIsSymmetricInEquilibrium) {
   EXPECT_NEAR(mean_stress_p(s), 1e5, 1e3);
 }
 
+TEST(Stress, ForceLoopSumIsTheStressOfTheStoredContacts) {
+  // the servo reads the stress summed in the force loop; the output sums the stored
+  // contacts: one definition, so the same bits, over several chunks of pairs
+  GridSampleSpec spec;
+  spec.columns = spec.rows = 32;
+  spec.aspect_ratio = 1.43;
+  Sample smp = make_grid_sample(spec);
+  Material m;
+  m.friction = 0.5;
+  EngineOptions o;
+  o.threads = 2;
+  Simulation sim(std::move(smp.particles), std::move(smp.state), smp.cell, m, o);
+  BoundaryControl c;
+  c.x = AxisControl::stress(1e5, 1e-4);
+  c.y = AxisControl::stress(1e5, 1e-4);
+  sim.set_control(c);
+  sim.run(15000);
+  sim.evaluate();  // contacts and stress in the current cell (a step ends in the next one)
+  ASSERT_GT(sim.pairs().size(), 2 * kStressChunk);
+  const ContactStress fused = sim.stress();
+  const ContactStress stored = love_weber_stress(sim.pairs(), sim.cell(), m.kn_N_m, nullptr);
+  ASSERT_GT(fused.n_contacts, 1000);
+  EXPECT_EQ(fused.n_contacts, stored.n_contacts);
+  EXPECT_EQ(fused.n_sliding, stored.n_sliding);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(fused.sigma(k / 2, k % 2), stored.sigma(k / 2, k % 2));
+  EXPECT_EQ(fused.stiffness_xx, stored.stiffness_xx);
+  EXPECT_EQ(fused.stiffness_yy, stored.stiffness_yy);
+  EXPECT_EQ(fused.sum_fn, stored.sum_fn);
+}
+
 TEST(Measures, VoidRatioAndCoordinationOfTheLattice) {
   const double R = 1.0;
   Simulation sim = square_lattice(4, R, 1e-4, 1e-4, 1.0);

@@ -87,7 +87,7 @@ inline bool inside_range(const WorldArc& a, double Dx, double Dy, double D2) {
 // A kept pair with delta <= 0 likewise proves the minimum is not positive: no contact.
 // Only deeper overlaps scan every pair. Exhaustive = true always scans (tests, diagnostics).
 template <bool Exhaustive = false>
-inline ContactGeometry oval_contact(const GrainGeometry& A, double ca, double sa,
+[[gnu::always_inline]] inline ContactGeometry oval_contact(const GrainGeometry& A, double ca, double sa,
                                     const GrainGeometry& B, double cb, double sb, double lx,
                                     double ly, std::uint8_t* arc_hint = nullptr) {
   ContactGeometry out;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cstddef>
 #include <cstdint>
 
 #include "ovallab/engine/cell.h"
@@ -22,8 +23,37 @@ struct ContactStress {
   double sum_fn = 0;  // (N)
 };
 
-// The one stress function, used by the servo and by the output. Sums over fixed chunks of
-// pairs in a fixed order, so the bits do not depend on the thread count.
+// Pairs per chunk of the stress sum: each chunk is summed in pair order, then the chunks in
+// chunk order, so the bits do not depend on the thread count.
+constexpr std::size_t kStressChunk = 1024;
+
+// The Love-Weber sum over one chunk of contacts. It is the one definition of the stress:
+// love_weber_stress adds stored contacts through it, and the engine's force loop adds each
+// contact as it computes it (one pass over the pairs instead of two), with the same bits.
+struct StressSum {
+  double sxx = 0, sxy = 0, syx = 0, syy = 0;
+  double kxx = 0, kyy = 0, sum_fn = 0;
+  std::int64_t n_contacts = 0, n_sliding = 0;
+  // f = fn n + ft t, the force on j; l the branch vector from i to j
+  void add(double fn, double ft, double nx, double ny, double lx, double ly, bool sliding,
+           double kn) {
+    const double fx = fn * nx - ft * ny, fy = fn * ny + ft * nx;
+    sxx += fx * lx;
+    sxy += fx * ly;
+    syx += fy * lx;
+    syy += fy * ly;
+    kxx += kn * (nx * lx) * (nx * lx);
+    kyy += kn * (ny * ly) * (ny * ly);
+    sum_fn += fn;
+    ++n_contacts;
+    n_sliding += sliding;
+  }
+};
+// the chunks summed in order, over the cell's volume
+ContactStress total_stress(const StressSum* chunks, std::size_t count, const PeriodicCell& cell);
+
+// The stress of the stored contacts, used by the output and the tests; the engine's servo
+// reads the same sum made in its force loop.
 ContactStress love_weber_stress(const PairList& pairs, const PeriodicCell& cell, double kn,
                                 ThreadPool* pool);
 

@@ -76,7 +76,12 @@ class Simulation {
 
   const ParticleTable& particles() const { return particles_; }
   const ParticleState& state() const { return state_; }
-  ParticleState& mutable_state() { return state_; }
+  // for edits by hand between steps: call it before each batch of edits, since the engine
+  // re-reads the state it returns at the next evaluation
+  ParticleState& mutable_state() {
+    hot_stale_ = true;
+    return state_;
+  }
   const PeriodicCell& cell() const { return cell_; }
   const PairList& pairs() const { return pairs_; }
   const Material& material() const { return material_; }
@@ -111,7 +116,12 @@ class Simulation {
 
  private:
   void rebuild_if_needed();
-  void compute_forces();
+  void gather_hot();        // hot_ from the state, after a build or an edit
+  void contact_pass();      // every pair's contact and force, and the stress, at time t
+  void sum_grain_forces();  // each grain's net force and torque (evaluate only)
+  // grain p's pairs summed in increasing pair order: the same bits for any thread count
+  void net_force(std::size_t p, double& fx, double& fy, double& tq, std::int32_t& touching) const;
+  // each grain's net force, then the leapfrog update to t + dt in the deformed cell
   void integrate(double dex, double dey);
 
   ParticleTable particles_;
@@ -135,11 +145,18 @@ class Simulation {
   };
   static_assert(sizeof(GrainHot) == 64);
   std::vector<GrainHot> hot_;
+  bool hot_stale_ = true;
+  // what a pair gives its grains, read by the sum over each grain's pairs
+  struct PairForce {
+    double fx, fy;        // force on j (on i: minus it) (N)
+    double tq_i, tq_j;    // torques on i and j (N m)
+  };
+  std::vector<PairForce> pair_force_;
+  std::vector<StressSum> stress_chunks_;
   double max_radius_ = 0;          // largest bounding radius (m)
   std::vector<double> runaway2_;   // squared step displacement that counts as a blow-up (m^2)
   std::vector<double> chunk_max_disp_;       // integrate's per-chunk results
   std::vector<std::int32_t> chunk_bad_;
-  std::vector<double> pair_fx_, pair_fy_, pair_tqi_, pair_tqj_;
   std::vector<double> disp_x_, disp_y_;  // fluctuating displacement since the last build
   Eigen::Matrix2d H_build_ = Eigen::Matrix2d::Identity();
   bool need_build_ = true;
