@@ -23,60 +23,84 @@ void Simulation::contact_pass() {
   const std::size_t chunks = (m + kStressChunk - 1) / kStressChunk;
   stress_chunks_.assign(chunks, StressSum{});
   const double dt = dt_, kn = law_.kn;
+  const ContactLaw law = law_;
+  // raw pointers: a store through a byte pointer (touching, sliding) may alias anything, so
+  // without them the compiler reloads every array's address after each such store
+  const std::int32_t* __restrict pi = pairs_.i.data();
+  const std::int32_t* __restrict pj = pairs_.j.data();
+  const std::int32_t* __restrict pkx = pairs_.kx.data();
+  const std::int32_t* __restrict pky = pairs_.ky.data();
+  std::uint8_t* __restrict arcs = pairs_.arcs.data();
+  std::uint8_t* __restrict touching = pairs_.touching.data();
+  std::uint8_t* __restrict sliding = pairs_.sliding.data();
+  double* __restrict ft_of = pairs_.ft.data();
+  double* __restrict fn_of = pairs_.fn.data();
+  double* __restrict overlap_of = pairs_.overlap.data();
+  double* __restrict nx_of = pairs_.nx.data();
+  double* __restrict ny_of = pairs_.ny.data();
+  double* __restrict cx_of = pairs_.cx.data();
+  double* __restrict cy_of = pairs_.cy.data();
+  double* __restrict lx_of = pairs_.lx.data();
+  double* __restrict ly_of = pairs_.ly.data();
+  PairForce* __restrict force_of = pair_force_.data();
+  const GrainHot* __restrict hot = hot_.data();
+  const GrainGeometry* __restrict geometry = particles_.geometry.data();
+  const double h00 = H(0, 0), h01 = H(0, 1), h10 = H(1, 0), h11 = H(1, 1);
+  const double l00 = L(0, 0), l01 = L(0, 1), l10 = L(1, 0), l11 = L(1, 1);
   // pairs are independent; each chunk of pairs adds its contacts' stress in pair order
   pool_->parallel_for(chunks, [&](std::size_t c0, std::size_t c1) {
     for (std::size_t c = c0; c < c1; ++c) {
       StressSum stress;
       const std::size_t e_end = std::min(m, (c + 1) * kStressChunk);
       for (std::size_t e = c * kStressChunk; e < e_end; ++e) {
-        const int i = pairs_.i[e], j = pairs_.j[e];
-        const GrainHot& hi = hot_[i];
-        const GrainHot& hj = hot_[j];
-        const double dsx = hj.sx + pairs_.kx[e] - hi.sx;
-        const double dsy = hj.sy + pairs_.ky[e] - hi.sy;
-        const double lx = H(0, 0) * dsx + H(0, 1) * dsy, ly = H(1, 0) * dsx + H(1, 1) * dsy;
-        const GrainGeometry& gi = particles_.geometry[i];
-        const GrainGeometry& gj = particles_.geometry[j];
+        const int i = pi[e], j = pj[e];
+        const GrainHot& hi = hot[i];
+        const GrainHot& hj = hot[j];
+        const double dsx = hj.sx + pkx[e] - hi.sx;
+        const double dsy = hj.sy + pky[e] - hi.sy;
+        const double lx = h00 * dsx + h01 * dsy, ly = h10 * dsx + h11 * dsy;
+        const GrainGeometry& gi = geometry[i];
+        const GrainGeometry& gj = geometry[j];
         const double reach = gi.bounding_radius + gj.bounding_radius;
         ContactGeometry g;
         g.overlap = -1.0;
         if (lx * lx + ly * ly < reach * reach)
-          g = oval_contact(gi, hi.cos_t, hi.sin_t, gj, hj.cos_t, hj.sin_t, lx, ly, &pairs_.arcs[e]);
-        pairs_.lx[e] = lx;
-        pairs_.ly[e] = ly;
+          g = oval_contact(gi, hi.cos_t, hi.sin_t, gj, hj.cos_t, hj.sin_t, lx, ly, &arcs[e]);
+        lx_of[e] = lx;
+        ly_of[e] = ly;
         if (!(g.overlap > 0.0)) {
           // an open contact forgets its history
-          pairs_.touching[e] = 0;
-          pairs_.sliding[e] = 0;
-          pairs_.ft[e] = 0.0;
-          pairs_.fn[e] = 0.0;
-          pair_force_[e] = {0.0, 0.0, 0.0, 0.0};
+          touching[e] = 0;
+          sliding[e] = 0;
+          ft_of[e] = 0.0;
+          fn_of[e] = 0.0;
+          force_of[e] = {0.0, 0.0, 0.0, 0.0};
           continue;
         }
         // velocity of j's material point relative to i's: fluctuations, spins and the
         // affine field across the branch vector
         const double rjx = g.cx - lx, rjy = g.cy - ly;  // contact point from the centre of j
-        const double vrx = hj.vx - hj.omega * rjy - hi.vx + hi.omega * g.cy + L(0, 0) * lx + L(0, 1) * ly;
-        const double vry = hj.vy + hj.omega * rjx - hi.vy - hi.omega * g.cx + L(1, 0) * lx + L(1, 1) * ly;
+        const double vrx = hj.vx - hj.omega * rjy - hi.vx + hi.omega * g.cy + l00 * lx + l01 * ly;
+        const double vry = hj.vy + hj.omega * rjx - hi.vy - hi.omega * g.cx + l10 * lx + l11 * ly;
         const double vn = vrx * g.nx + vry * g.ny;
         const double vt = -vrx * g.ny + vry * g.nx;
         const double mi = hi.mass, mj = hj.mass;
-        const ContactForce f = linear_spring_slider(law_, g.overlap, vn, vt,
-                                                    pairs_.touching[e] ? pairs_.ft[e] : 0.0,
+        const ContactForce f = linear_spring_slider(law, g.overlap, vn, vt,
+                                                    touching[e] ? ft_of[e] : 0.0,
                                                     mi * mj / (mi + mj), dt);
-        pairs_.touching[e] = 1;
-        pairs_.sliding[e] = f.sliding ? 1 : 0;
-        pairs_.overlap[e] = g.overlap;
-        pairs_.fn[e] = f.fn;
-        pairs_.ft[e] = f.ft;
-        pairs_.nx[e] = g.nx;
-        pairs_.ny[e] = g.ny;
-        pairs_.cx[e] = g.cx;
-        pairs_.cy[e] = g.cy;
+        touching[e] = 1;
+        sliding[e] = f.sliding ? 1 : 0;
+        overlap_of[e] = g.overlap;
+        fn_of[e] = f.fn;
+        ft_of[e] = f.ft;
+        nx_of[e] = g.nx;
+        ny_of[e] = g.ny;
+        cx_of[e] = g.cx;
+        cy_of[e] = g.cy;
         stress.add(f.fn, f.ft, g.nx, g.ny, lx, ly, f.sliding, kn);
         // force on j; forces act at the contact point, so normal forces turn ovals
         const double fx = f.fn * g.nx - f.ft * g.ny, fy = f.fn * g.ny + f.ft * g.nx;
-        pair_force_[e] = {fx, fy, -(g.cx * fy - g.cy * fx), rjx * fy - rjy * fx};
+        force_of[e] = {fx, fy, -(g.cx * fy - g.cy * fx), rjx * fy - rjy * fx};
       }
       stress_chunks_[c] = stress;
     }

@@ -8,12 +8,12 @@ namespace ovallab {
 GrainGeometry grain_geometry(const OvalShape& s) {
   GrainGeometry g{};
   g.bounding_radius = s.a;
-  g.end_radius = s.end_radius;
-  g.side_radius = s.side_radius;
-  g.end_offset = s.disk ? 0.0 : s.a - s.end_radius;
-  g.side_offset = s.disk ? 0.0 : s.side_radius - s.b;
-  g.cos_alpha = std::cos(s.alpha);
-  g.sin_alpha = std::sin(s.alpha);
+  g.radius[0] = s.end_radius;
+  g.radius[1] = s.side_radius;
+  g.offset[0] = s.disk ? 0.0 : s.a - s.end_radius;
+  g.offset[1] = s.disk ? 0.0 : s.b - s.side_radius;
+  g.cos_half[0] = s.disk ? -1.0 : std::cos(s.alpha);
+  g.cos_half[1] = std::sin(s.alpha);
   g.disk = s.disk ? 1 : 0;
   return g;
 }

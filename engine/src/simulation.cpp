@@ -121,24 +121,27 @@ void Simulation::evaluate() {
 
 inline void Simulation::net_force(std::size_t p, double& fx, double& fy, double& tq,
                                   std::int32_t& touching) const {
-  fx = fy = tq = 0.0;
-  touching = 0;
-  for (std::int32_t k = pairs_.adj_start[p]; k < pairs_.adj_start[p + 1]; ++k) {
-    const std::int32_t entry = pairs_.adj[k];
-    const std::int32_t pe = entry >> 1;
-    if (!pairs_.touching[pe]) continue;
-    ++touching;
-    const PairForce& f = pair_force_[pe];
-    if (entry & 1) {
-      fx += f.fx;
-      fy += f.fy;
-      tq += f.tq_j;
-    } else {
-      fx -= f.fx;
-      fy -= f.fy;
-      tq += f.tq_i;
-    }
+  // branch-free: an open pair holds a zero force, and the sign and the torque are picked
+  // by the entry's low bit (x + (-1 y) is x - y exactly)
+  double sx = 0.0, sy = 0.0, st = 0.0;
+  std::int32_t count = 0;
+  const std::int32_t* adj = pairs_.adj.data();
+  const std::uint8_t* open = pairs_.touching.data();
+  const PairForce* force = pair_force_.data();
+  for (std::int32_t k = pairs_.adj_start[p], k1 = pairs_.adj_start[p + 1]; k < k1; ++k) {
+    const std::int32_t entry = adj[k];
+    const std::int32_t pe = entry >> 1, is_j = entry & 1;
+    const PairForce& f = force[pe];
+    const double sign = is_j ? 1.0 : -1.0;
+    count += open[pe];
+    sx += sign * f.fx;
+    sy += sign * f.fy;
+    st += f.tq[is_j];
   }
+  fx = sx;
+  fy = sy;
+  tq = st;
+  touching = count;
 }
 
 void Simulation::sum_grain_forces() {
@@ -167,24 +170,47 @@ void Simulation::integrate(double dex, double dey) {
   const DampingMode mode = material_.damping;
   const double alpha = mode == DampingMode::Local ? material_.damping_coefficient : 0.0;
   const double c_half = 0.5 * global_damping_rate_ * dt;
+  // raw pointers: the loop is long, and the compiler keeps them in registers only when it
+  // need not reload them through this after each store
+  double* __restrict sx = state_.sx.data();
+  double* __restrict sy = state_.sy.data();
+  double* __restrict theta = state_.theta.data();
+  double* __restrict cos_t = state_.cos_theta.data();
+  double* __restrict sin_t = state_.sin_theta.data();
+  double* __restrict vx_of = state_.vx.data();
+  double* __restrict vy_of = state_.vy.data();
+  double* __restrict w_of = state_.omega.data();
+  double* __restrict fx_of = state_.fx.data();
+  double* __restrict fy_of = state_.fy.data();
+  double* __restrict tq_of = state_.torque.data();
+  std::int32_t* __restrict touching_of = state_.n_contacts.data();
+  double* __restrict disp_x = disp_x_.data();
+  double* __restrict disp_y = disp_y_.data();
+  GrainHot* __restrict hot = hot_.data();
+  const double* __restrict inv_mass = particles_.inv_mass.data();
+  const double* __restrict inv_inertia = particles_.inv_inertia.data();
+  const double* __restrict mass = particles_.mass_kg.data();
+  const double* __restrict runaway2 = runaway2_.data();
+  const double h00 = H_new_inv(0, 0), h01 = H_new_inv(0, 1), h10 = H_new_inv(1, 0), h11 = H_new_inv(1, 1);
   pool_->parallel_for(chunks, [&](std::size_t c0, std::size_t c1) {  // chunks of 1024 grains
     for (std::size_t c = c0; c < c1; ++c) {
       double worst = 0.0;
+      std::int32_t first_bad = -1;
       const std::size_t p1 = std::min(n, (c + 1) * kChunk);
       for (std::size_t p = c * kChunk; p < p1; ++p) {
         double fx, fy, tq;
-        net_force(p, fx, fy, tq, state_.n_contacts[p]);
-        state_.fx[p] = fx;
-        state_.fy[p] = fy;
-        state_.torque[p] = tq;
-        double vx = state_.vx[p], vy = state_.vy[p], w = state_.omega[p];
+        net_force(p, fx, fy, tq, touching_of[p]);
+        fx_of[p] = fx;
+        fy_of[p] = fy;
+        tq_of[p] = tq;
+        double vx = vx_of[p], vy = vy_of[p], w = w_of[p];
         if (alpha > 0.0) {
           // local damping opposes the fluctuating motion, with the force's magnitude
           fx -= alpha * std::fabs(fx) * sign(vx);
           fy -= alpha * std::fabs(fy) * sign(vy);
           tq -= alpha * std::fabs(tq) * sign(w);
         }
-        const double im = particles_.inv_mass[p], ii = particles_.inv_inertia[p];
+        const double im = inv_mass[p], ii = inv_inertia[p];
         if (c_half > 0.0) {
           // mass-proportional damping, time-centred
           const double k = 1.0 / (1.0 + c_half);
@@ -197,13 +223,14 @@ void Simulation::integrate(double dex, double dey) {
           w += tq * ii * dt;
         }
         const double dx = vx * dt, dy = vy * dt;
-        state_.vx[p] = vx;
-        state_.vy[p] = vy;
-        state_.omega[p] = w;
-        state_.sx[p] += H_new_inv(0, 0) * dx + H_new_inv(0, 1) * dy;
-        state_.sy[p] += H_new_inv(1, 0) * dx + H_new_inv(1, 1) * dy;
+        vx_of[p] = vx;
+        vy_of[p] = vy;
+        w_of[p] = w;
+        const double x = sx[p] + (h00 * dx + h01 * dy), y = sy[p] + (h10 * dx + h11 * dy);
+        sx[p] = x;
+        sy[p] = y;
         const double turn = w * dt;
-        state_.theta[p] += turn;
+        theta[p] += turn;
         // turn the orientation by the step's rotation: Taylor series to round-off for the
         // small angles of quasi-static steps, sincos otherwise; one Newton step keeps it unit
         double ct, st;
@@ -214,25 +241,25 @@ void Simulation::integrate(double dex, double dey) {
         } else {
           sincos(turn, &st, &ct);
         }
-        const double c0 = state_.cos_theta[p], s0 = state_.sin_theta[p];
-        double c1 = c0 * ct - s0 * st, s1 = s0 * ct + c0 * st;
-        const double k = 1.5 - 0.5 * (c1 * c1 + s1 * s1);
-        c1 *= k;
-        s1 *= k;
-        state_.cos_theta[p] = c1;
-        state_.sin_theta[p] = s1;
+        const double c_old = cos_t[p], s_old = sin_t[p];
+        double cn = c_old * ct - s_old * st, sn = s_old * ct + c_old * st;
+        const double k = 1.5 - 0.5 * (cn * cn + sn * sn);
+        cn *= k;
+        sn *= k;
+        cos_t[p] = cn;
+        sin_t[p] = sn;
         // the next contact pass reads the grain from here
-        hot_[p] = {state_.sx[p], state_.sy[p], c1, s1, vx, vy, w, particles_.mass_kg[p]};
-        disp_x_[p] += dx;
-        disp_y_[p] += dy;
-        const double d2 = disp_x_[p] * disp_x_[p] + disp_y_[p] * disp_y_[p];
-        worst = std::max(worst, d2);
+        hot[p] = {x, y, cn, sn, vx, vy, w, mass[p]};
+        const double ux = disp_x[p] + dx, uy = disp_y[p] + dy;
+        disp_x[p] = ux;
+        disp_y[p] = uy;
+        worst = std::max(worst, ux * ux + uy * uy);
         // a NaN, or a grain that jumps a tenth of its half-height in one step, is a blow-up
-        if (bad[c] < 0 && (!std::isfinite(vx + vy + w + state_.sx[p] + state_.sy[p]) ||
-                           dx * dx + dy * dy > runaway2_[p]))
-          bad[c] = static_cast<std::int32_t>(p);
+        if (first_bad < 0 && (!std::isfinite(vx + vy + w + x + y) || dx * dx + dy * dy > runaway2[p]))
+          first_bad = static_cast<std::int32_t>(p);
       }
       max_disp[c] = worst;
+      bad[c] = first_bad;
     }
   }, 2);
   for (std::size_t c = 0; c < chunks; ++c) {

@@ -27,13 +27,13 @@ struct WorldArc {
 
 // arc `index` of a grain centred at (ox, oy) with orientation cos/sin c, s
 inline WorldArc arc_in_world(const GrainGeometry& g, double c, double s, double ox, double oy, int index) {
-  const double eo = g.end_offset, so = g.side_offset;
-  switch (index) {
-    case 0: return {ox + eo * c, oy + eo * s, g.end_radius, c, s, g.disk ? -1.0 : g.cos_alpha, 0};
-    case 1: return {ox + so * s, oy - so * c, g.side_radius, -s, c, g.sin_alpha, 1};
-    case 2: return {ox - eo * c, oy - eo * s, g.end_radius, -c, -s, g.cos_alpha, 2};
-    default: return {ox - so * s, oy + so * c, g.side_radius, s, -c, g.sin_alpha, 3};
-  }
+  // the arc's axis in the grain's frame: (1, 0), (0, 1), (-1, 0), (0, -1)
+  static constexpr double kAxisX[4] = {1.0, 0.0, -1.0, 0.0}, kAxisY[4] = {0.0, 1.0, 0.0, -1.0};
+  const double bx = kAxisX[index], by = kAxisY[index];
+  const double ux = c * bx - s * by, uy = s * bx + c * by;
+  const int k = index & 1;
+  const double off = g.offset[k];
+  return {ox + off * ux, oy + off * uy, g.radius[k], ux, uy, g.cos_half[k], index};
 }
 
 // the arcs of a grain that can face direction (dx, dy): only those whose normal range
@@ -46,11 +46,12 @@ inline int facing_arcs(const GrainGeometry& g, double c, double s, double ox, do
   }
   const double e1d = c * dx + s * dy;   // long axis . d
   const double e2d = -s * dx + c * dy;  // short axis . d
+  const double cos_alpha = g.cos_half[0], sin_alpha = g.cos_half[1];
   int n = 0;
-  if (e1d > -g.sin_alpha) out[n++] = arc_in_world(g, c, s, ox, oy, 0);
-  if (e2d > -g.cos_alpha) out[n++] = arc_in_world(g, c, s, ox, oy, 1);
-  if (e1d < g.sin_alpha) out[n++] = arc_in_world(g, c, s, ox, oy, 2);
-  if (e2d < g.cos_alpha) out[n++] = arc_in_world(g, c, s, ox, oy, 3);
+  if (e1d > -sin_alpha) out[n++] = arc_in_world(g, c, s, ox, oy, 0);
+  if (e2d > -cos_alpha) out[n++] = arc_in_world(g, c, s, ox, oy, 1);
+  if (e1d < sin_alpha) out[n++] = arc_in_world(g, c, s, ox, oy, 2);
+  if (e2d < cos_alpha) out[n++] = arc_in_world(g, c, s, ox, oy, 3);
   return n;
 }
 
@@ -58,7 +59,7 @@ inline int facing_arcs(const GrainGeometry& g, double c, double s, double ox, do
 inline int primary_arc(const GrainGeometry& g, double c, double s, double dx, double dy) {
   if (g.disk) return 0;
   const double e1d = c * dx + s * dy, e2d = -s * dx + c * dy;
-  if (std::fabs(e1d) >= g.cos_alpha) return e1d >= 0 ? 0 : 2;
+  if (std::fabs(e1d) >= g.cos_half[0]) return e1d >= 0 ? 0 : 2;
   return e2d >= 0 ? 1 : 3;
 }
 
@@ -92,7 +93,7 @@ template <bool Exhaustive = false>
                                     double ly, std::uint8_t* arc_hint = nullptr) {
   ContactGeometry out;
   out.overlap = -INFINITY;
-  const double rolling = A.end_radius + B.end_radius;
+  const double rolling = A.radius[0] + B.radius[0];
   const auto record = [&](const detail::WorldArc& u, const detail::WorldArc& v, double Dx, double Dy, double D2) {
     const double dist = std::sqrt(D2);
     out.overlap = u.radius + v.radius - dist;
@@ -127,11 +128,11 @@ template <bool Exhaustive = false>
   const double dx = lx / l, dy = ly / l;
   // disk fast path: one pair of circles
   if (A.disk && B.disk) {
-    out.overlap = A.end_radius + B.end_radius - l;
+    out.overlap = A.radius[0] + B.radius[0] - l;
     out.kept_pairs = 1;
     out.nx = dx;
     out.ny = dy;
-    const double s = 0.5 * (A.end_radius + l - B.end_radius);
+    const double s = 0.5 * (A.radius[0] + l - B.radius[0]);
     out.cx = s * dx;
     out.cy = s * dy;
     return out;

@@ -9,14 +9,15 @@
 
 namespace ovallab {
 
-// What the narrow phase reads of a grain, packed together: one cache line per grain pair.
+// What the narrow phase reads of a grain, packed together: one cache line per grain. Arcs
+// are numbered 0 right end, 1 top side, 2 left end, 3 bottom side; arc k's axis is the long
+// axis turned by k quarter turns, and its data sit at [k & 1] (0 ends, 1 sides), so an arc
+// is found by arithmetic, not by a branch the predictor cannot learn.
 struct GrainGeometry {
   double bounding_radius;  // a (m)
-  double end_radius;       // r (m)
-  double side_radius;      // R (m)
-  double end_offset;       // a - r: end-arc centres at +-end_offset along the long axis (m)
-  double side_offset;      // R - b: side-arc centres at -+side_offset across it (m)
-  double cos_alpha, sin_alpha;
+  double radius[2];        // arc radii: r (ends), R (sides) (m)
+  double offset[2];        // arc centre along the arc's axis: a - r (ends), b - R <= 0 (sides) (m)
+  double cos_half[2];      // cos of the half-angle: cos alpha (ends; -1 for a disk), sin alpha (sides)
   std::uint8_t disk;
 };
 

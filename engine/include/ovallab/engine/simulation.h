@@ -148,8 +148,8 @@ class Simulation {
   bool hot_stale_ = true;
   // what a pair gives its grains, read by the sum over each grain's pairs
   struct PairForce {
-    double fx, fy;        // force on j (on i: minus it) (N)
-    double tq_i, tq_j;    // torques on i and j (N m)
+    double fx, fy;  // force on j (on i: minus it) (N)
+    double tq[2];   // torques on i and on j (N m)
   };
   std::vector<PairForce> pair_force_;
   std::vector<StressSum> stress_chunks_;
