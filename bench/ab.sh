@@ -5,14 +5,16 @@
 #   bench/ab.sh A/engine_bench B/engine_bench [ROUNDS [STEPS [AR]]]
 set -euo pipefail
 a=$1 b=$2 rounds=${3:-6} steps=${4:-1000} ar=${5:-1.43}
-cache=${TMPDIR:-/tmp}/ovallab_bench_ar$ar
-"$a" 10 1 "$ar" "$cache" >/dev/null  # prepares the state once
+# each build keeps its own prepared state (checkpoint formats may differ); preparing is
+# deterministic, so both time the same state
+cache_of() { echo "${TMPDIR:-/tmp}/ovallab_bench_ar${ar}_$(md5sum "$1" | cut -c1-12)"; }
+for bin in "$a" "$b"; do "$bin" 10 1 "$ar" "$(cache_of "$bin")" >/dev/null; done
 declare -A r
 for ((k = 0; k < rounds; ++k)); do
   for who in a b; do
     bin=${!who}
     while read -r t rate; do r[$who$t]+="$rate "; done < <(
-      "$bin" "$steps" 1 "$ar" "$cache" | sed -n 's/^threads \([12]\): median \([^ ]*\).*/\1 \2/p')
+      "$bin" "$steps" 1 "$ar" "$(cache_of "$bin")" | sed -n 's/^threads \([12]\): median \([^ ]*\).*/\1 \2/p')
   done
 done
 median() { tr ' ' '\n' | grep . | sort -g | awk '{v[NR]=$1} END {print v[int((NR+1)/2)]}'; }

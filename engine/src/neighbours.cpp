@@ -76,7 +76,6 @@ void build_pairs(const ParticleTable& particles, ParticleState& state, const Per
   const Eigen::Matrix2d& H = cell.H;
   const bool diagonal = cell.is_diagonal();
   PairList next;
-  next.adj_start.assign(n + 1, 0);
   struct Candidate {
     std::int32_t j, kx, ky;
   };
@@ -152,20 +151,20 @@ void build_pairs(const ParticleTable& particles, ParticleState& state, const Per
     }
   }
 
-  // gather lists in increasing pair order, so each grain sums its forces in a fixed order
-  std::vector<std::int32_t> count(n + 1, 0);
+  // gather lists (see pairs.h)
+  next.i_start.assign(n + 1, 0);
+  next.j_start.assign(n + 1, 0);
   for (std::size_t e = 0; e < m; ++e) {
-    ++count[next.i[e] + 1];
-    ++count[next.j[e] + 1];
+    ++next.i_start[next.i[e] + 1];
+    ++next.j_start[next.j[e] + 1];
   }
-  for (std::size_t p = 0; p < n; ++p) count[p + 1] += count[p];
-  next.adj_start = count;
-  next.adj.assign(2 * m, 0);
-  std::vector<std::int32_t> fill(count.begin(), count.end() - 1);
-  for (std::size_t e = 0; e < m; ++e) {
-    next.adj[fill[next.i[e]]++] = static_cast<std::int32_t>(2 * e);
-    next.adj[fill[next.j[e]]++] = static_cast<std::int32_t>(2 * e + 1);
+  for (std::size_t p = 0; p < n; ++p) {
+    next.i_start[p + 1] += next.i_start[p];
+    next.j_start[p + 1] += next.j_start[p];
   }
+  next.j_pairs.assign(m, 0);
+  std::vector<std::int32_t> fill(next.j_start.begin(), next.j_start.end() - 1);
+  for (std::size_t e = 0; e < m; ++e) next.j_pairs[fill[next.j[e]]++] = static_cast<std::int32_t>(e);
   pairs = std::move(next);
 }
 

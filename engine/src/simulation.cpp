@@ -12,7 +12,8 @@ namespace {
 
 constexpr std::size_t kChunk = 1024;  // fixed chunks for reductions over grains
 
-inline double sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+// branch-free: velocities change sign at random from grain to grain
+inline double sign(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
 
 }  // namespace
 
@@ -121,22 +122,26 @@ void Simulation::evaluate() {
 
 inline void Simulation::net_force(std::size_t p, double& fx, double& fy, double& tq,
                                   std::int32_t& touching) const {
-  // branch-free: an open pair holds a zero force, and the sign and the torque are picked
-  // by the entry's low bit (x + (-1 y) is x - y exactly)
+  // an open pair holds a zero force: no test, only a count
   double sx = 0.0, sy = 0.0, st = 0.0;
   std::int32_t count = 0;
-  const std::int32_t* adj = pairs_.adj.data();
   const std::uint8_t* open = pairs_.touching.data();
   const PairForce* force = pair_force_.data();
-  for (std::int32_t k = pairs_.adj_start[p], k1 = pairs_.adj_start[p + 1]; k < k1; ++k) {
-    const std::int32_t entry = adj[k];
-    const std::int32_t pe = entry >> 1, is_j = entry & 1;
-    const PairForce& f = force[pe];
-    const double sign = is_j ? 1.0 : -1.0;
-    count += open[pe];
-    sx += sign * f.fx;
-    sy += sign * f.fy;
-    st += f.tq[is_j];
+  const std::int32_t* j_pairs = pairs_.j_pairs.data();
+  for (std::int32_t k = pairs_.j_start[p], k1 = pairs_.j_start[p + 1]; k < k1; ++k) {
+    const std::int32_t e = j_pairs[k];
+    const PairForce& f = force[e];
+    count += open[e];
+    sx += f.fx;
+    sy += f.fy;
+    st += f.tq[1];
+  }
+  for (std::int32_t e = pairs_.i_start[p], e1 = pairs_.i_start[p + 1]; e < e1; ++e) {
+    const PairForce& f = force[e];
+    count += open[e];
+    sx -= f.fx;
+    sy -= f.fy;
+    st += f.tq[0];
   }
   fx = sx;
   fy = sy;

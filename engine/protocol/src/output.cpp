@@ -156,7 +156,7 @@ void write_manifest(const std::string& run_dir, const Scene& scene, const Simula
 
 namespace {
 
-constexpr char kMagic[8] = {'O', 'V', 'L', 'C', 'K', 'P', 'T', '1'};
+constexpr char kMagic[8] = {'O', 'V', 'L', 'C', 'K', 'P', 'T', '2'};
 
 struct BinOut {
   std::string buf;
@@ -205,7 +205,7 @@ void visit(IO& io, S& s, P& pr) {
   for (auto* v : {&s.sx, &s.sy, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.torque})
     io.vec(*v);
   io.vec(s.n_contacts);
-  for (auto* v : {&pr.i, &pr.j, &pr.kx, &pr.ky, &pr.adj_start, &pr.adj}) io.vec(*v);
+  for (auto* v : {&pr.i, &pr.j, &pr.kx, &pr.ky, &pr.i_start, &pr.j_start, &pr.j_pairs}) io.vec(*v);
   io.vec(pr.ft);
   io.vec(pr.touching);
   io.vec(pr.sliding);

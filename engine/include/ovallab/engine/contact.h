@@ -1,6 +1,7 @@
 // Narrow phase and contact law: small pure functions, inlined into the force loop.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -190,13 +191,11 @@ inline ContactForce linear_spring_slider(const ContactLaw& law, double overlap, 
   if (law.dashpot_ratio > 0.0) fn -= 2.0 * law.dashpot_ratio * std::sqrt(m_eff * law.kn) * vn;
   f.fn = fn > 0.0 ? fn : 0.0;
   if (law.friction > 0.0) {
-    double ft = ft_old - law.kt * vt * dt;
+    const double ft = ft_old - law.kt * vt * dt;
     const double cap = law.friction * f.fn;
-    if (std::fabs(ft) > cap) {
-      ft = std::copysign(cap, ft);
-      f.sliding = true;
-    }
-    f.ft = ft;
+    // the cap as a clamp, not a branch: which contacts slide is not predictable
+    f.sliding = std::fabs(ft) > cap;
+    f.ft = std::min(std::max(ft, -cap), cap);
   }
   return f;
 }

@@ -22,9 +22,11 @@ struct PairList {
   std::vector<double> overlap, fn, nx, ny;
   std::vector<double> cx, cy;          // contact point relative to the centre of i (m)
   std::vector<double> lx, ly;          // branch vector, centre of i to image of j (m)
-  // gather lists: for grain p, the entries adj[adj_start[p] .. adj_start[p+1]) hold
-  // 2 * pair + (p is j), in increasing pair order
-  std::vector<std::int32_t> adj_start, adj;
+  // gather lists. Pairs are sorted by i, so grain p is i of the pairs [i_start[p],
+  // i_start[p+1]); it is j of the pairs j_pairs[j_start[p] .. j_start[p+1]), in increasing
+  // order. Those all have i < p and come before the first, so the j list then the i range
+  // visits p's pairs in increasing pair order: a fixed order of summation.
+  std::vector<std::int32_t> i_start, j_start, j_pairs;
 
   std::size_t size() const { return i.size(); }
   void resize(std::size_t n);
