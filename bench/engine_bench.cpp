@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
   const Simulation::Snapshot snap = prep.save();
   std::printf("hardware threads: %u\n", std::thread::hardware_concurrency());
   std::vector<std::vector<double>> rates(2);
+  std::int64_t builds[2] = {0, 0};
   for (int r = 0; r < repeats; ++r) {
     for (int threads : {1, 2}) {
       EngineOptions ot = o;
@@ -77,13 +78,14 @@ int main(int argc, char** argv) {
       sim.run(steps);
       const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       rates[threads - 1].push_back(8192.0 * steps / sec);
+      if (r == 0) builds[threads - 1] = sim.neighbour_stats().builds - snap.builds;
     }
   }
   for (int t = 0; t < 2; ++t) {
     auto v = rates[t];
     std::sort(v.begin(), v.end());
-    std::printf("threads %d: median %.3g particle-steps/s (min %.3g, max %.3g, %d runs of %d steps)\n",
-                t + 1, v[v.size() / 2], v.front(), v.back(), repeats, steps);
+    std::printf("threads %d: median %.3g particle-steps/s (min %.3g, max %.3g, %d runs of %d steps, %lld neighbour-list builds per run)\n",
+                t + 1, v[v.size() / 2], v.front(), v.back(), repeats, steps, static_cast<long long>(builds[t]));
   }
   return 0;
 }

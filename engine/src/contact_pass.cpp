@@ -1,5 +1,6 @@
 // The pair loop of a step: narrow phase, contact law and the stress, in one pass.
 #include <algorithm>
+#include <type_traits>
 
 #include "ovallab/engine/simulation.h"
 
@@ -47,62 +48,73 @@ void Simulation::contact_pass() {
   const GrainGeometry* __restrict geometry = particles_.geometry.data();
   const double h00 = H(0, 0), h01 = H(0, 1), h10 = H(1, 0), h11 = H(1, 1);
   const double l00 = L(0, 0), l01 = L(0, 1), l10 = L(1, 0), l11 = L(1, 1);
+  // the biaxial protocol keeps the cell rectangular: its terms in h01, h10, l01, l10 are
+  // zeros, and dropping them changes no bit
+  const bool rectangular = h01 == 0.0 && h10 == 0.0 && l01 == 0.0 && l10 == 0.0;
   // pairs are independent; each chunk of pairs adds its contacts' stress in pair order
+  const auto chunk = [&](auto rectangular_cell, std::size_t c) {
+    constexpr bool kRect = decltype(rectangular_cell)::value;
+    StressSum stress;
+    const std::size_t e_end = std::min(m, (c + 1) * kStressChunk);
+    for (std::size_t e = c * kStressChunk; e < e_end; ++e) {
+      const int i = pi[e], j = pj[e];
+      const GrainHot& hi = hot[i];
+      const GrainHot& hj = hot[j];
+      const double dsx = hj.sx + pkx[e] - hi.sx;
+      const double dsy = hj.sy + pky[e] - hi.sy;
+      const double lx = kRect ? h00 * dsx : h00 * dsx + h01 * dsy;
+      const double ly = kRect ? h11 * dsy : h10 * dsx + h11 * dsy;
+      const GrainGeometry& gi = geometry[i];
+      const GrainGeometry& gj = geometry[j];
+      const double reach = gi.bounding_radius + gj.bounding_radius;
+      ContactGeometry g;
+      g.overlap = -1.0;
+      if (lx * lx + ly * ly < reach * reach)
+        g = oval_contact(gi, hi.cos_t, hi.sin_t, gj, hj.cos_t, hj.sin_t, lx, ly, &arcs[e]);
+      lx_of[e] = lx;
+      ly_of[e] = ly;
+      if (!(g.overlap > 0.0)) {
+        // an open contact forgets its history
+        touching[e] = 0;
+        sliding[e] = 0;
+        ft_of[e] = 0.0;
+        fn_of[e] = 0.0;
+        force_of[e] = {0.0, 0.0, 0.0, 0.0};
+        continue;
+      }
+      // velocity of j's material point relative to i's: fluctuations, spins and the
+      // affine field across the branch vector
+      const double rjx = g.cx - lx, rjy = g.cy - ly;  // contact point from the centre of j
+      const double vrx = hj.vx - hj.omega * rjy - hi.vx + hi.omega * g.cy +
+                         (kRect ? l00 * lx : l00 * lx + l01 * ly);
+      const double vry = hj.vy + hj.omega * rjx - hi.vy - hi.omega * g.cx +
+                         (kRect ? l11 * ly : l10 * lx + l11 * ly);
+      const double vn = vrx * g.nx + vry * g.ny;
+      const double vt = -vrx * g.ny + vry * g.nx;
+      const double mi = hi.mass, mj = hj.mass;
+      const ContactForce f = linear_spring_slider(law, g.overlap, vn, vt,
+                                                  touching[e] ? ft_of[e] : 0.0,
+                                                  mi * mj / (mi + mj), dt);
+      touching[e] = 1;
+      sliding[e] = f.sliding ? 1 : 0;
+      overlap_of[e] = g.overlap;
+      fn_of[e] = f.fn;
+      ft_of[e] = f.ft;
+      nx_of[e] = g.nx;
+      ny_of[e] = g.ny;
+      cx_of[e] = g.cx;
+      cy_of[e] = g.cy;
+      stress.add(f.fn, f.ft, g.nx, g.ny, lx, ly, f.sliding, kn);
+      // force on j; forces act at the contact point, so normal forces turn ovals
+      const double fx = f.fn * g.nx - f.ft * g.ny, fy = f.fn * g.ny + f.ft * g.nx;
+      force_of[e] = {fx, fy, -(g.cx * fy - g.cy * fx), rjx * fy - rjy * fx};
+    }
+    stress_chunks_[c] = stress;
+  };
   pool_->parallel_for(chunks, [&](std::size_t c0, std::size_t c1) {
     for (std::size_t c = c0; c < c1; ++c) {
-      StressSum stress;
-      const std::size_t e_end = std::min(m, (c + 1) * kStressChunk);
-      for (std::size_t e = c * kStressChunk; e < e_end; ++e) {
-        const int i = pi[e], j = pj[e];
-        const GrainHot& hi = hot[i];
-        const GrainHot& hj = hot[j];
-        const double dsx = hj.sx + pkx[e] - hi.sx;
-        const double dsy = hj.sy + pky[e] - hi.sy;
-        const double lx = h00 * dsx + h01 * dsy, ly = h10 * dsx + h11 * dsy;
-        const GrainGeometry& gi = geometry[i];
-        const GrainGeometry& gj = geometry[j];
-        const double reach = gi.bounding_radius + gj.bounding_radius;
-        ContactGeometry g;
-        g.overlap = -1.0;
-        if (lx * lx + ly * ly < reach * reach)
-          g = oval_contact(gi, hi.cos_t, hi.sin_t, gj, hj.cos_t, hj.sin_t, lx, ly, &arcs[e]);
-        lx_of[e] = lx;
-        ly_of[e] = ly;
-        if (!(g.overlap > 0.0)) {
-          // an open contact forgets its history
-          touching[e] = 0;
-          sliding[e] = 0;
-          ft_of[e] = 0.0;
-          fn_of[e] = 0.0;
-          force_of[e] = {0.0, 0.0, 0.0, 0.0};
-          continue;
-        }
-        // velocity of j's material point relative to i's: fluctuations, spins and the
-        // affine field across the branch vector
-        const double rjx = g.cx - lx, rjy = g.cy - ly;  // contact point from the centre of j
-        const double vrx = hj.vx - hj.omega * rjy - hi.vx + hi.omega * g.cy + l00 * lx + l01 * ly;
-        const double vry = hj.vy + hj.omega * rjx - hi.vy - hi.omega * g.cx + l10 * lx + l11 * ly;
-        const double vn = vrx * g.nx + vry * g.ny;
-        const double vt = -vrx * g.ny + vry * g.nx;
-        const double mi = hi.mass, mj = hj.mass;
-        const ContactForce f = linear_spring_slider(law, g.overlap, vn, vt,
-                                                    touching[e] ? ft_of[e] : 0.0,
-                                                    mi * mj / (mi + mj), dt);
-        touching[e] = 1;
-        sliding[e] = f.sliding ? 1 : 0;
-        overlap_of[e] = g.overlap;
-        fn_of[e] = f.fn;
-        ft_of[e] = f.ft;
-        nx_of[e] = g.nx;
-        ny_of[e] = g.ny;
-        cx_of[e] = g.cx;
-        cy_of[e] = g.cy;
-        stress.add(f.fn, f.ft, g.nx, g.ny, lx, ly, f.sliding, kn);
-        // force on j; forces act at the contact point, so normal forces turn ovals
-        const double fx = f.fn * g.nx - f.ft * g.ny, fy = f.fn * g.ny + f.ft * g.nx;
-        force_of[e] = {fx, fy, -(g.cx * fy - g.cy * fx), rjx * fy - rjy * fx};
-      }
-      stress_chunks_[c] = stress;
+      if (rectangular) chunk(std::true_type{}, c);
+      else chunk(std::false_type{}, c);
     }
   }, 2);
   stress_ = total_stress(stress_chunks_.data(), chunks, cell_);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 #include "ovallab/engine/error.h"
 
@@ -197,74 +198,92 @@ void Simulation::integrate(double dex, double dey) {
   const double* __restrict mass = particles_.mass_kg.data();
   const double* __restrict runaway2 = runaway2_.data();
   const double h00 = H_new_inv(0, 0), h01 = H_new_inv(0, 1), h10 = H_new_inv(1, 0), h11 = H_new_inv(1, 1);
+  const bool rectangular = h01 == 0.0 && h10 == 0.0;  // no bit changes without its zeros
+  const auto chunk = [&](auto rectangular_cell, std::size_t c) {
+    constexpr bool kRect = decltype(rectangular_cell)::value;
+    double worst = 0.0;
+    // blow-up watch, per chunk: a NaN or an infinity anywhere makes the sum non-finite
+    double all = 0.0, jump = -1.0;
+    const std::size_t p1 = std::min(n, (c + 1) * kChunk);
+    for (std::size_t p = c * kChunk; p < p1; ++p) {
+      double fx, fy, tq;
+      net_force(p, fx, fy, tq, touching_of[p]);
+      fx_of[p] = fx;
+      fy_of[p] = fy;
+      tq_of[p] = tq;
+      double vx = vx_of[p], vy = vy_of[p], w = w_of[p];
+      if (alpha > 0.0) {
+        // local damping opposes the fluctuating motion, with the force's magnitude
+        fx -= alpha * std::fabs(fx) * sign(vx);
+        fy -= alpha * std::fabs(fy) * sign(vy);
+        tq -= alpha * std::fabs(tq) * sign(w);
+      }
+      const double im = inv_mass[p], ii = inv_inertia[p];
+      if (c_half > 0.0) {
+        // mass-proportional damping, time-centred
+        const double k = 1.0 / (1.0 + c_half);
+        vx = (vx * (1.0 - c_half) + fx * im * dt) * k;
+        vy = (vy * (1.0 - c_half) + fy * im * dt) * k;
+        w = (w * (1.0 - c_half) + tq * ii * dt) * k;
+      } else {
+        vx += fx * im * dt;
+        vy += fy * im * dt;
+        w += tq * ii * dt;
+      }
+      const double dx = vx * dt, dy = vy * dt;
+      vx_of[p] = vx;
+      vy_of[p] = vy;
+      w_of[p] = w;
+      const double x = sx[p] + (kRect ? h00 * dx : h00 * dx + h01 * dy);
+      const double y = sy[p] + (kRect ? h11 * dy : h10 * dx + h11 * dy);
+      sx[p] = x;
+      sy[p] = y;
+      const double turn = w * dt;
+      theta[p] += turn;
+      // turn the orientation by the step's rotation: Taylor series to round-off for the
+      // small angles of quasi-static steps, sincos otherwise; one Newton step keeps it unit
+      double ct, st;
+      if (std::fabs(turn) < 1e-3) {
+        const double t2 = turn * turn;
+        ct = 1.0 - t2 * (0.5 - t2 * (1.0 / 24.0));
+        st = turn * (1.0 - t2 * (1.0 / 6.0 - t2 * (1.0 / 120.0)));
+      } else {
+        sincos(turn, &st, &ct);
+      }
+      const double c_old = cos_t[p], s_old = sin_t[p];
+      double cn = c_old * ct - s_old * st, sn = s_old * ct + c_old * st;
+      const double k = 1.5 - 0.5 * (cn * cn + sn * sn);
+      cn *= k;
+      sn *= k;
+      cos_t[p] = cn;
+      sin_t[p] = sn;
+      // the next contact pass reads the grain from here
+      hot[p] = {x, y, cn, sn, vx, vy, w, mass[p]};
+      const double ux = disp_x[p] + dx, uy = disp_y[p] + dy;
+      disp_x[p] = ux;
+      disp_y[p] = uy;
+      worst = std::max(worst, ux * ux + uy * uy);
+      all += vx + vy + w + x + y;
+      jump = std::max(jump, dx * dx + dy * dy - runaway2[p]);
+    }
+    max_disp[c] = worst;
+    // a NaN, or a grain that jumps a tenth of its half-height in one step, is a blow-up:
+    // rare, so the chunk is searched for the first such grain only when it happens
+    bad[c] = -1;
+    if (!std::isfinite(all) || !(jump <= 0.0)) {
+      for (std::size_t p = c * kChunk; p < p1; ++p) {
+        const double dx = vx_of[p] * dt, dy = vy_of[p] * dt;
+        if (!std::isfinite(vx_of[p] + vy_of[p] + w_of[p] + sx[p] + sy[p]) || dx * dx + dy * dy > runaway2[p]) {
+          bad[c] = static_cast<std::int32_t>(p);
+          break;
+        }
+      }
+    }
+  };
   pool_->parallel_for(chunks, [&](std::size_t c0, std::size_t c1) {  // chunks of 1024 grains
     for (std::size_t c = c0; c < c1; ++c) {
-      double worst = 0.0;
-      std::int32_t first_bad = -1;
-      const std::size_t p1 = std::min(n, (c + 1) * kChunk);
-      for (std::size_t p = c * kChunk; p < p1; ++p) {
-        double fx, fy, tq;
-        net_force(p, fx, fy, tq, touching_of[p]);
-        fx_of[p] = fx;
-        fy_of[p] = fy;
-        tq_of[p] = tq;
-        double vx = vx_of[p], vy = vy_of[p], w = w_of[p];
-        if (alpha > 0.0) {
-          // local damping opposes the fluctuating motion, with the force's magnitude
-          fx -= alpha * std::fabs(fx) * sign(vx);
-          fy -= alpha * std::fabs(fy) * sign(vy);
-          tq -= alpha * std::fabs(tq) * sign(w);
-        }
-        const double im = inv_mass[p], ii = inv_inertia[p];
-        if (c_half > 0.0) {
-          // mass-proportional damping, time-centred
-          const double k = 1.0 / (1.0 + c_half);
-          vx = (vx * (1.0 - c_half) + fx * im * dt) * k;
-          vy = (vy * (1.0 - c_half) + fy * im * dt) * k;
-          w = (w * (1.0 - c_half) + tq * ii * dt) * k;
-        } else {
-          vx += fx * im * dt;
-          vy += fy * im * dt;
-          w += tq * ii * dt;
-        }
-        const double dx = vx * dt, dy = vy * dt;
-        vx_of[p] = vx;
-        vy_of[p] = vy;
-        w_of[p] = w;
-        const double x = sx[p] + (h00 * dx + h01 * dy), y = sy[p] + (h10 * dx + h11 * dy);
-        sx[p] = x;
-        sy[p] = y;
-        const double turn = w * dt;
-        theta[p] += turn;
-        // turn the orientation by the step's rotation: Taylor series to round-off for the
-        // small angles of quasi-static steps, sincos otherwise; one Newton step keeps it unit
-        double ct, st;
-        if (std::fabs(turn) < 1e-3) {
-          const double t2 = turn * turn;
-          ct = 1.0 - t2 * (0.5 - t2 * (1.0 / 24.0));
-          st = turn * (1.0 - t2 * (1.0 / 6.0 - t2 * (1.0 / 120.0)));
-        } else {
-          sincos(turn, &st, &ct);
-        }
-        const double c_old = cos_t[p], s_old = sin_t[p];
-        double cn = c_old * ct - s_old * st, sn = s_old * ct + c_old * st;
-        const double k = 1.5 - 0.5 * (cn * cn + sn * sn);
-        cn *= k;
-        sn *= k;
-        cos_t[p] = cn;
-        sin_t[p] = sn;
-        // the next contact pass reads the grain from here
-        hot[p] = {x, y, cn, sn, vx, vy, w, mass[p]};
-        const double ux = disp_x[p] + dx, uy = disp_y[p] + dy;
-        disp_x[p] = ux;
-        disp_y[p] = uy;
-        worst = std::max(worst, ux * ux + uy * uy);
-        // a NaN, or a grain that jumps a tenth of its half-height in one step, is a blow-up
-        if (first_bad < 0 && (!std::isfinite(vx + vy + w + x + y) || dx * dx + dy * dy > runaway2[p]))
-          first_bad = static_cast<std::int32_t>(p);
-      }
-      max_disp[c] = worst;
-      bad[c] = first_bad;
+      if (rectangular) chunk(std::true_type{}, c);
+      else chunk(std::false_type{}, c);
     }
   }, 2);
   for (std::size_t c = 0; c < chunks; ++c) {
