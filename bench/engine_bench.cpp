@@ -1,14 +1,17 @@
 // Particle-steps per second of a dense, sheared 8192-oval periodic packing (the paper's
 // sample size) on 1 and 2 threads: median of several runs, timed side by side.
 //
-//   engine_bench [STEPS [RUNS [AR [CACHE_DIR]]]]
+//   engine_bench [STEPS [RUNS [AR [CACHE_DIR [LAMMPS_DATA]]]]]
 //
 // CACHE_DIR keeps the prepared, sheared state (checkpoint.bin) so that repeated runs, say of
-// two builds in turn, skip the minute of preparation and time the same state.
+// two builds in turn, skip the minute of preparation and time the same state. LAMMPS_DATA:
+// write that state of disks (AR 1) as a LAMMPS data file and stop, for bench/lammps.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <filesystem>
 #include <string>
 #include <thread>
@@ -19,6 +22,37 @@
 #include "ovallab/protocol/output.h"
 
 using namespace ovallab;
+
+namespace {
+
+// atom_style sphere: id type diameter density x y z. LAMMPS takes the mass of a sphere even
+// in 2d, so the density is set to give each grain ovallab's mass (disk area x thickness x
+// density); fix nve/sphere disc then gives the disk's moment of inertia, m r^2 / 2
+int write_lammps_data(const char* path, const Simulation& sim) {
+  const auto& pt = sim.particles();
+  const auto& st = sim.state();
+  for (const auto& g : pt.shape)
+    if (!g.disk) {
+      std::fprintf(stderr, "LAMMPS has no four-arc ovals: export a disk packing (AR 1)\n");
+      return 2;
+    }
+  const auto& H = sim.cell().H;
+  std::ofstream out(path);
+  out.precision(17);
+  out << "ovallab engine_bench: " << pt.size() << " disks, the sheared state it times\n\n"
+      << pt.size() << " atoms\n1 atom types\n\n0 " << H(0, 0) << " xlo xhi\n0 " << H(1, 1)
+      << " ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n";
+  for (std::size_t p = 0; p < pt.size(); ++p) {
+    const double sx = st.sx[p] - std::floor(st.sx[p]), sy = st.sy[p] - std::floor(st.sy[p]);
+    const double r = pt.shape[p].a, sphere = 4.0 / 3.0 * M_PI * r * r * r;
+    out << p + 1 << " 1 " << 2.0 * r << ' ' << pt.mass_kg[p] / sphere << ' '
+        << H(0, 0) * sx << ' ' << H(1, 1) * sy << " 0\n";
+  }
+  std::printf("wrote %s\n", path);
+  return out ? 0 : 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   const int steps = argc > 1 ? std::atoi(argv[1]) : 2000;
@@ -62,6 +96,7 @@ int main(int argc, char** argv) {
   std::printf("sheared state: p = %.1f kPa, Z = %.2f, %zu candidate pairs, e = %.4f\n",
               mean_stress_p(prep.stress().sigma) / 1e3, z.Z, prep.pairs().size(),
               void_ratio(prep.cell(), prep.particles()));
+  if (argc > 5) return write_lammps_data(argv[5], prep);
   const Simulation::Snapshot snap = prep.save();
   std::printf("hardware threads: %u\n", std::thread::hardware_concurrency());
   std::vector<std::vector<double>> rates(2);

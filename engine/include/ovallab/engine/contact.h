@@ -76,6 +76,41 @@ inline bool inside_range(const WorldArc& a, double Dx, double Dy, double D2) {
 
 }  // namespace detail
 
+// The contact by arcs ia of A and ib of B, if they give it (see oval_contact below): true
+// with the geometry in out when both arcs' normal ranges hold the line of their centres and
+// the overlap is at most the rolling radius r_A + r_B; false when the pair must be searched.
+// Scalar locals only, for the force loop's common case: a contact keeps its arcs.
+[[gnu::always_inline]] inline bool kept_arc_contact(const GrainGeometry& A, double ca, double sa,
+                                                   const GrainGeometry& B, double cb, double sb,
+                                                   double lx, double ly, int ia, int ib,
+                                                   ContactGeometry& out) {
+  static constexpr double kAxisX[4] = {1.0, 0.0, -1.0, 0.0}, kAxisY[4] = {0.0, 1.0, 0.0, -1.0};
+  const int ka = ia & 1, kb = ib & 1;
+  const double uax = ca * kAxisX[ia] - sa * kAxisY[ia], uay = sa * kAxisX[ia] + ca * kAxisY[ia];
+  const double ubx = cb * kAxisX[ib] - sb * kAxisY[ib], uby = sb * kAxisX[ib] + cb * kAxisY[ib];
+  const double acx = 0.0 + A.offset[ka] * uax, acy = 0.0 + A.offset[ka] * uay;
+  const double bcx = lx + B.offset[kb] * ubx, bcy = ly + B.offset[kb] * uby;
+  const double Dx = bcx - acx, Dy = bcy - acy, D2 = Dx * Dx + Dy * Dy;
+  if (!(D2 > 0.0)) return false;
+  constexpr double kSlack = 1e-12;  // as in detail::inside_range
+  const double cha = A.cos_half[ka], chb = B.cos_half[kb];
+  const double dua = Dx * uax + Dy * uay, dub = -Dx * ubx + -Dy * uby;
+  if (!(cha < 0.0 || (dua >= 0.0 && dua * dua >= (cha * cha - kSlack) * D2))) return false;
+  if (!(chb < 0.0 || (dub >= 0.0 && dub * dub >= (chb * chb - kSlack) * D2))) return false;
+  const double ra = A.radius[ka], rb = B.radius[kb];
+  const double dist = std::sqrt(D2);
+  const double overlap = ra + rb - dist;
+  if (!(overlap <= A.radius[0] + B.radius[0])) return false;
+  out.overlap = overlap;
+  out.nx = Dx / dist;
+  out.ny = Dy / dist;
+  const double s = 0.5 * (ra + dist - rb);
+  out.cx = acx + s * out.nx;
+  out.cy = acy + s * out.ny;
+  out.kept_pairs = 1;
+  return true;
+}
+
 // Contact of grain A (centre at the origin, orientation cos/sin ca, sa) with grain B (centre
 // at the branch vector (lx, ly), orientation cb, sb). Over the arc pairs whose line of centres
 // lies inside both arcs' normal ranges, the contact is the one with the smallest overlap
@@ -122,7 +157,7 @@ template <bool Exhaustive = false>
   };
   // the arcs of the last step's contact: a contact keeps its arcs for many steps
   if (!Exhaustive && arc_hint && *arc_hint != kNoArcs && !(A.disk && B.disk) &&
-      try_pair(*arc_hint >> 2, *arc_hint & 3))
+      kept_arc_contact(A, ca, sa, B, cb, sb, lx, ly, *arc_hint >> 2, *arc_hint & 3, out))
     return out;
   const double l = std::sqrt(lx * lx + ly * ly);
   if (l == 0.0) return out;
