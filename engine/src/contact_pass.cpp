@@ -16,6 +16,10 @@ void Simulation::gather_hot() {
   hot_stale_ = false;
 }
 
+namespace {
+constexpr std::size_t kBlock = 64;  // pairs per block of the two loops below (L1-resident)
+}
+
 void Simulation::contact_pass() {
   if (hot_stale_) gather_hot();
   const Eigen::Matrix2d H = cell_.H, L = cell_.L;
@@ -56,58 +60,71 @@ void Simulation::contact_pass() {
     constexpr bool kRect = decltype(rectangular_cell)::value;
     StressSum stress;
     const std::size_t e_end = std::min(m, (c + 1) * kStressChunk);
-    for (std::size_t e = c * kStressChunk; e < e_end; ++e) {
-      const int i = pi[e], j = pj[e];
-      const GrainHot& hi = hot[i];
-      const GrainHot& hj = hot[j];
-      const double dsx = hj.sx + pkx[e] - hi.sx;
-      const double dsy = hj.sy + pky[e] - hi.sy;
-      const double lx = kRect ? h00 * dsx : h00 * dsx + h01 * dsy;
-      const double ly = kRect ? h11 * dsy : h10 * dsx + h11 * dsy;
-      const GrainGeometry& gi = geometry[i];
-      const GrainGeometry& gj = geometry[j];
-      const double reach = gi.bounding_radius + gj.bounding_radius;
-      ContactGeometry g;
-      g.overlap = -1.0;
-      if (lx * lx + ly * ly < reach * reach)
-        g = oval_contact(gi, hi.cos_t, hi.sin_t, gj, hj.cos_t, hj.sin_t, lx, ly, &arcs[e]);
-      lx_of[e] = lx;
-      ly_of[e] = ly;
-      if (!(g.overlap > 0.0)) {
-        // an open contact forgets its history
-        touching[e] = 0;
-        sliding[e] = 0;
-        ft_of[e] = 0.0;
-        fn_of[e] = 0.0;
-        force_of[e] = {0.0, 0.0, 0.0, 0.0};
-        continue;
+    // two loops over each block of pairs: the geometry, then the contact law. Each pair's
+    // work is one long chain (sqrt, division, then the law); split in two, each loop is
+    // short enough that the processor overlaps the chains of several pairs
+    for (std::size_t e0 = c * kStressChunk; e0 < e_end; e0 += kBlock) {
+      const std::size_t e1 = std::min(e_end, e0 + kBlock);
+      for (std::size_t e = e0; e < e1; ++e) {
+        const int i = pi[e], j = pj[e];
+        const GrainHot& hi = hot[i];
+        const GrainHot& hj = hot[j];
+        const double dsx = hj.sx + pkx[e] - hi.sx;
+        const double dsy = hj.sy + pky[e] - hi.sy;
+        const double lx = kRect ? h00 * dsx : h00 * dsx + h01 * dsy;
+        const double ly = kRect ? h11 * dsy : h10 * dsx + h11 * dsy;
+        const GrainGeometry& gi = geometry[i];
+        const GrainGeometry& gj = geometry[j];
+        const double reach = gi.bounding_radius + gj.bounding_radius;
+        ContactGeometry g;
+        g.overlap = -1.0;
+        if (lx * lx + ly * ly < reach * reach)
+          g = oval_contact(gi, hi.cos_t, hi.sin_t, gj, hj.cos_t, hj.sin_t, lx, ly, &arcs[e]);
+        lx_of[e] = lx;
+        ly_of[e] = ly;
+        overlap_of[e] = g.overlap;
+        nx_of[e] = g.nx;
+        ny_of[e] = g.ny;
+        cx_of[e] = g.cx;
+        cy_of[e] = g.cy;
       }
-      // velocity of j's material point relative to i's: fluctuations, spins and the
-      // affine field across the branch vector
-      const double rjx = g.cx - lx, rjy = g.cy - ly;  // contact point from the centre of j
-      const double vrx = hj.vx - hj.omega * rjy - hi.vx + hi.omega * g.cy +
-                         (kRect ? l00 * lx : l00 * lx + l01 * ly);
-      const double vry = hj.vy + hj.omega * rjx - hi.vy - hi.omega * g.cx +
-                         (kRect ? l11 * ly : l10 * lx + l11 * ly);
-      const double vn = vrx * g.nx + vry * g.ny;
-      const double vt = -vrx * g.ny + vry * g.nx;
-      const double mi = hi.mass, mj = hj.mass;
-      const ContactForce f = linear_spring_slider(law, g.overlap, vn, vt,
-                                                  touching[e] ? ft_of[e] : 0.0,
-                                                  mi * mj / (mi + mj), dt);
-      touching[e] = 1;
-      sliding[e] = f.sliding ? 1 : 0;
-      overlap_of[e] = g.overlap;
-      fn_of[e] = f.fn;
-      ft_of[e] = f.ft;
-      nx_of[e] = g.nx;
-      ny_of[e] = g.ny;
-      cx_of[e] = g.cx;
-      cy_of[e] = g.cy;
-      stress.add(f.fn, f.ft, g.nx, g.ny, lx, ly, f.sliding, kn);
-      // force on j; forces act at the contact point, so normal forces turn ovals
-      const double fx = f.fn * g.nx - f.ft * g.ny, fy = f.fn * g.ny + f.ft * g.nx;
-      force_of[e] = {fx, fy, -(g.cx * fy - g.cy * fx), rjx * fy - rjy * fx};
+      for (std::size_t e = e0; e < e1; ++e) {
+        const double overlap = overlap_of[e];
+        if (!(overlap > 0.0)) {
+          // an open contact forgets its history
+          touching[e] = 0;
+          sliding[e] = 0;
+          ft_of[e] = 0.0;
+          fn_of[e] = 0.0;
+          force_of[e] = {0.0, 0.0, 0.0, 0.0};
+          continue;
+        }
+        const GrainHot& hi = hot[pi[e]];
+        const GrainHot& hj = hot[pj[e]];
+        const double lx = lx_of[e], ly = ly_of[e];
+        const double nx = nx_of[e], ny = ny_of[e], cx = cx_of[e], cy = cy_of[e];
+        // velocity of j's material point relative to i's: fluctuations, spins and the
+        // affine field across the branch vector
+        const double rjx = cx - lx, rjy = cy - ly;  // contact point from the centre of j
+        const double vrx = hj.vx - hj.omega * rjy - hi.vx + hi.omega * cy +
+                           (kRect ? l00 * lx : l00 * lx + l01 * ly);
+        const double vry = hj.vy + hj.omega * rjx - hi.vy - hi.omega * cx +
+                           (kRect ? l11 * ly : l10 * lx + l11 * ly);
+        const double vn = vrx * nx + vry * ny;
+        const double vt = -vrx * ny + vry * nx;
+        const double mi = hi.mass, mj = hj.mass;
+        const ContactForce f = linear_spring_slider(law, overlap, vn, vt,
+                                                    touching[e] ? ft_of[e] : 0.0,
+                                                    mi * mj / (mi + mj), dt);
+        touching[e] = 1;
+        sliding[e] = f.sliding ? 1 : 0;
+        fn_of[e] = f.fn;
+        ft_of[e] = f.ft;
+        stress.add(f.fn, f.ft, nx, ny, lx, ly, f.sliding, kn);
+        // force on j; forces act at the contact point, so normal forces turn ovals
+        const double fx = f.fn * nx - f.ft * ny, fy = f.fn * ny + f.ft * nx;
+        force_of[e] = {fx, fy, -(cx * fy - cy * fx), rjx * fy - rjy * fx};
+      }
     }
     stress_chunks_[c] = stress;
   };
