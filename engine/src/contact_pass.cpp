@@ -112,10 +112,11 @@ void Simulation::contact_pass() {
                            (kRect ? l11 * ly : l10 * lx + l11 * ly);
         const double vn = vrx * nx + vry * ny;
         const double vt = -vrx * ny + vry * nx;
-        const double mi = hi.mass, mj = hj.mass;
+        // the reduced mass only for the dashpot: a division per contact saved otherwise
+        double m_eff = 0.0;
+        if (law.dashpot_ratio > 0.0) m_eff = hi.mass * hj.mass / (hi.mass + hj.mass);
         const ContactForce f = linear_spring_slider(law, overlap, vn, vt,
-                                                    touching[e] ? ft_of[e] : 0.0,
-                                                    mi * mj / (mi + mj), dt);
+                                                    touching[e] ? ft_of[e] : 0.0, m_eff, dt);
         touching[e] = 1;
         sliding[e] = f.sliding ? 1 : 0;
         fn_of[e] = f.fn;
