@@ -101,6 +101,7 @@ TEST(Cli, FramesDoNotChangeTheSimulation) {
   const fs::path out = d / "run";
   ASSERT_EQ(sh(bin() + " run " + (d / "with_frames.toml").string() + " --out " + out.string() + " --quiet"), 0);
   EXPECT_EQ(slurp(out / "series.csv"), slurp(ref / "series.csv"));
+  if (!OVALLAB_HAS_RENDER) GTEST_SKIP() << "built without the renderer (-DOVALLAB_RENDER=OFF): no frames to check";
   EXPECT_TRUE(fs::exists(out / "frames/frame_00000.png"));
   EXPECT_TRUE(fs::exists(out / "figures/figs2-5.png"));
   // and the snapshots re-render without re-running
