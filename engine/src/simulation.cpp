@@ -123,23 +123,23 @@ void Simulation::evaluate() {
 
 inline void Simulation::net_force(std::size_t p, double& fx, double& fy, double& tq,
                                   std::int32_t& touching) const {
-  // an open pair holds a zero force: no test, only a count
+  // a pair out of contact holds a zero force: no test, only a count of those in contact
   double sx = 0.0, sy = 0.0, st = 0.0;
   std::int32_t count = 0;
-  const std::uint8_t* open = pairs_.touching.data();
+  const std::uint8_t* in_contact = pairs_.touching.data();
   const PairForce* force = pair_force_.data();
   const std::int32_t* j_pairs = pairs_.j_pairs.data();
   for (std::int32_t k = pairs_.j_start[p], k1 = pairs_.j_start[p + 1]; k < k1; ++k) {
     const std::int32_t e = j_pairs[k];
     const PairForce& f = force[e];
-    count += open[e];
+    count += in_contact[e];
     sx += f.fx;
     sy += f.fy;
     st += f.tq[1];
   }
   for (std::int32_t e = pairs_.i_start[p], e1 = pairs_.i_start[p + 1]; e < e1; ++e) {
     const PairForce& f = force[e];
-    count += open[e];
+    count += in_contact[e];
     sx -= f.fx;
     sy -= f.fy;
     st += f.tq[0];

@@ -56,11 +56,10 @@ inline Material frictionless_undamped() {
   return m;
 }
 
-// A small dense periodic packing: a grid sample compressed isotropically by the servo to
-// `pressure` and left to settle.
-inline Simulation dense_packing(int columns, int rows, double aspect, double pressure,
-                                int threads = 1, std::uint64_t seed = 7,
-                                double friction = 0.0) {
+// A grid sample under isotropic servo control towards `pressure` (strain rate capped at
+// `max_rate` per step), not yet run.
+inline Simulation compressing(int columns, int rows, double aspect, double pressure, int threads,
+                              std::uint64_t seed, double friction, double max_rate) {
   GridSampleSpec spec;
   spec.columns = columns;
   spec.rows = rows;
@@ -73,9 +72,18 @@ inline Simulation dense_packing(int columns, int rows, double aspect, double pre
   o.threads = threads;
   Simulation sim(std::move(s.particles), std::move(s.state), s.cell, m, o);
   BoundaryControl c;
-  c.x = AxisControl::stress(pressure, 1e-5);
-  c.y = AxisControl::stress(pressure, 1e-5);
+  c.x = AxisControl::stress(pressure, max_rate);
+  c.y = AxisControl::stress(pressure, max_rate);
   sim.set_control(c);
+  return sim;
+}
+
+// A small dense periodic packing: a grid sample compressed isotropically by the servo to
+// `pressure` and left to settle.
+inline Simulation dense_packing(int columns, int rows, double aspect, double pressure,
+                                int threads = 1, std::uint64_t seed = 7,
+                                double friction = 0.0) {
+  Simulation sim = compressing(columns, rows, aspect, pressure, threads, seed, friction, 1e-5);
   // compress, then wait for static equilibrium at the target stress
   for (int block = 0; block < 300; ++block) {
     sim.run(1000);

@@ -24,22 +24,9 @@ std::uint64_t hash_state(const Simulation& sim) {
 }
 
 std::uint64_t sheared_run(int threads) {
-  GridSampleSpec spec;
-  spec.columns = 24;
-  spec.rows = 24;
-  spec.aspect_ratio = 1.67;
-  spec.seed = 42;
-  Sample s = make_grid_sample(spec);
-  Material m;
-  m.friction = 0.5;
-  EngineOptions o;
-  o.threads = threads;
-  Simulation sim(std::move(s.particles), std::move(s.state), s.cell, m, o);
-  BoundaryControl c;
-  c.x = AxisControl::stress(1e5, 3e-5);
-  c.y = AxisControl::stress(1e5, 3e-5);
-  sim.set_control(c);
+  Simulation sim = test::compressing(24, 24, 1.67, 1e5, threads, 42, 0.5, 3e-5);
   sim.run(24000);
+  BoundaryControl c = sim.control();
   c.y = AxisControl::strain(2e-6);
   sim.set_control(c);
   sim.run(3000);

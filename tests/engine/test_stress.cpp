@@ -59,24 +59,12 @@ TEST(Stress, DenseOvalPackingIsSymmetricInEquilibrium) {
 TEST(Stress, ForceLoopSumIsTheStressOfTheStoredContacts) {
   // the servo reads the stress summed in the force loop; the output sums the stored
   // contacts: one definition, so the same bits, over several chunks of pairs
-  GridSampleSpec spec;
-  spec.columns = spec.rows = 32;
-  spec.aspect_ratio = 1.43;
-  Sample smp = make_grid_sample(spec);
-  Material m;
-  m.friction = 0.5;
-  EngineOptions o;
-  o.threads = 2;
-  Simulation sim(std::move(smp.particles), std::move(smp.state), smp.cell, m, o);
-  BoundaryControl c;
-  c.x = AxisControl::stress(1e5, 1e-4);
-  c.y = AxisControl::stress(1e5, 1e-4);
-  sim.set_control(c);
+  Simulation sim = test::compressing(32, 32, 1.43, 1e5, 2, 7, 0.5, 1e-4);
   sim.run(15000);
   sim.evaluate();  // contacts and stress in the current cell (a step ends in the next one)
   ASSERT_GT(sim.pairs().size(), 2 * kStressChunk);
   const ContactStress fused = sim.stress();
-  const ContactStress stored = love_weber_stress(sim.pairs(), sim.cell(), m.kn_N_m, nullptr);
+  const ContactStress stored = love_weber_stress(sim.pairs(), sim.cell(), sim.material().kn_N_m, nullptr);
   ASSERT_GT(fused.n_contacts, 1000);
   EXPECT_EQ(fused.n_contacts, stored.n_contacts);
   EXPECT_EQ(fused.n_sliding, stored.n_sliding);
