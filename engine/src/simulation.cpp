@@ -171,8 +171,8 @@ void Simulation::integrate(double dex, double dey) {
   // per-chunk scratch, kept between steps
   std::vector<double>& max_disp = chunk_max_disp_;
   std::vector<std::int32_t>& bad = chunk_bad_;
-  max_disp.assign(chunks, 0.0);
-  bad.assign(chunks, -1);
+  max_disp.resize(chunks);  // every chunk writes its own entries
+  bad.resize(chunks);
   const DampingMode mode = material_.damping;
   const double alpha = mode == DampingMode::Local ? material_.damping_coefficient : 0.0;
   const double c_half = 0.5 * global_damping_rate_ * dt;

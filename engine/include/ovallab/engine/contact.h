@@ -142,22 +142,13 @@ template <bool Exhaustive = false>
   };
   // a kept pair with an overlap below the rolling radius is the contact (see above)
   const auto try_pair = [&](int ia, int ib) {
-    const detail::WorldArc u = detail::arc_in_world(A, ca, sa, 0.0, 0.0, ia);
-    const detail::WorldArc v = detail::arc_in_world(B, cb, sb, lx, ly, ib);
-    const double Dx = v.cx - u.cx, Dy = v.cy - u.cy, D2 = Dx * Dx + Dy * Dy;
-    if (!(D2 > 0.0) || !detail::inside_range(u, Dx, Dy, D2) || !detail::inside_range(v, -Dx, -Dy, D2)) return false;
-    record(u, v, Dx, Dy, D2);
-    if (out.overlap <= rolling) {
-      out.kept_pairs = 1;
-      if (arc_hint) *arc_hint = static_cast<std::uint8_t>(ia << 2 | ib);
-      return true;
-    }
-    out.overlap = -INFINITY;
-    return false;
+    if (!kept_arc_contact(A, ca, sa, B, cb, sb, lx, ly, ia, ib, out)) return false;
+    if (arc_hint) *arc_hint = static_cast<std::uint8_t>(ia << 2 | ib);
+    return true;
   };
   // the arcs of the last step's contact: a contact keeps its arcs for many steps
   if (!Exhaustive && arc_hint && *arc_hint != kNoArcs && !(A.disk && B.disk) &&
-      kept_arc_contact(A, ca, sa, B, cb, sb, lx, ly, *arc_hint >> 2, *arc_hint & 3, out))
+      try_pair(*arc_hint >> 2, *arc_hint & 3))
     return out;
   const double l = std::sqrt(lx * lx + ly * ly);
   if (l == 0.0) return out;
