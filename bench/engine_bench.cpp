@@ -43,10 +43,10 @@ int write_lammps_data(const char* path, const Simulation& sim) {
       << pt.size() << " atoms\n1 atom types\n\n0 " << H(0, 0) << " xlo xhi\n0 " << H(1, 1)
       << " ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n";
   for (std::size_t p = 0; p < pt.size(); ++p) {
-    const double sx = st.sx[p] - std::floor(st.sx[p]), sy = st.sy[p] - std::floor(st.sy[p]);
+    const Eigen::Vector2d x = sim.cell().wrapped_position(st.sx[p], st.sy[p]);
     const double r = pt.shape[p].a, sphere = 4.0 / 3.0 * M_PI * r * r * r;
     out << p + 1 << " 1 " << 2.0 * r << ' ' << pt.mass_kg[p] / sphere << ' '
-        << H(0, 0) * sx << ' ' << H(1, 1) * sy << " 0\n";
+        << x.x() << ' ' << x.y() << " 0\n";
   }
   std::printf("wrote %s\n", path);
   return out ? 0 : 1;

@@ -42,4 +42,4 @@ target_link_libraries(ovallab_render PRIVATE PkgConfig::OSMESA PkgConfig::STB)
 
 # example and benchmark: 8192 ovals, ~12000 chains, plots at 1920x1080 (not installed)
 add_executable(render_demo demo/render_demo.cpp)
-target_link_libraries(render_demo PRIVATE ovallab_render)
+target_link_libraries(render_demo PRIVATE ovallab_render ovallab_engine)  # the engine builds its ovals

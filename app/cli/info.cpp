@@ -27,17 +27,15 @@ int info(const std::string& path) {
   for (const auto& s : sample.particles.shape) disks = disks && s.disk;
   std::printf("\n# what this scene models\n");
   std::printf("grains          %zu %s\n", sample.particles.size(), disks ? "disks (disk contact path)" : "ovals (four-arc contact)");
-  const char* damping[] = {"none", "local (Cundall)", "contact dashpot", "global (mass-proportional)"};
-  std::printf("damping         %s, coefficient %g\n", damping[static_cast<int>(scene.material.damping)],
+  std::printf("damping         %s, coefficient %g\n", damping_info(scene.material.damping).description,
               scene.material.damping_coefficient);
   for (const auto& st : scene.stages) {
-    if (st.kind == Stage::Kind::Compression) {
+    if (const auto* c = st.as<CompressionStage>()) {
       std::printf("stage           %s: servo to", st.name.c_str());
-      for (double p : st.compression.pressures_Pa) std::printf(" %g", p / 1e3);
-      std::printf(" kPa, friction %g%s\n", st.compression.friction,
-                  st.compression.friction == 0 ? " (no tangential history carried)" : "");
-    } else {
-      const auto& c = st.shear;
+      for (double p : c->pressures_Pa) std::printf(" %g", p / 1e3);
+      std::printf(" kPa, friction %g%s\n", c->friction, c->friction == 0 ? " (no tangential history carried)" : "");
+    } else if (const auto* cs = st.as<CyclicShearStage>()) {
+      const auto& c = *cs;
       std::printf("stage           %s: friction %g, d eps_1 = %g per step, sxx = %g kPa, %d cycles, reversal at %s\n",
                   st.name.c_str(), c.friction, c.strain_increment, c.lateral_stress_Pa / 1e3, c.cycles,
                   c.amplitude > 0 ? ("|eps_1| = " + std::to_string(c.amplitude)).c_str()
@@ -76,7 +74,7 @@ int bench(const std::string& path, int steps, int repeats) {
     events.clear();
     protocol.step(events);
     const Stage* s = protocol.stage();
-    if (s && s->kind == Stage::Kind::CyclicShear && protocol.state().started && sim.step_count() % 1000 == 0) break;
+    if (s && s->is<CyclicShearStage>() && protocol.state().started && sim.step_count() % 1000 == 0) break;
   }
   if (protocol.done()) throw Error("the scene has no cyclic_shear stage to benchmark");
   protocol.step(events);

@@ -26,7 +26,7 @@ std::vector<render::SeriesPoint> shear_points(const std::string& run_dir) {
   std::vector<render::SeriesPoint> out;
   for (const auto& p : read_series_csv(run_dir + "/series.csv"))
     if (p.stage < static_cast<int>(s.stages.size()) &&
-        s.stages[static_cast<std::size_t>(p.stage)].kind == Stage::Kind::CyclicShear)
+        s.stages[static_cast<std::size_t>(p.stage)].is<CyclicShearStage>())
       out.push_back(p);
   return out;
 }

@@ -38,6 +38,19 @@ std::vector<render::SeriesPoint> stage_points(const std::vector<render::SeriesPo
   return out;
 }
 
+std::vector<render::SeriesPoint> series_points(const std::vector<SeriesRow>& rows) {
+  std::vector<render::SeriesPoint> out;
+  out.reserve(rows.size());
+  for (const auto& r : rows) out.push_back(series_point(r));
+  return out;
+}
+
+render::Frame frame_from_run(const Run& run) {
+  return frame_from_simulation(run.sim(), run.protocol(),
+                               stage_points(series_points(run.series()), run.protocol().state().stage),
+                               run.scene().name);
+}
+
 render::Frame frame_from_simulation(const Simulation& sim, const Protocol& protocol,
                                     const std::vector<render::SeriesPoint>& series,
                                     const std::string& title) {
@@ -53,9 +66,9 @@ render::Frame frame_from_simulation(const Simulation& sim, const Protocol& proto
   f.particles.resize(pt.size());
   std::vector<double> wx(pt.size()), wy(pt.size());
   for (std::size_t p = 0; p < pt.size(); ++p) {
-    const double sx = st.sx[p] - std::floor(st.sx[p]), sy = st.sy[p] - std::floor(st.sy[p]);
-    wx[p] = H(0, 0) * sx + H(0, 1) * sy;
-    wy[p] = H(1, 0) * sx + H(1, 1) * sy;
+    const Eigen::Vector2d x = sim.cell().wrapped_position(st.sx[p], st.sy[p]);
+    wx[p] = x.x();
+    wy[p] = x.y();
     auto& v = f.particles[p];
     v.x = wx[p];
     v.y = wy[p];
@@ -63,6 +76,7 @@ render::Frame frame_from_simulation(const Simulation& sim, const Protocol& proto
     v.a = pt.shape[p].a;
     v.b = pt.shape[p].b;
     v.r_end = pt.shape[p].end_radius;
+    v.r_side = pt.shape[p].disk ? 0.0 : pt.shape[p].side_radius;
     v.n_contacts = st.n_contacts[p];
     v.omega_rad_s = st.omega[p];
     v.vx_fluct = st.vx[p];
@@ -89,7 +103,7 @@ render::Frame frame_from_simulation(const Simulation& sim, const Protocol& proto
   f.step = sim.step_count();
   f.time_s = sim.time_s();
   f.stage_name = protocol.stage_label();
-  f.cycle = protocol.phase_label().empty() ? 0 : protocol.state().cycle + 1;  // 1-based while shearing
+  f.cycle = protocol.cycle_number();
   f.phase = protocol.phase_label();
   f.title = title;
   return f;
@@ -180,9 +194,12 @@ render::Frame frame_from_snapshot(const std::string& dir, const std::vector<rend
     v.x = std::stod(row[x]);
     v.y = std::stod(row[y]);
     v.theta = std::stod(row[th]);
-    v.a = std::stod(row[a]);
-    v.b = std::stod(row[b]);
-    v.r_end = std::stod(row[r]);
+    // the shape as the engine builds it from a, b and r
+    const OvalShape shape = OvalShape::make(std::stod(row[a]), std::stod(row[b]), std::stod(row[r]));
+    v.a = shape.a;
+    v.b = shape.b;
+    v.r_end = shape.end_radius;
+    v.r_side = shape.disk ? 0.0 : shape.side_radius;
     v.n_contacts = std::stoi(row[nc]);
     v.omega_rad_s = std::stod(row[w]);
     v.vx_fluct = std::stod(row[vx]);

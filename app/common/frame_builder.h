@@ -5,12 +5,13 @@
 #include <string>
 #include <vector>
 
-#include "ovallab/protocol/protocol.h"
+#include "ovallab/protocol/run.h"
 #include "ovallab/render/frame.h"
 
 namespace ovallab {
 
 render::SeriesPoint series_point(const SeriesRow& row);
+std::vector<render::SeriesPoint> series_points(const std::vector<SeriesRow>& rows);
 
 // the points of one protocol stage: the live plots show the stage under way, so that the
 // large strains of compression do not squash the shear loops; rows of a grain gas (p below
@@ -21,6 +22,9 @@ std::vector<render::SeriesPoint> stage_points(const std::vector<render::SeriesPo
 render::Frame frame_from_simulation(const Simulation& sim, const Protocol& protocol,
                                     const std::vector<render::SeriesPoint>& series,
                                     const std::string& title);
+
+// A frame of a run: its current state and the plots of the stage under way.
+render::Frame frame_from_run(const Run& run);
 
 // A frame from a saved snapshot directory (snapshots/<step>/) and the run's series.csv.
 render::Frame frame_from_snapshot(const std::string& snapshot_dir,

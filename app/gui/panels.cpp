@@ -184,7 +184,7 @@ void draw_numbers(const Snapshot& snap, double window_fps) {
   ImGui::Text("%s%s", p.done ? "done" : p.running ? "running" : "paused",
               p.steps_left > 0 ? "  (stepping)" : "");
   ImGui::Text("stage %d/%d  %s", p.stage_index + 1, p.n_stages, p.stage.c_str());
-  if (p.in_shear) ImGui::Text("cycle %d/%d  %s", p.cycle + 1, p.cycles, p.phase.c_str());
+  if (p.in_shear) ImGui::Text("cycle %d/%d  %s", p.cycle, p.cycles, p.phase.c_str());
   row("step", "%.0f", double(r.step));
   row("time (s)", "%.5f", r.time_s);
   row("eps_1 (%)", "%+.4f", 100 * r.eps_1);

@@ -8,7 +8,8 @@
 
 #include "frame_builder.h"
 #include "ovallab/engine/error.h"
-#include "ovallab/protocol/output.h"
+#include "ovallab/protocol/run.h"
+#include "ovallab/protocol/schema.h"
 
 namespace ovallab::gui {
 
@@ -26,12 +27,8 @@ std::string fmt(const char* f, double v) {
 struct Worker::Engine {
   std::string path;
   Scene loaded;  // as read from the file: restart goes back to it
-  Scene scene;   // the live copy the protocol reads; live edits change its shear stages
-  std::unique_ptr<Simulation> sim;
-  std::unique_ptr<Protocol> protocol;
-  std::vector<render::SeriesPoint> points;  // the plots
-  std::vector<std::string> series_lines;    // series.csv rows, for checkpoints
-  std::vector<ProtocolEvent> events;
+  // the run in memory: its scene is the live copy that edits of the shear stages change
+  std::unique_ptr<Run> run;
 
   bool running = false;
   std::int64_t steps_left = -1;
@@ -48,10 +45,10 @@ struct Worker::Engine {
   double stepping_seconds = 0;  // wall time spent stepping (and publishing) since the restart
 
   const CyclicShearStage* shear() const {
-    const Stage* s = protocol->stage();
-    if (s && s->kind == Stage::Kind::CyclicShear) return &s->shear;
-    for (const auto& st : scene.stages)
-      if (st.kind == Stage::Kind::CyclicShear) return &st.shear;
+    const Stage* s = run->protocol().stage();
+    if (s && s->is<CyclicShearStage>()) return s->as<CyclicShearStage>();
+    for (const auto& st : run->scene().stages)
+      if (const auto* c = st.as<CyclicShearStage>()) return c;
     return nullptr;
   }
 };
@@ -69,14 +66,7 @@ Worker::~Worker() { stop(); }
 
 void Worker::restart_engine(const Scene& scene) {
   Engine& e = *engine_;
-  e.protocol.reset();  // it refers to e.scene and *e.sim
-  e.sim.reset();
-  e.scene = scene;
-  e.sim = std::make_unique<Simulation>(build_simulation(e.scene));
-  e.sim->evaluate();  // contacts and stress of the initial state, for the first frame
-  e.protocol = std::make_unique<Protocol>(e.scene, *e.sim);
-  e.points.clear();
-  e.series_lines.clear();
+  e.run = std::make_unique<Run>(scene);
   e.error.clear();
   e.steps_left = -1;
   steps_done_.store(0, std::memory_order_relaxed);
@@ -138,29 +128,16 @@ void Worker::loop() {
       if (quit) break;
     }
     const bool throttled = e.speed > 0 && steps_this_tick >= e.speed;
-    const bool stepping = e.running && !e.protocol->done() && e.error.empty() && e.steps_left != 0;
+    const bool stepping = e.running && !e.run->done() && e.error.empty() && e.steps_left != 0;
     if (stepping && !throttled) {
       try {
-        e.events.clear();
-        e.protocol->step(e.events);
-        for (auto& ev : e.events) {
-          // a target-void-ratio trial starts again from the initial sample: drop its rows
-          if (ev.kind == ProtocolEvent::Kind::Restart) {
-            e.points.clear();
-            e.series_lines.clear();
-          }
-          post(std::move(ev.text));
-        }
+        e.run->step();
+        for (const auto& ev : e.run->events()) post(ev.text);
         steps_done_.fetch_add(1, std::memory_order_relaxed);
         ++steps_this_tick;
         dirty = true;
-        if (e.sim->step_count() % e.scene.output.series_every == 0 || e.protocol->done()) {
-          const SeriesRow row = e.protocol->measure();
-          e.points.push_back(series_point(row));
-          e.series_lines.push_back(series_line(row));
-        }
         if (e.steps_left > 0 && --e.steps_left == 0) e.running = false;
-        if (e.protocol->done()) e.running = false;
+        if (e.run->done()) e.running = false;
       } catch (const std::exception& ex) {
         e.error = ex.what();
         e.running = false;
@@ -193,39 +170,40 @@ void Worker::loop() {
 
 void Worker::set_shear_parameter(Command::Kind kind, double value) {
   Engine& e = *engine_;
-  const char* name = kind == Command::Kind::SetLateralStress ? "lateral stress"
-                     : kind == Command::Kind::SetStrainIncrement ? "strain increment"
-                                                                   : "cycle amplitude";
-  const bool ok = kind == Command::Kind::SetLateralStress ? value > 0 && value < 1e9
-                  : kind == Command::Kind::SetStrainIncrement ? value > 0 && value <= 1e-4
-                                                                : value > 0 && value < 0.5;
-  if (!ok || !std::isfinite(value)) {
-    post(std::string("refused: ") + name + fmt(" = %g is out of range", value) +
-         (kind == Command::Kind::SetLateralStress ? " (0 < sigma_xx < 1 GPa)"
-          : kind == Command::Kind::SetStrainIncrement ? " (0 < increment <= 1e-4 per step)"
-                                                      : " (0 < amplitude < 0.5)"));
+  // the live edits take the scene file's ranges, from the one schema
+  const char* key = kind == Command::Kind::SetLateralStress ? "lateral_stress_Pa"
+                    : kind == Command::Kind::SetStrainIncrement ? "strain_increment"
+                                                                  : "amplitude";
+  const std::string name = kind == Command::Kind::SetLateralStress ? "lateral stress"
+                           : kind == Command::Kind::SetStrainIncrement ? "strain increment"
+                                                                         : "cycle amplitude";
+  const schema::Key& k = *schema::find(CyclicShearStage::kType, key);
+  if (!(value >= k.lo && value <= k.hi) || (kind == Command::Kind::SetAmplitude && !(value > 0))) {
+    post("refused: " + name + fmt(" = %g is out of range", value) + " (" + k.name + " allows " + k.range_text() +
+         ", as in a scene file)");
     return;
   }
   int changed = 0;
-  for (auto& st : e.scene.stages) {
-    if (st.kind != Stage::Kind::CyclicShear) continue;
-    if (kind == Command::Kind::SetLateralStress) st.shear.lateral_stress_Pa = value;
-    else if (kind == Command::Kind::SetStrainIncrement) st.shear.strain_increment = value;
+  for (auto& st : e.run->live_scene().stages) {
+    auto* c = st.as<CyclicShearStage>();
+    if (!c) continue;
+    if (kind == Command::Kind::SetLateralStress) c->lateral_stress_Pa = value;
+    else if (kind == Command::Kind::SetStrainIncrement) c->strain_increment = value;
     else {
-      st.shear.amplitude = value;
-      st.shear.q_over_p_limit = 0;  // the amplitude now decides the reversals
+      c->amplitude = value;
+      c->q_over_p_limit = 0;  // the amplitude now decides the reversals
     }
     ++changed;
   }
   if (changed == 0) {
-    post(std::string("refused: the scene has no cyclic shear stage to take a ") + name);
+    post("refused: the scene has no cyclic shear stage to take a " + name);
     return;
   }
   // a running shear stage takes the new settings now: resume() rebuilds its boundary control
-  const Stage* s = e.protocol->stage();
-  if (s && s->kind == Stage::Kind::CyclicShear && e.protocol->state().started)
-    e.protocol->resume(e.protocol->state());
-  post(std::string("set ") + name + fmt(" = %g", value));
+  Protocol& protocol = e.run->protocol();
+  const Stage* s = protocol.stage();
+  if (s && s->is<CyclicShearStage>() && protocol.state().started) protocol.resume(protocol.state());
+  post("set " + name + fmt(" = %g", value));
 }
 
 void Worker::apply(const Command& c) {
@@ -263,42 +241,21 @@ void Worker::apply(const Command& c) {
         break;
       }
       case K::SaveCheckpoint: {
-        std::filesystem::create_directories(c.path);
-        std::string csv = series_header() + "\n";
-        for (const auto& l : e.series_lines) csv += l + "\n";
-        write_file_atomic(c.path + "/series.csv", csv);
-        Checkpoint cp;
-        cp.engine = e.sim->save();
-        cp.protocol = e.protocol->state();
-        cp.series_bytes = static_cast<std::int64_t>(csv.size());
-        write_checkpoint(c.path, cp);
-        write_manifest(c.path, e.scene, *e.sim);
-        post("checkpoint at step " + std::to_string(e.sim->step_count()) + " saved to " + c.path);
+        // a run directory that `ovallab run --resume` continues
+        e.run->save(c.path);
+        post("checkpoint at step " + std::to_string(e.run->sim().step_count()) + " saved to " + c.path +
+             " (continue it headless with: ovallab run --resume " + c.path + ")");
         break;
       }
       case K::OpenCheckpoint: {
-        Checkpoint cp = read_checkpoint(c.path);
-        if (cp.engine.state.size() != e.sim->particles().size()) {
-          post("refused: " + c.path + " holds " + std::to_string(cp.engine.state.size()) +
-               " grains, the scene has " + std::to_string(e.sim->particles().size()) +
-               "; open the scene it was written from");
-          break;
-        }
-        e.sim->restore(cp.engine);
-        e.protocol->resume(cp.protocol);
-        e.points.clear();
-        e.series_lines.clear();
-        const std::string csv = c.path + "/series.csv";
-        if (std::filesystem::exists(csv)) {
-          e.points = read_series_csv(csv, e.sim->step_count());
-          std::ifstream in(csv);
-          std::string line;
-          std::getline(in, line);  // header
-          while (std::getline(in, line) && e.series_lines.size() < e.points.size()) e.series_lines.push_back(line);
-        }
+        // any run directory, from the CLI or a GUI save, continued here in memory
+        Run::ResumeOptions r;
+        r.write = false;
+        r.threads = e.run->scene().threads;
+        e.run = Run::resume(c.path, r);
         e.error.clear();
         e.steps_left = -1;
-        post("opened checkpoint " + c.path + " at step " + std::to_string(e.sim->step_count()));
+        post("opened " + c.path + " (" + e.run->scene().name + ") at step " + std::to_string(e.run->sim().step_count()));
         break;
       }
       case K::SetLateralStress:
@@ -315,13 +272,13 @@ void Worker::apply(const Command& c) {
              "[material] in the scene file and press Reload");
         break;
       case K::SetTimeStep: {
-        const double crit = e.sim->critical_step().dt_s;
+        const double crit = e.run->sim().critical_step().dt_s;
         if (!(c.value > 0) || c.value >= crit) {
           post(fmt("refused: dt = %.3g s", c.value) + fmt(" is not below the critical step %.3g s; ", crit) +
                "the leapfrog would blow up (force_unstable_dt in the scene file overrides this)");
           break;
         }
-        e.sim->set_time_step(c.value);
+        e.run->sim().set_time_step(c.value);
         post(fmt("dt = %.3g s", c.value) + fmt(" (%.2f of the critical step)", c.value / crit));
         break;
       }
@@ -333,37 +290,37 @@ void Worker::apply(const Command& c) {
 
 void Worker::publish() {
   Engine& e = *engine_;
+  const Run& run = *e.run;
+  const Protocol& protocol = run.protocol();
   auto snap = std::make_shared<Snapshot>();
   snap->serial = ++e.serial;
   // the plots show the stage under way (see stage_points)
-  auto frame = std::make_shared<render::Frame>(
-      frame_from_simulation(*e.sim, *e.protocol, stage_points(e.points, e.protocol->state().stage), e.scene.name));
-  snap->frame = std::move(frame);
+  snap->frame = std::make_shared<render::Frame>(frame_from_run(run));
 
   PanelNumbers& p = snap->panel;
-  p.scene_name = e.scene.name;
+  p.scene_name = run.scene().name;
   p.scene_path = e.path;
-  p.stage = e.protocol->stage_label();
-  p.phase = e.protocol->phase_label();
-  p.stage_index = e.protocol->state().stage;
-  p.n_stages = static_cast<int>(e.scene.stages.size());
-  p.cycle = e.protocol->state().cycle;
-  const Stage* st = e.protocol->stage();
-  p.in_shear = st && st->kind == Stage::Kind::CyclicShear;
+  p.stage = protocol.stage_label();
+  p.phase = protocol.phase_label();
+  p.stage_index = protocol.state().stage;
+  p.n_stages = static_cast<int>(run.scene().stages.size());
+  p.cycle = protocol.cycle_number();
+  const Stage* st = protocol.stage();
+  p.in_shear = st && st->is<CyclicShearStage>();
   if (const CyclicShearStage* sh = e.shear()) {
     p.cycles = sh->cycles;
     p.lateral_stress_Pa = sh->lateral_stress_Pa;
     p.strain_increment = sh->strain_increment;
     p.amplitude = sh->amplitude;
   }
-  p.row = e.protocol->measure();
-  p.n_particles = static_cast<std::int64_t>(e.sim->particles().size());
-  p.threads = e.sim->threads();
-  p.dt_s = e.sim->dt();
-  p.dt_critical_s = e.sim->critical_step().dt_s;
+  p.row = protocol.measure();
+  p.n_particles = static_cast<std::int64_t>(run.sim().particles().size());
+  p.threads = run.sim().threads();
+  p.dt_s = run.sim().dt();
+  p.dt_critical_s = run.sim().critical_step().dt_s;
   p.speed = e.speed;
   p.running = e.running;
-  p.done = e.protocol->done();
+  p.done = run.done();
   p.steps_left = e.steps_left;
   p.error = e.error;
 

@@ -52,7 +52,7 @@ struct PanelNumbers {
   std::string scene_name, scene_path;
   std::string stage, phase;
   int stage_index = 0, n_stages = 0;
-  int cycle = 0, cycles = 0;   // cycles of the current (or next) cyclic shear stage
+  int cycle = 0, cycles = 0;   // Protocol::cycle_number(); cycles of the current (or next) cyclic shear stage
   bool in_shear = false;
   SeriesRow row;               // step, strains, p, q/p, e, Z, contacts, sliding, inertial number
   std::int64_t n_particles = 0;

@@ -79,7 +79,7 @@ void Simulation::contact_pass() {
         ContactGeometry g;
         g.overlap = -1.0;
         if (lx * lx + ly * ly < reach * reach)
-          g = oval_contact(gi, hi.cos_t, hi.sin_t, gj, hj.cos_t, hj.sin_t, lx, ly, &arcs[e]);
+          g = shape_contact(gi, hi.cos_t, hi.sin_t, gj, hj.cos_t, hj.sin_t, lx, ly, &arcs[e]);
         lx_of[e] = lx;
         ly_of[e] = ly;
         overlap_of[e] = g.overlap;

@@ -10,11 +10,8 @@ namespace ovallab {
 
 void PairList::resize(std::size_t n) {
   for (auto* v : {&i, &j, &kx, &ky}) v->resize(n);
-  ft.resize(n);
-  touching.resize(n);
-  sliding.resize(n);
-  arcs.resize(n, 0xFF);
-  for (auto* v : {&overlap, &fn, &nx, &ny, &cx, &cy, &lx, &ly}) v->resize(n);
+  for_each_history_array(*this, [n](auto& v, auto fresh) { v.resize(n, fresh); });
+  for_each_result_array(*this, [n](auto& v) { v.resize(n); });
 }
 
 double usable_skin(const ParticleTable& particles, const PeriodicCell& cell, double wanted) {
@@ -30,16 +27,6 @@ double usable_skin(const ParticleTable& particles, const PeriodicCell& cell, dou
   }
   return std::min(wanted, 0.9 * (0.5 * width - reach));
 }
-
-namespace {
-
-// wrap into [0, 1): floor, with the round-off case s - floor(s) == 1 folded back
-inline double wrap_unit(double s) {
-  double w = s - std::floor(s);
-  return w >= 1.0 ? 0.0 : w;
-}
-
-}  // namespace
 
 void build_pairs(const ParticleTable& particles, ParticleState& state, const PeriodicCell& cell,
                  double skin, PairList& pairs, NeighbourStats& stats) {
@@ -135,20 +122,9 @@ void build_pairs(const ParticleTable& particles, ParticleState& state, const Per
   std::size_t o = 0;
   for (std::size_t e = 0; e < m; ++e) {
     while (o < pairs.size() && (pairs.i[o] < next.i[e] || (pairs.i[o] == next.i[e] && pairs.j[o] < next.j[e]))) ++o;
-    if (o < pairs.size() && pairs.i[o] == next.i[e] && pairs.j[o] == next.j[e]) {
-      next.ft[e] = pairs.ft[o];
-      next.touching[e] = pairs.touching[o];
-      next.sliding[e] = pairs.sliding[o];
-      next.arcs[e] = pairs.arcs[o];
-      next.overlap[e] = pairs.overlap[o];
-      next.fn[e] = pairs.fn[o];
-      next.nx[e] = pairs.nx[o];
-      next.ny[e] = pairs.ny[o];
-      next.cx[e] = pairs.cx[o];
-      next.cy[e] = pairs.cy[o];
-      next.lx[e] = pairs.lx[o];
-      next.ly[e] = pairs.ly[o];
-    }
+    // the results of the last evaluation are not carried: the force pass that follows every
+    // build rewrites them
+    if (o < pairs.size() && pairs.i[o] == next.i[e] && pairs.j[o] == next.j[e]) next.set_history(e, pairs.history(o));
   }
 
   // gather lists (see pairs.h)

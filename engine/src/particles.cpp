@@ -14,7 +14,7 @@ GrainGeometry grain_geometry(const OvalShape& s) {
   g.offset[1] = s.disk ? 0.0 : s.b - s.side_radius;
   g.cos_half[0] = s.disk ? -1.0 : std::cos(s.alpha);
   g.cos_half[1] = std::sin(s.alpha);
-  g.disk = s.disk ? 1 : 0;
+  g.kind = s.disk ? ShapeKind::Disk : ShapeKind::Oval;
   return g;
 }
 

@@ -13,9 +13,6 @@ namespace {
 
 constexpr std::size_t kChunk = 1024;  // fixed chunks for reductions over grains
 
-// branch-free: velocities change sign at random from grain to grain
-inline double sign(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
-
 }  // namespace
 
 CriticalStep critical_time_step(const ParticleTable& particles, const Material& material) {
@@ -97,12 +94,11 @@ void Simulation::set_friction(double mu) {
 void Simulation::set_damping(DampingMode mode, double coefficient) {
   material_.damping = mode;
   material_.damping_coefficient = coefficient;
-  law_.dashpot_ratio = mode == DampingMode::Dashpot ? coefficient : 0.0;
   double mean_mass = 0.0;
   for (double m : particles_.mass_kg) mean_mass += m;
   mean_mass /= static_cast<double>(std::max<std::size_t>(1, particles_.size()));
-  global_damping_rate_ =
-      mode == DampingMode::Global ? 2.0 * coefficient * std::sqrt(law_.kn / mean_mass) : 0.0;
+  damping_ = DampingTerms::of(mode, coefficient, law_.kn, mean_mass);
+  law_.dashpot_ratio = damping_.dashpot_ratio;
 }
 
 void Simulation::rebuild_if_needed() {
@@ -157,14 +153,58 @@ void Simulation::sum_grain_forces() {
   }, ThreadPool::kMinItems);
 }
 
-void Simulation::integrate(double dex, double dey) {
-  // the cell deforms first; grains keep their fractional positions (the affine field) and
-  // move by their fluctuating velocity on top
-  Eigen::Matrix2d E = Eigen::Matrix2d::Zero();
-  E(0, 0) = dex;
-  E(1, 1) = dey;
-  const Eigen::Matrix2d H_new = (Eigen::Matrix2d::Identity() - E) * cell_.H;
-  const Eigen::Matrix2d H_new_inv = H_new.inverse();
+namespace {
+
+// The stages of the grain pass, for one grain: net force (Simulation::net_force), damping,
+// kick, drift and turn, watch. Inline, so the pass stays one loop over the grains.
+
+// damping, local mode: each component opposed with its own magnitude against the motion
+inline void damp_local(double& fx, double& fy, double& tq, double vx, double vy, double w, double alpha) {
+  fx = damping::local(fx, vx, alpha);
+  fy = damping::local(fy, vy, alpha);
+  tq = damping::local(tq, w, alpha);
+}
+
+// kick: the velocities from t - dt/2 to t + dt/2; the global mode damps them time-centred,
+// with c_half = c dt / 2
+inline void kick(double& vx, double& vy, double& w, double fx, double fy, double tq, double im, double ii,
+                 double dt, double c_half) {
+  if (c_half > 0.0) {
+    const double k = 1.0 / (1.0 + c_half);
+    vx = (vx * (1.0 - c_half) + fx * im * dt) * k;
+    vy = (vy * (1.0 - c_half) + fy * im * dt) * k;
+    w = (w * (1.0 - c_half) + tq * ii * dt) * k;
+  } else {
+    vx += fx * im * dt;
+    vy += fy * im * dt;
+    w += tq * ii * dt;
+  }
+}
+
+// turn: the orientation's cos and sin turned by the step's rotation, by a Taylor series to
+// round-off for the small angles of quasi-static steps and sincos otherwise; one Newton step
+// keeps it a unit vector
+inline void turn(double& cos_t, double& sin_t, double angle) {
+  double ct, st;
+  if (std::fabs(angle) < 1e-3) {
+    const double t2 = angle * angle;
+    ct = 1.0 - t2 * (0.5 - t2 * (1.0 / 24.0));
+    st = angle * (1.0 - t2 * (1.0 / 6.0 - t2 * (1.0 / 120.0)));
+  } else {
+    sincos(angle, &st, &ct);
+  }
+  const double c_old = cos_t, s_old = sin_t;
+  double cn = c_old * ct - s_old * st, sn = s_old * ct + c_old * st;
+  const double k = 1.5 - 0.5 * (cn * cn + sn * sn);
+  cos_t = cn * k;
+  sin_t = sn * k;
+}
+
+}  // namespace
+
+double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
+  // the cell deforms in this step; grains keep their fractional positions (the affine field)
+  // and move by their fluctuating velocity on top
   const double dt = dt_;
   const std::size_t n = particles_.size();
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
@@ -173,9 +213,8 @@ void Simulation::integrate(double dex, double dey) {
   std::vector<std::int32_t>& bad = chunk_bad_;
   max_disp.resize(chunks);  // every chunk writes its own entries
   bad.resize(chunks);
-  const DampingMode mode = material_.damping;
-  const double alpha = mode == DampingMode::Local ? material_.damping_coefficient : 0.0;
-  const double c_half = 0.5 * global_damping_rate_ * dt;
+  const double alpha = damping_.local_alpha;
+  const double c_half = 0.5 * damping_.global_rate * dt;
   // raw pointers: the loop is long, and the compiler keeps them in registers only when it
   // need not reload them through this after each store
   double* __restrict sx = state_.sx.data();
@@ -206,59 +245,32 @@ void Simulation::integrate(double dex, double dey) {
     double all = 0.0, jump = -1.0;
     const std::size_t p1 = std::min(n, (c + 1) * kChunk);
     for (std::size_t p = c * kChunk; p < p1; ++p) {
+      // net force
       double fx, fy, tq;
       net_force(p, fx, fy, tq, touching_of[p]);
       fx_of[p] = fx;
       fy_of[p] = fy;
       tq_of[p] = tq;
       double vx = vx_of[p], vy = vy_of[p], w = w_of[p];
-      if (alpha > 0.0) {
-        // local damping opposes the fluctuating motion, with the force's magnitude
-        fx -= alpha * std::fabs(fx) * sign(vx);
-        fy -= alpha * std::fabs(fy) * sign(vy);
-        tq -= alpha * std::fabs(tq) * sign(w);
-      }
-      const double im = inv_mass[p], ii = inv_inertia[p];
-      if (c_half > 0.0) {
-        // mass-proportional damping, time-centred
-        const double k = 1.0 / (1.0 + c_half);
-        vx = (vx * (1.0 - c_half) + fx * im * dt) * k;
-        vy = (vy * (1.0 - c_half) + fy * im * dt) * k;
-        w = (w * (1.0 - c_half) + tq * ii * dt) * k;
-      } else {
-        vx += fx * im * dt;
-        vy += fy * im * dt;
-        w += tq * ii * dt;
-      }
-      const double dx = vx * dt, dy = vy * dt;
+      // damping
+      if (alpha > 0.0) damp_local(fx, fy, tq, vx, vy, w, alpha);
+      // kick
+      kick(vx, vy, w, fx, fy, tq, inv_mass[p], inv_inertia[p], dt, c_half);
       vx_of[p] = vx;
       vy_of[p] = vy;
       w_of[p] = w;
+      // drift and turn, in the deformed cell's fractional coordinates
+      const double dx = vx * dt, dy = vy * dt;
       const double x = sx[p] + (kRect ? h00 * dx : h00 * dx + h01 * dy);
       const double y = sy[p] + (kRect ? h11 * dy : h10 * dx + h11 * dy);
       sx[p] = x;
       sy[p] = y;
-      const double turn = w * dt;
-      theta[p] += turn;
-      // turn the orientation by the step's rotation: Taylor series to round-off for the
-      // small angles of quasi-static steps, sincos otherwise; one Newton step keeps it unit
-      double ct, st;
-      if (std::fabs(turn) < 1e-3) {
-        const double t2 = turn * turn;
-        ct = 1.0 - t2 * (0.5 - t2 * (1.0 / 24.0));
-        st = turn * (1.0 - t2 * (1.0 / 6.0 - t2 * (1.0 / 120.0)));
-      } else {
-        sincos(turn, &st, &ct);
-      }
-      const double c_old = cos_t[p], s_old = sin_t[p];
-      double cn = c_old * ct - s_old * st, sn = s_old * ct + c_old * st;
-      const double k = 1.5 - 0.5 * (cn * cn + sn * sn);
-      cn *= k;
-      sn *= k;
-      cos_t[p] = cn;
-      sin_t[p] = sn;
+      const double angle = w * dt;
+      theta[p] += angle;
+      turn(cos_t[p], sin_t[p], angle);
       // the next contact pass reads the grain from here
-      hot[p] = {x, y, cn, sn, vx, vy, w, mass[p]};
+      hot[p] = {x, y, cos_t[p], sin_t[p], vx, vy, w, mass[p]};
+      // watch: the displacement since the last build, and signs of a blow-up
       const double ux = disp_x[p] + dx, uy = disp_y[p] + dy;
       disp_x[p] = ux;
       disp_y[p] = uy;
@@ -300,29 +312,35 @@ void Simulation::integrate(double dex, double dey) {
   }
   double worst = 0.0;
   for (double d : max_disp) worst = std::max(worst, d);
+  return worst;
+}
 
-  cell_.L = (H_new - cell_.H) * cell_.H_inv / dt;
+void Simulation::step() {
+  rebuild_if_needed();
+  contact_pass();
+  // the boundary control's strain increments, then the cell they give
+  const double dex = axis_strain_increment(control_.x, stress_.sigma(0, 0), stress_.stiffness_xx);
+  const double dey = axis_strain_increment(control_.y, stress_.sigma(1, 1), stress_.stiffness_yy);
+  Eigen::Matrix2d E = Eigen::Matrix2d::Zero();
+  E(0, 0) = dex;
+  E(1, 1) = dey;
+  const Eigen::Matrix2d H_new = (Eigen::Matrix2d::Identity() - E) * cell_.H;
+  const double worst = integrate(H_new.inverse());
+
+  cell_.L = (H_new - cell_.H) * cell_.H_inv / dt_;
   cell_.set(H_new);
   strains_.eps_xx += dex;
   strains_.eps_yy += dey;
-  strains_.rate_xx = dex / dt;
-  strains_.rate_yy = dey / dt;
+  strains_.rate_xx = dex / dt_;
+  strains_.rate_yy = dey / dt_;
   ++step_;
-  time_ += dt;
+  time_ += dt_;
 
   // rebuild before any pair can have closed in by the skin: twice the largest fluctuating
   // displacement plus the affine stretch of the longest candidate branch
   const double reach = 2.0 * max_radius_ + skin_;
   const double affine = (H_new * H_build_.inverse() - Eigen::Matrix2d::Identity()).norm() * reach;
   if (2.0 * std::sqrt(worst) + affine >= skin_) need_build_ = true;
-}
-
-void Simulation::step() {
-  rebuild_if_needed();
-  contact_pass();
-  const double dex = axis_strain_increment(control_.x, stress_.sigma(0, 0), stress_.stiffness_xx);
-  const double dey = axis_strain_increment(control_.y, stress_.sigma(1, 1), stress_.stiffness_yy);
-  integrate(dex, dey);
 }
 
 void Simulation::run(std::int64_t steps) {

@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "ovallab/engine/oval.h"
 #include "ovallab/render/osmesa_context.h"
 #include "ovallab/render/renderer.h"
 
@@ -32,9 +33,11 @@ Frame synthetic_frame(int n_particles, int n_contacts, std::uint32_t seed) {
     p.x = f.cell[0] * s0 + f.cell[2] * s1;
     p.y = f.cell[1] * s0 + f.cell[3] * s1;
     p.theta = 3.14159265 * u(rng);
-    p.a = 0.49 * spacing;
-    p.b = p.a / aspect_ratios[k % 4];
-    p.r_end = p.b * p.b / p.a;
+    const ovallab::OvalShape shape = ovallab::OvalShape::make(0.49 * spacing, 0.49 * spacing / aspect_ratios[k % 4]);
+    p.a = shape.a;
+    p.b = shape.b;
+    p.r_end = shape.end_radius;
+    p.r_side = shape.disk ? 0.0 : shape.side_radius;
     p.omega_rad_s = 2.0 * (u(rng) - 0.5);
     p.vx_fluct = 0.01 * (u(rng) - 0.5), p.vy_fluct = 0.01 * (u(rng) - 0.5);
     f.particles.push_back(p);

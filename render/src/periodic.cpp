@@ -63,10 +63,4 @@ void straddle_images(const Cell& cell, double x, double y, double radius,
       if (i != 0 || j != 0) shifts.push_back({o0[i], o1[j]});
 }
 
-double side_arc_radius(double a, double b, double r) {
-  if (a - b <= 1e-9 * a) return 0.0;  // disk
-  if (b - r <= 1e-6 * b) return -1.0;  // straight sides
-  return (a * a - 2.0 * a * r + b * b) / (2.0 * (b - r));
-}
-
 }  // namespace ovallab::render::detail

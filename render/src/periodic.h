@@ -32,8 +32,5 @@ void split_periodic(const Cell& cell, double x0, double y0, double lx, double ly
 void straddle_images(const Cell& cell, double x, double y, double radius,
                      std::vector<std::array<int, 2>>& shifts);
 
-// the side-arc radius as the oval shader wants it: 0 for a disk, -1 for a stadium (r == b),
-// else R = (a^2 - 2 a r + b^2) / (2 (b - r))
-double side_arc_radius(double a, double b, double r);
 
 }  // namespace ovallab::render::detail

@@ -65,7 +65,7 @@ void SceneLayers::build_ovals(const Frame& frame, const RenderSettings& settings
     const OvalInstance base{static_cast<float>(w[0]), static_cast<float>(w[1]),
                             static_cast<float>(std::cos(p.theta)), static_cast<float>(std::sin(p.theta)),
                             static_cast<float>(p.a), static_cast<float>(p.b), static_cast<float>(p.r_end),
-                            static_cast<float>(side_arc_radius(p.a, p.b, p.r_end)), colour};
+                            static_cast<float>(p.r_side), colour};
     oval_instances_.push_back(base);
     shifts_.clear();
     straddle_images(cell, w[0], w[1], p.a, shifts_);

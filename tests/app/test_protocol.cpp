@@ -16,18 +16,18 @@ TEST(Protocol, CompressionEndsWithinTolerancesAndShearReversesAtAmplitude) {
   std::vector<ProtocolEvent> events;
   int levels = 0, reversals = 0;
   std::int64_t shear_start = -1;
-  const auto& shear = scene.stages[1].shear;
+  const auto& shear = std::get<CyclicShearStage>(scene.stages[1].params);
   while (!protocol.done()) {
     events.clear();
     protocol.step(events);
     for (const auto& e : events) {
       if (e.kind == ProtocolEvent::Kind::StageStart && protocol.state().stage == 1) shear_start = sim.step_count();
       if (e.kind == ProtocolEvent::Kind::LevelReached) {
-        const double P = scene.stages[0].compression.pressures_Pa[static_cast<std::size_t>(levels)];
+        const double P = std::get<CompressionStage>(scene.stages[0].params).pressures_Pa[static_cast<std::size_t>(levels)];
         const auto& s = sim.stress().sigma;
-        EXPECT_LT(std::fabs(s(0, 0) / P - 1), scene.stages[0].compression.stress_tolerance);
-        EXPECT_LT(std::fabs(s(1, 1) / P - 1), scene.stages[0].compression.stress_tolerance);
-        EXPECT_LT(unbalanced_force_ratio(sim.state(), sim.stress()), scene.stages[0].compression.unbalanced_tolerance);
+        EXPECT_LT(std::fabs(s(0, 0) / P - 1), std::get<CompressionStage>(scene.stages[0].params).stress_tolerance);
+        EXPECT_LT(std::fabs(s(1, 1) / P - 1), std::get<CompressionStage>(scene.stages[0].params).stress_tolerance);
+        EXPECT_LT(unbalanced_force_ratio(sim.state(), sim.stress()), std::get<CompressionStage>(scene.stages[0].params).unbalanced_tolerance);
         ++levels;
       }
       if (e.kind == ProtocolEvent::Kind::Reversal) {
@@ -68,7 +68,7 @@ TEST(Protocol, SeriesHeaderHasTheNamedColumns) {
 
 TEST(Protocol, UnreachableCompressionStopsWithAClearMessage) {
   Scene scene = load_scene(OVALLAB_TESTDATA "/tiny.toml");
-  scene.stages[0].compression.max_steps = 500;
+  std::get<CompressionStage>(scene.stages[0].params).max_steps = 500;
   Simulation sim = build_simulation(scene);
   Protocol protocol(scene, sim);
   std::vector<ProtocolEvent> events;
@@ -89,7 +89,7 @@ namespace {
 
 Scene target_scene(double target) {
   Scene s = load_scene(OVALLAB_TESTDATA "/tiny.toml");
-  auto& c = s.stages[0].compression;
+  auto& c = std::get<CompressionStage>(s.stages[0].params);
   c.pressures_Pa = {100e3};
   c.target_void_ratio = target;
   c.void_ratio_tolerance = 1e-3;

@@ -101,7 +101,7 @@ TEST(Scene, ResolvedSceneRoundTrips) {
   EXPECT_EQ(scene_to_toml(a), scene_to_toml(b));
   EXPECT_EQ(b.sample.columns, 16);
   EXPECT_EQ(b.stages.size(), 2u);
-  EXPECT_DOUBLE_EQ(b.stages[1].shear.strain_increment, 2e-7);
+  EXPECT_DOUBLE_EQ(std::get<CyclicShearStage>(b.stages[1].params).strain_increment, 2e-7);
 }
 
 TEST(Scene, ReferenceScenesLoad) {

@@ -6,7 +6,17 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "ovallab/engine/oval.h"
+
 namespace ovallab::render::test {
+
+void set_shape(ParticleView& p, double a, double b, double r_end) {
+  const OvalShape s = OvalShape::make(a, b, r_end);
+  p.a = s.a;
+  p.b = s.b;
+  p.r_end = s.end_radius;
+  p.r_side = s.disk ? 0.0 : s.side_radius;
+}
 
 std::array<int, 3> Image::at(int x, int y) const {
   const size_t i = (static_cast<size_t>(y) * width + x) * 4;

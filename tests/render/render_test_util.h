@@ -26,6 +26,9 @@ Renderer& renderer_at(int width, int height);
 Image render(const Frame& frame, const RenderSettings& settings, int width, int height);
 Image render_figure(const std::vector<RunSeries>& runs, FigureKind kind, int width, int height);
 
+// the shape fields of a grain view (a, b, r_end, r_side) as the engine builds that oval
+void set_shape(ParticleView& p, double a, double b, double r_end = 0.0);
+
 // settings for pixel tests: scene only, white, no header or colour bar, fixed range 0..100
 RenderSettings plain_settings();
 bool near(const std::array<int, 3>& a, const std::array<int, 3>& b, int tolerance);

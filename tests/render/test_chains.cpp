@@ -39,7 +39,8 @@ TEST(Chains, KnownChainHasTheChainColour) {
 TEST(Chains, DrawnOverOvals) {
   Frame f;
   ParticleView p;
-  p.x = 0.3, p.y = 0.5, p.a = 0.1, p.b = 0.06, p.r_end = 0.036, p.fn_sum_N = 80;
+  p.x = 0.3, p.y = 0.5, p.fn_sum_N = 80;
+  set_shape(p, 0.1, 0.06, 0.036);
   f.particles = {p};
   f.contacts = {contact(0.3, 0.5, 0.0, 0.3, 10.0)};
   RenderSettings s = plain_settings();

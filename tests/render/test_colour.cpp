@@ -6,6 +6,7 @@
 
 using namespace ovallab::render;
 using test::rgb;
+using test::set_shape;
 
 TEST(ColourMap, EndPointsMatchMatplotlib) {
   // viridis #440154 .. #fde725, magma #000004 .. #fcfdbf, cividis #00224e .. #fee838
@@ -24,7 +25,7 @@ TEST(ColourRange, AutoIsZeroTo98thPercentile) {
   Frame f;
   for (int k = 0; k <= 100; ++k) {
     ParticleView p;
-    p.a = p.b = p.r_end = 0.01;
+    set_shape(p, 0.01, 0.01);
     p.fn_sum_N = k;
     p.omega_rad_s = k % 2 ? -k : k;
     f.particles.push_back(p);

@@ -16,7 +16,8 @@ Frame small_frame() {
   for (int k = 0; k < 16; ++k) {
     ParticleView p;
     p.x = 0.125 + 0.25 * (k % 4), p.y = 0.125 + 0.25 * (k / 4), p.theta = 0.3 * k;
-    p.a = 0.11, p.b = 0.08, p.r_end = 0.08 * 0.08 / 0.11, p.fn_sum_N = 10.0 * k;
+    set_shape(p, 0.11, 0.08);
+    p.fn_sum_N = 10.0 * k;
     p.n_contacts = k % 5;
     f.particles.push_back(p);
   }

@@ -13,7 +13,7 @@ namespace {
 ParticleView oval(double x, double y, double theta, double a, double b, double fn) {
   ParticleView p;
   p.x = x, p.y = y, p.theta = theta;
-  p.a = a, p.b = b, p.r_end = b * b / a;  // the default end-arc radius
+  set_shape(p, a, b);  // the default end-arc radius b^2/a
   p.fn_sum_N = fn;
   return p;
 }

@@ -49,10 +49,6 @@ TEST(Periodic, StraddlingGrainsGetImages) {
   EXPECT_EQ(shifts.size(), 3u);
 }
 
-TEST(Periodic, SideArcRadius) {
-  EXPECT_EQ(side_arc_radius(1.0, 1.0, 1.0), 0.0);   // disk
-  EXPECT_EQ(side_arc_radius(2.0, 1.0, 1.0), -1.0);  // straight sides
-  // a = 0.2, b = 0.1, r = 0.05: R = (0.04 - 0.02 + 0.01) / 0.1
-  EXPECT_NEAR(side_arc_radius(0.2, 0.1, 0.05), 0.3, 1e-12);
+TEST(Periodic, DegenerateCellIsRefused) {
   EXPECT_THROW(make_cell(std::array<double, 4>{1, 0, 2, 0}.data()), std::runtime_error);
 }

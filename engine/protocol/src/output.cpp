@@ -38,9 +38,7 @@ namespace {
 
 // the position of grain p wrapped into the cell (m)
 Eigen::Vector2d wrapped_position(const Simulation& sim, std::size_t p) {
-  const auto& st = sim.state();
-  const Eigen::Vector2d s(st.sx[p] - std::floor(st.sx[p]), st.sy[p] - std::floor(st.sy[p]));
-  return sim.cell().H * s;
+  return sim.cell().wrapped_position(sim.state().sx[p], sim.state().sy[p]);
 }
 
 }  // namespace
@@ -71,8 +69,8 @@ void write_snapshot(const std::string& run_dir, const Simulation& sim, const Pro
   for (std::size_t e = 0; e < pr.size(); ++e) {
     if (!pr.touching[e]) continue;
     const int i = pr.i[e], j = pr.j[e];
-    const long ix = pr.kx[e] + std::lround(std::floor(st.sx[j])) - std::lround(std::floor(st.sx[i]));
-    const long iy = pr.ky[e] + std::lround(std::floor(st.sy[j])) - std::lround(std::floor(st.sy[i]));
+    const long ix = pr.kx[e] + image_index(st.sx[j]) - image_index(st.sx[i]);
+    const long iy = pr.ky[e] + image_index(st.sy[j]) - image_index(st.sy[i]);
     const Eigen::Vector2d xi = wrapped_position(sim, static_cast<std::size_t>(i));
     c << i << ',' << j << ',' << ix << ',' << iy << ',' << xi.x() + pr.cx[e] << ',' << xi.y() + pr.cy[e] << ','
       << pr.nx[e] << ',' << pr.ny[e] << ',' << pr.overlap[e] << ',' << pr.fn[e] << ',' << pr.ft[e] << ','
@@ -205,12 +203,9 @@ void visit(IO& io, S& s, P& pr) {
   for (auto* v : {&s.sx, &s.sy, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.torque})
     io.vec(*v);
   io.vec(s.n_contacts);
-  for (auto* v : {&pr.i, &pr.j, &pr.kx, &pr.ky, &pr.i_start, &pr.j_start, &pr.j_pairs}) io.vec(*v);
-  io.vec(pr.ft);
-  io.vec(pr.touching);
-  io.vec(pr.sliding);
-  io.vec(pr.arcs);
-  for (auto* v : {&pr.overlap, &pr.fn, &pr.nx, &pr.ny, &pr.cx, &pr.cy, &pr.lx, &pr.ly}) io.vec(*v);
+  PairList::for_each_index_array(pr, [&](auto& v) { io.vec(v); });
+  PairList::for_each_history_array(pr, [&](auto& v, auto) { io.vec(v); });
+  PairList::for_each_result_array(pr, [&](auto& v) { io.vec(v); });
 }
 
 }  // namespace

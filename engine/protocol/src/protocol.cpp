@@ -9,32 +9,6 @@
 
 namespace ovallab {
 
-const std::vector<std::string>& series_columns() {
-  static const std::vector<std::string> c = {
-      "step", "time_s", "stage", "cycle", "phase", "eps_1", "eps_2", "eps_v", "gamma",
-      "sxx_Pa", "syy_Pa", "sxy_Pa", "p_Pa", "q_Pa", "q_over_p", "void_ratio", "Z", "Z_mech",
-      "n_contacts", "n_sliding", "ke_J", "unbalanced", "inertial_number", "dt_s"};
-  return c;
-}
-
-std::string series_header() {
-  std::string h;
-  for (const auto& c : series_columns()) h += (h.empty() ? "" : ",") + c;
-  return h;
-}
-
-std::string series_line(const SeriesRow& r) {
-  char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "%lld,%.9g,%d,%d,%s,%.10g,%.10g,%.10g,%.10g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
-                "%.6g,%.6g,%lld,%lld,%.6g,%.6g,%.6g,%.6g",
-                static_cast<long long>(r.step), r.time_s, r.stage, r.cycle, r.phase.c_str(), r.eps_1,
-                r.eps_2, r.eps_v, r.gamma, r.sxx_Pa, r.syy_Pa, r.sxy_Pa, r.p_Pa, r.q_Pa, r.q_over_p,
-                r.void_ratio, r.Z, r.Z_mech, static_cast<long long>(r.n_contacts),
-                static_cast<long long>(r.n_sliding), r.ke_J, r.unbalanced, r.inertial_number, r.dt_s);
-  return buf;
-}
-
 const Stage* Protocol::stage() const {
   if (state_.stage >= static_cast<int>(scene_.stages.size())) return nullptr;
   return &scene_.stages[static_cast<std::size_t>(state_.stage)];
@@ -43,9 +17,9 @@ const Stage* Protocol::stage() const {
 std::string Protocol::stage_label() const {
   const Stage* s = stage();
   if (!s) return "done";
-  if (s->kind == Stage::Kind::Compression) {
+  if (const auto* c = s->as<CompressionStage>()) {
     char buf[128];
-    const auto& p = s->compression.pressures_Pa;
+    const auto& p = c->pressures_Pa;
     std::snprintf(buf, sizeof buf, "%s %g kPa", s->name.c_str(),
                   p[std::min<std::size_t>(static_cast<std::size_t>(state_.level), p.size() - 1)] / 1e3);
     return buf;
@@ -55,8 +29,15 @@ std::string Protocol::stage_label() const {
 
 std::string Protocol::phase_label() const {
   const Stage* s = stage();
-  if (!s || s->kind != Stage::Kind::CyclicShear) return "";
+  if (!s || !s->is<CyclicShearStage>()) return "";
   return state_.phase == 0 ? "loading" : "unloading";
+}
+
+int Protocol::cycle_number() const {
+  // after the last stage the rows still belong to it
+  const auto last = static_cast<std::int32_t>(scene_.stages.size()) - 1;
+  const Stage& s = scene_.stages[static_cast<std::size_t>(std::min(state_.stage, last))];
+  return s.is<CyclicShearStage>() ? state_.cycle + (done() ? 0 : 1) : 0;
 }
 
 SeriesRow Protocol::measure() const {
@@ -66,9 +47,7 @@ SeriesRow Protocol::measure() const {
   r.time_s = sim_.time_s();
   // after the last stage the rows still belong to it
   r.stage = std::min<int>(state_.stage, static_cast<int>(scene_.stages.size()) - 1);
-  // cycles count from 1 while shearing; 0 outside the cyclic stages
-  const Stage* s = &scene_.stages[static_cast<std::size_t>(r.stage)];
-  r.cycle = s->kind == Stage::Kind::CyclicShear ? state_.cycle + (done() ? 0 : 1) : 0;
+  r.cycle = cycle_number();
   r.phase = phase_label();
   r.eps_1 = eps_1();
   r.eps_2 = eps_2();
@@ -108,7 +87,7 @@ std::string Protocol::summary() const {
 }
 
 void Protocol::apply_compression_level() {
-  const auto& c = stage()->compression;
+  const auto& c = *stage()->as<CompressionStage>();
   const double P = c.pressures_Pa[static_cast<std::size_t>(state_.level)];
   BoundaryControl bc;
   bc.x = AxisControl::stress(P, c.max_strain_increment, c.servo_gain);
@@ -121,14 +100,16 @@ void Protocol::apply_stage_settings() {
   const Stage* s = stage();
   const double alpha = s->damping_coefficient >= 0 ? s->damping_coefficient : scene_.material.damping_coefficient;
   sim_.set_damping(scene_.material.damping, alpha);
-  if (s->kind == Stage::Kind::Compression) {
-    const bool target = s->compression.target_void_ratio > 0;
-    sim_.set_friction(target ? state_.trial_friction : s->compression.friction);
-    apply_compression_level();
-    return;
-  }
-  // shear: friction on, x held at the lateral stress, y strained in the current phase's sense
-  const auto& c = s->shear;
+  std::visit([&](const auto& k) { apply(k); }, s->params);
+}
+
+void Protocol::apply(const CompressionStage& c) {
+  sim_.set_friction(c.target_void_ratio > 0 ? state_.trial_friction : c.friction);
+  apply_compression_level();
+}
+
+void Protocol::apply(const CyclicShearStage& c) {
+  // friction on, x held at the lateral stress, y strained in the current phase's sense
   sim_.set_friction(c.friction);
   BoundaryControl bc;
   bc.x = AxisControl::stress(c.lateral_stress_Pa, c.max_strain_increment, c.servo_gain);
@@ -144,7 +125,7 @@ void Protocol::begin_stage(std::vector<ProtocolEvent>& events) {
   state_.eps0_xx = sim_.strains().eps_xx;
   state_.eps0_yy = sim_.strains().eps_yy;
   state_.trial = 0;
-  if (stage()->kind == Stage::Kind::Compression) state_.trial_friction = stage()->compression.friction;
+  if (const auto* c = stage()->as<CompressionStage>()) state_.trial_friction = c->friction;
   apply_stage_settings();
   state_.level_start_step = sim_.step_count();
   events.push_back({ProtocolEvent::Kind::StageStart, "start " + stage_label()});
@@ -163,8 +144,7 @@ void Protocol::end_stage(std::vector<ProtocolEvent>& events) {
   begin_stage(events);
 }
 
-void Protocol::check_compression(std::vector<ProtocolEvent>& events) {
-  const auto& c = stage()->compression;
+void Protocol::check(const CompressionStage& c, std::vector<ProtocolEvent>& events) {
   const double P = c.pressures_Pa[static_cast<std::size_t>(state_.level)];
   const auto& st = sim_.stress();
   const bool at_stress = std::fabs(st.sigma(0, 0) / P - 1.0) < c.stress_tolerance &&
@@ -205,7 +185,7 @@ double secant(double mu_lo, double e_lo, double mu_hi, double e_hi, double targe
 }  // namespace
 
 bool Protocol::next_trial(std::vector<ProtocolEvent>& events) {
-  const auto& c = stage()->compression;
+  const auto& c = *stage()->as<CompressionStage>();
   const double e = void_ratio(sim_.cell(), sim_.particles());
   const double target = c.target_void_ratio, tol = c.void_ratio_tolerance;
   char buf[256];
@@ -281,8 +261,7 @@ bool Protocol::next_trial(std::vector<ProtocolEvent>& events) {
   return true;
 }
 
-void Protocol::check_shear(std::vector<ProtocolEvent>& events) {
-  const auto& c = stage()->shear;
+void Protocol::check(const CyclicShearStage& c, std::vector<ProtocolEvent>& events) {
   // only the cheap measures here: this runs every step
   const Eigen::Matrix2d& sigma = sim_.stress().sigma;
   const double p = mean_stress_p(sigma);
@@ -332,8 +311,7 @@ void Protocol::step(std::vector<ProtocolEvent>& events) {
   if (done()) return;
   if (!state_.started) begin_stage(events);
   sim_.step();
-  if (stage()->kind == Stage::Kind::Compression) check_compression(events);
-  else check_shear(events);
+  std::visit([&](const auto& k) { check(k, events); }, stage()->params);
 }
 
 }  // namespace ovallab

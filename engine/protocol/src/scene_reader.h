@@ -2,6 +2,7 @@
 // left unread at the end is an unknown key. Messages are "file:line: [table] key ...".
 #pragma once
 
+#include <algorithm>
 #include <set>
 #include <sstream>
 #include <string>
@@ -11,6 +12,12 @@
 #include "ovallab/engine/error.h"
 
 namespace ovallab::detail {
+
+// "file:line: " of a node; a node set by an override (`--set`, `--vary`) has no line
+inline std::string where(const std::string& path, const toml::node& n) {
+  const auto line = n.source().begin.line;
+  return line == 0 ? path + " (override): " : path + ":" + std::to_string(line) + ": ";
+}
 
 class TableReader {
  public:
@@ -117,10 +124,7 @@ class TableReader {
   }
 
   [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& why) const {
-    std::ostringstream m;
-    m << path_ << ":" << n.source().begin.line << ": " << (section_.empty() ? "" : "[" + section_ + "] ")
-      << "key '" << key << "' " << why;
-    throw Error(m.str());
+    throw Error(where(path_, n) + (section_.empty() ? "" : "[" + section_ + "] ") + "key '" + key + "' " + why);
   }
 
  private:

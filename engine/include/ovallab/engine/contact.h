@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstdint>
 
+#include "ovallab/engine/damping.h"
+#include "ovallab/engine/pairs.h"
 #include "ovallab/engine/particles.h"
 
 namespace ovallab {
-
-constexpr std::uint8_t kNoArcs = 0xFF;  // no remembered arc pair
 
 // Geometry of one contact, in a frame centred on grain A.
 struct ContactGeometry {
@@ -41,7 +41,7 @@ inline WorldArc arc_in_world(const GrainGeometry& g, double c, double s, double 
 // meets the half plane n.d > 0 (a contact normal always points from A towards B)
 inline int facing_arcs(const GrainGeometry& g, double c, double s, double ox, double oy,
                        double dx, double dy, WorldArc* out) {
-  if (g.disk) {
+  if (g.kind == ShapeKind::Disk) {
     out[0] = arc_in_world(g, c, s, ox, oy, 0);
     return 1;
   }
@@ -58,7 +58,7 @@ inline int facing_arcs(const GrainGeometry& g, double c, double s, double ox, do
 
 // the one arc whose normal range holds direction d
 inline int primary_arc(const GrainGeometry& g, double c, double s, double dx, double dy) {
-  if (g.disk) return 0;
+  if (g.kind == ShapeKind::Disk) return 0;
   const double e1d = c * dx + s * dy, e2d = -s * dx + c * dy;
   if (std::fabs(e1d) >= g.cos_half[0]) return e1d >= 0 ? 0 : 2;
   return e2d >= 0 ? 1 : 3;
@@ -123,6 +123,7 @@ inline bool inside_range(const WorldArc& a, double Dx, double Dy, double D2) {
 // that point, no point of the boundary of S is closer, and delta is the penetration depth.
 // A kept pair with delta <= 0 likewise proves the minimum is not positive: no contact.
 // Only deeper overlaps scan every pair. Exhaustive = true always scans (tests, diagnostics).
+// A disk is an oval of one arc, so this also serves a disk against an oval.
 template <bool Exhaustive = false>
 [[gnu::always_inline]] inline ContactGeometry oval_contact(const GrainGeometry& A, double ca, double sa,
                                     const GrainGeometry& B, double cb, double sb, double lx,
@@ -147,23 +148,11 @@ template <bool Exhaustive = false>
     return true;
   };
   // the arcs of the last step's contact: a contact keeps its arcs for many steps
-  if (!Exhaustive && arc_hint && *arc_hint != kNoArcs && !(A.disk && B.disk) &&
-      try_pair(*arc_hint >> 2, *arc_hint & 3))
+  if (!Exhaustive && arc_hint && *arc_hint != kNoArcs && try_pair(*arc_hint >> 2, *arc_hint & 3))
     return out;
   const double l = std::sqrt(lx * lx + ly * ly);
   if (l == 0.0) return out;
   const double dx = lx / l, dy = ly / l;
-  // disk fast path: one pair of circles
-  if (A.disk && B.disk) {
-    out.overlap = A.radius[0] + B.radius[0] - l;
-    out.kept_pairs = 1;
-    out.nx = dx;
-    out.ny = dy;
-    const double s = 0.5 * (A.radius[0] + l - B.radius[0]);
-    out.cx = s * dx;
-    out.cy = s * dy;
-    return out;
-  }
   if (!Exhaustive) {
     // most new contacts are between the arcs that face along the branch vector
     if (try_pair(detail::primary_arc(A, ca, sa, dx, dy), detail::primary_arc(B, cb, sb, -dx, -dy))) return out;
@@ -193,7 +182,35 @@ template <bool Exhaustive = false>
   return out;
 }
 
-// Damping of the contact law (the local and global modes act on the grains instead).
+// Two disks: one pair of circles along the branch vector.
+[[gnu::always_inline]] inline ContactGeometry disk_contact(const GrainGeometry& A, const GrainGeometry& B,
+                                                           double lx, double ly) {
+  ContactGeometry out;
+  out.overlap = -INFINITY;
+  const double l = std::sqrt(lx * lx + ly * ly);
+  if (l == 0.0) return out;
+  const double dx = lx / l, dy = ly / l;
+  out.overlap = A.radius[0] + B.radius[0] - l;
+  out.kept_pairs = 1;
+  out.nx = dx;
+  out.ny = dy;
+  const double s = 0.5 * (A.radius[0] + l - B.radius[0]);
+  out.cx = s * dx;
+  out.cy = s * dy;
+  return out;
+}
+
+// The shape seam: the contact of two grains of any kinds (arguments as for oval_contact).
+// A scene of one kind takes one branch every time, which the processor predicts.
+[[gnu::always_inline]] inline ContactGeometry shape_contact(const GrainGeometry& A, double ca, double sa,
+                                                            const GrainGeometry& B, double cb, double sb,
+                                                            double lx, double ly, std::uint8_t* arc_hint) {
+  if (A.kind == ShapeKind::Disk && B.kind == ShapeKind::Disk) return disk_contact(A, B, lx, ly);
+  return oval_contact(A, ca, sa, B, cb, sb, lx, ly, arc_hint);
+}
+
+// The contact law's parameters; of the damping modes only the dashpot acts here (the local
+// and global modes act on the grains, see damping.h).
 struct ContactLaw {
   double kn = 1e8;          // normal stiffness (N/m)
   double kt = 1e8;          // tangential stiffness (N/m)
@@ -214,7 +231,7 @@ inline ContactForce linear_spring_slider(const ContactLaw& law, double overlap, 
                                          double vt, double ft_old, double m_eff, double dt) {
   ContactForce f;
   double fn = law.kn * overlap;
-  if (law.dashpot_ratio > 0.0) fn -= 2.0 * law.dashpot_ratio * std::sqrt(m_eff * law.kn) * vn;
+  if (law.dashpot_ratio > 0.0) fn -= damping::dashpot(law.dashpot_ratio, m_eff, law.kn, vn);
   f.fn = fn > 0.0 ? fn : 0.0;
   if (law.friction > 0.0) {
     const double ft = ft_old - law.kt * vt * dt;

@@ -7,6 +7,18 @@
 
 namespace ovallab {
 
+constexpr std::uint8_t kNoArcs = 0xFF;  // no remembered arc pair
+
+// What a contact remembers from step to step, the one record that the carry-over at a
+// rebuild, resize and the checkpoint all use. Stored field by field in PairList (the force
+// loop streams each array); for_each_history_array lists them once.
+struct PairHistory {
+  double ft = 0;               // tangential force along the current tangent (N)
+  std::uint8_t touching = 0;   // in contact at the last evaluation
+  std::uint8_t sliding = 0;
+  std::uint8_t arcs = kNoArcs; // the arc pair of the last contact (4 * arc of i + arc of j)
+};
+
 struct PairList {
   // pair identity: grain i, grain j and the image shift of j in unwrapped fractional
   // coordinates, fixed between builds
@@ -30,6 +42,31 @@ struct PairList {
 
   std::size_t size() const { return i.size(); }
   void resize(std::size_t n);
+
+  PairHistory history(std::size_t e) const { return {ft[e], touching[e], sliding[e], arcs[e]}; }
+  void set_history(std::size_t e, const PairHistory& h) {
+    ft[e] = h.ft;
+    touching[e] = h.touching;
+    sliding[e] = h.sliding;
+    arcs[e] = h.arcs;
+  }
+  // f(array, value a new entry starts with) for each array of the history, in record order;
+  // static so that one list serves a const list (writing) and a mutable one (reading)
+  template <class List, class F> static void for_each_history_array(List& l, F&& f) {
+    const PairHistory fresh;
+    f(l.ft, fresh.ft);
+    f(l.touching, fresh.touching);
+    f(l.sliding, fresh.sliding);
+    f(l.arcs, fresh.arcs);
+  }
+  // the arrays of the last evaluation, rewritten by every force pass
+  template <class List, class F> static void for_each_result_array(List& l, F&& f) {
+    for (auto* v : {&l.overlap, &l.fn, &l.nx, &l.ny, &l.cx, &l.cy, &l.lx, &l.ly}) f(*v);
+  }
+  // the identity and gather arrays, fixed between builds
+  template <class List, class F> static void for_each_index_array(List& l, F&& f) {
+    for (auto* v : {&l.i, &l.j, &l.kx, &l.ky, &l.i_start, &l.j_start, &l.j_pairs}) f(*v);
+  }
 };
 
 }  // namespace ovallab

@@ -9,6 +9,11 @@
 
 namespace ovallab {
 
+// The kinds of grain shape. The contact pass dispatches on the pair of kinds (shape_contact
+// in contact.h), so a new kind (ellipse, polygon, clump) is a value here, its geometry and
+// one contact function per new kind pair, without touching the pass.
+enum class ShapeKind : std::uint8_t { Disk, Oval };
+
 // What the narrow phase reads of a grain, packed together: one cache line per grain. Arcs
 // are numbered 0 right end, 1 top side, 2 left end, 3 bottom side; arc k's axis is the long
 // axis turned by k quarter turns, and its data sit at [k & 1] (0 ends, 1 sides), so an arc
@@ -18,7 +23,7 @@ struct GrainGeometry {
   double radius[2];        // arc radii: r (ends), R (sides) (m)
   double offset[2];        // arc centre along the arc's axis: a - r (ends), b - R <= 0 (sides) (m)
   double cos_half[2];      // cos of the half-angle: cos alpha (ends; -1 for a disk), sin alpha (sides)
-  std::uint8_t disk;
+  ShapeKind kind;
 };
 
 GrainGeometry grain_geometry(const OvalShape& s);

@@ -9,6 +9,7 @@
 #include "ovallab/engine/cell.h"
 #include "ovallab/engine/contact.h"
 #include "ovallab/engine/control.h"
+#include "ovallab/engine/damping.h"
 #include "ovallab/engine/measures.h"
 #include "ovallab/engine/neighbours.h"
 #include "ovallab/engine/pairs.h"
@@ -17,21 +18,13 @@
 
 namespace ovallab {
 
-// "Damping coefficient 0.05" of the paper has three standard readings; one is chosen.
-enum class DampingMode {
-  None,
-  Local,    // Cundall non-viscous: F -= alpha |F| sign(v), per component, on force and torque
-  Dashpot,  // viscous normal dashpot at each contact, damping ratio zeta
-  Global,   // mass-proportional: F -= c m v with c = 2 zeta sqrt(kn / m_mean)
-};
-
 struct Material {
   double kn_N_m = 1e8;             // normal contact stiffness
   double kt_N_m = 1e8;             // tangential contact stiffness
   double friction = 0.5;           // Coulomb coefficient mu
   double density_kg_m3 = 2650.0;
   double thickness_m = 1.0;        // out-of-plane thickness t
-  DampingMode damping = DampingMode::Local;
+  DampingMode damping = DampingMode::Local;  // see damping.h
   double damping_coefficient = 0.05;  // alpha (local) or zeta (dashpot, global)
 };
 
@@ -121,8 +114,10 @@ class Simulation {
   void sum_grain_forces();  // each grain's net force and torque (evaluate only)
   // grain p's pairs summed in increasing pair order: the same bits for any thread count
   void net_force(std::size_t p, double& fx, double& fy, double& tq, std::int32_t& touching) const;
-  // each grain's net force, then the leapfrog update to t + dt in the deformed cell
-  void integrate(double dex, double dey);
+  // the grain pass: each grain's net force, damping, kick, drift and turn into the cell of
+  // inverse H_new_inv, and the blow-up watch; returns the largest squared displacement since
+  // the last build
+  double integrate(const Eigen::Matrix2d& H_new_inv);
 
   ParticleTable particles_;
   ParticleState state_;
@@ -138,7 +133,7 @@ class Simulation {
   ContactStress stress_;
   double dt_ = 1e-6;
   double skin_ = 0;
-  double global_damping_rate_ = 0;   // c of the global mode (1/s)
+  DampingTerms damping_;
   // what the pair loop reads of a grain, gathered once per step into one cache line
   struct GrainHot {
     double sx, sy, cos_t, sin_t, vx, vy, omega, mass;

@@ -13,10 +13,11 @@ namespace ovallab::render {
 
 // One oval, in world coordinates (m). The body frame has its long axis along x, rotated by
 // theta (rad) counter-clockwise. Four-arc oval: half-width a, half-height b <= a, end-arc
-// radius r_end (0 < r_end <= b); a == b is a disk.
+// radius r_end (0 < r_end < b) and side-arc radius r_side, both as the engine built them (the
+// renderer derives no shape); a disk has r_side = 0.
 struct ParticleView {
   double x = 0, y = 0, theta = 0;
-  double a = 0, b = 0, r_end = 0;
+  double a = 0, b = 0, r_end = 0, r_side = 0;
   double fn_sum_N = 0;       // sum of contact normal force magnitudes on the grain (N)
   int n_contacts = 0;        // coordination of the grain
   double omega_rad_s = 0;    // angular velocity (rad/s)

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ovallab/protocol/scene.h"
+#include "ovallab/protocol/series.h"
 
 namespace ovallab {
 
@@ -38,23 +39,6 @@ struct ProtocolEvent {
   std::string text;
 };
 
-// One row of series.csv.
-struct SeriesRow {
-  std::int64_t step = 0;
-  double time_s = 0;
-  int stage = 0, cycle = 0;
-  std::string phase;
-  double eps_1 = 0, eps_2 = 0, eps_v = 0, gamma = 0;
-  double sxx_Pa = 0, syy_Pa = 0, sxy_Pa = 0, p_Pa = 0, q_Pa = 0, q_over_p = 0;
-  double void_ratio = 0, Z = 0, Z_mech = 0;
-  std::int64_t n_contacts = 0, n_sliding = 0;
-  double ke_J = 0, unbalanced = 0, inertial_number = 0, dt_s = 0;
-};
-
-const std::vector<std::string>& series_columns();
-std::string series_header();
-std::string series_line(const SeriesRow& r);
-
 class Protocol {
  public:
   // sim must be in its initial state (target void ratio trials restart from it)
@@ -70,6 +54,9 @@ class Protocol {
   const Stage* stage() const;
   std::string stage_label() const;   // e.g. "compression 25 kPa", "cyclic shear"
   std::string phase_label() const;   // "loading", "unloading" or ""
+  // the cycle shown to users: from 1 while shearing, the last one after the protocol ends,
+  // 0 outside the cyclic stages
+  int cycle_number() const;
 
   // strains of the current stage (compression positive): eps_1 axial (y), eps_2 lateral (x)
   double eps_1() const { return sim_.strains().eps_yy - state_.eps0_yy; }
@@ -81,8 +68,11 @@ class Protocol {
   void begin_stage(std::vector<ProtocolEvent>& events);
   void apply_compression_level();
   void apply_stage_settings();  // friction and boundary control of the current stage and phase
-  void check_compression(std::vector<ProtocolEvent>& events);
-  void check_shear(std::vector<ProtocolEvent>& events);
+  // one handler per stage kind: its settings, and its checks after each step
+  void apply(const CompressionStage& c);
+  void apply(const CyclicShearStage& c);
+  void check(const CompressionStage& c, std::vector<ProtocolEvent>& events);
+  void check(const CyclicShearStage& c, std::vector<ProtocolEvent>& events);
   void end_stage(std::vector<ProtocolEvent>& events);
   // after the last pressure of a stage with a target void ratio: accept, or start a trial
   bool next_trial(std::vector<ProtocolEvent>& events);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "ovallab/engine/sample.h"
@@ -12,7 +13,13 @@
 
 namespace ovallab {
 
+// The stage kinds. A new kind (constant-volume cyclic shear, stress-controlled cycles, a
+// general stress path) is one struct here, its keys in schema.cpp and one handler in the
+// protocol.
+
 struct CompressionStage {
+  static constexpr const char* kType = "compression";  // in scene files
+  static constexpr const char* kDefaultName = "compression";
   std::vector<double> pressures_Pa{15e3, 25e3, 50e3, 100e3};  // isotropic targets, in turn
   double friction = 0.0;               // frictionless preparation, as in the paper
   double stress_tolerance = 0.01;      // relative error of sxx and syy at equilibrium
@@ -22,7 +29,7 @@ struct CompressionStage {
   std::int64_t max_steps = 2000000;    // per pressure; reaching it is an error
   // preparation to a target void ratio at the last pressure (0: off), first stage only: the
   // compression is repeated from the initial sample with a preparation friction found by
-  // bisection in [0, max_preparation_friction] (friction makes looser packings); a target
+  // secant steps in [0, max_preparation_friction] (friction makes looser packings); a target
   // outside [e(0), e(max)] stops the run with the reachable range
   double target_void_ratio = 0.0;
   double void_ratio_tolerance = 5e-4;
@@ -31,6 +38,8 @@ struct CompressionStage {
 };
 
 struct CyclicShearStage {
+  static constexpr const char* kType = "cyclic_shear";
+  static constexpr const char* kDefaultName = "cyclic shear";
   double friction = 0.5;
   double strain_increment = 2e-7;      // axial (y) strain per step, the paper's 0.00002 %
   double lateral_stress_Pa = 1e5;      // sxx held by the servo
@@ -42,14 +51,17 @@ struct CyclicShearStage {
 };
 
 struct Stage {
-  enum class Kind { Compression, CyclicShear };
-  Kind kind = Kind::Compression;
+  using Params = std::variant<CompressionStage, CyclicShearStage>;
   std::string name;
   // the stage's damping coefficient (same mode as [material]); < 0: the material's. A
   // preparation can settle faster with more damping than the test itself uses
   double damping_coefficient = -1.0;
-  CompressionStage compression;
-  CyclicShearStage shear;
+  Params params;
+
+  template <class K> bool is() const { return std::holds_alternative<K>(params); }
+  template <class K> const K* as() const { return std::get_if<K>(&params); }
+  template <class K> K* as() { return std::get_if<K>(&params); }
+  const char* type() const;  // the kind's name in scene files
 };
 
 struct OutputSpec {
@@ -79,9 +91,13 @@ struct Scene {
 };
 
 // Reads and checks a scene file. Throws ovallab::Error with "file:line: ..." messages.
-Scene load_scene(const std::string& path);
+// overrides: "key=value" pairs applied to the file's text before it is checked, with keys as
+// `table.key` (`material.kn_N_m`, `time.dt_fraction`) or `stage.N.key` (N from 1), values
+// in TOML (`1e-6`, `"dashpot"`, `[15e3, 100e3]`); a bad override is named like a bad key.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 // Parses scene text (the path is used in messages only).
-Scene parse_scene(const std::string& text, const std::string& path);
+Scene parse_scene(const std::string& text, const std::string& path,
+                  const std::vector<std::string>& overrides = {});
 // The resolved scene with every default filled in, as TOML.
 std::string scene_to_toml(const Scene& scene);
 

@@ -1,0 +1,80 @@
+// A run: a scene's engine and protocol with the output schedule (series rows, snapshots,
+// frames, checkpoints) and the restarts of preparation trials. The CLI, the GUI, the trade
+// command and the Python module all drive runs through this one class, so a GUI checkpoint is
+// a run directory the CLI resumes, and the other way round.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ovallab/protocol/output.h"
+#include "ovallab/protocol/protocol.h"
+
+namespace ovallab {
+
+class Run {
+ public:
+  // A new run of the scene. With a directory, the run writes its files there as it goes
+  // (refusing a directory that already holds a run); without, it keeps its series in memory
+  // and writes only what save() is asked for.
+  explicit Run(const Scene& scene, const std::string& dir = {});
+  ~Run();
+  Run(const Run&) = delete;
+  Run& operator=(const Run&) = delete;
+
+  struct ResumeOptions {
+    int threads = 0;               // 0: the scene's
+    bool write = true;             // go on writing into the directory (else in memory)
+    std::vector<std::string> overrides;  // scene keys changed from the saved scene (see load_scene)
+  };
+  // The run in `dir` continued from its checkpoint, with the same bits as if never stopped.
+  static std::unique_ptr<Run> resume(const std::string& dir, const ResumeOptions& options);
+  static std::unique_ptr<Run> resume(const std::string& dir) { return resume(dir, ResumeOptions{}); }
+
+  // one protocol step, then what the output schedule asks for at that step
+  void step();
+  const std::vector<ProtocolEvent>& events() const { return events_; }  // of the last step
+  bool done() const { return protocol_->done(); }
+
+  // the end of a finished run: the last checkpoint and snapshot
+  void finish();
+  void write_checkpoint();  // into the run directory, now
+  void write_snapshot();    // snapshots/<step>/ in the run directory, now
+  // the whole run as a directory the CLI resumes: scene.toml, manifest.json, series.csv and
+  // checkpoint.bin of the current state (the GUI's "save checkpoint")
+  void save(const std::string& dir) const;
+
+  // called with each frame due (every frame_every steps); set by those that render
+  std::function<void(const Run&)> on_frame;
+
+  const Scene& scene() const { return *scene_; }
+  // the scene the protocol reads: live edits of the shear stages change it between steps
+  Scene& live_scene() { return *scene_; }
+  Simulation& sim() { return *sim_; }
+  const Simulation& sim() const { return *sim_; }
+  Protocol& protocol() { return *protocol_; }
+  const Protocol& protocol() const { return *protocol_; }
+  // the rows of this run so far (of the accepted preparation trial and after)
+  const std::vector<SeriesRow>& series() const { return series_; }
+  const std::string& dir() const { return dir_; }
+  std::int64_t frames_written() const { return frames_; }
+
+ private:
+  Run(const Scene& scene, const std::string& dir, bool fresh);
+  Checkpoint checkpoint_now() const;
+  void add_row();
+
+  std::unique_ptr<Scene> scene_;  // held by pointer: the protocol keeps a reference
+  std::unique_ptr<Simulation> sim_;
+  std::unique_ptr<Protocol> protocol_;
+  std::string dir_;
+  std::unique_ptr<SeriesWriter> writer_;  // with a directory
+  std::vector<SeriesRow> series_;
+  std::vector<ProtocolEvent> events_;
+  std::int64_t frames_ = 0;
+};
+
+}  // namespace ovallab

@@ -1,0 +1,61 @@
+// The scene schema: every key of a scene file once, with its table, type, range, unit, default
+// and meaning. The TOML reader, scene_to_toml, `ovallab info`, the GUI's live edits, the
+// overrides of `ovallab trade` and the README's scene table are all made from it (as Jolt's
+// settings structs feed its parser, docs and UI). Defaults are those of the structs in
+// scene.h, so they live in one place too.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+namespace ovallab {
+struct Scene;
+struct Stage;
+}  // namespace ovallab
+
+namespace ovallab::schema {
+
+enum class Type { Number, Integer, Boolean, Text, Numbers };
+
+using Value = std::variant<double, std::int64_t, bool, std::string, std::vector<double>>;
+
+struct Key {
+  // "" (top level), "sample", "material", "time", "output"; "stage" for keys every [[stage]]
+  // has, or a stage kind ("compression", "cyclic_shear") for that kind's keys
+  std::string table;
+  std::string name;
+  Type type = Type::Number;
+  double lo = 0, hi = 0;               // Number, and each entry of Numbers
+  std::int64_t ilo = 0, ihi = 0;       // Integer
+  std::vector<std::string> choices;    // Text: the allowed values (empty: any)
+  std::string unit;                    // SI unit, "" for pure numbers
+  std::string doc;                     // one line
+  // the value in a scene (stage: the [[stage]] for stage keys, else ignored)
+  std::function<Value(const Scene&, const Stage*)> get;
+  std::function<void(Scene&, Stage*, const Value&)> set;
+
+  bool in_stage() const;               // a key of a [[stage]] table
+  Value fallback(const std::string& stage_kind = "") const;  // the default
+  std::string range_text() const;      // e.g. "1e-09 .. 0.001", "local, dashpot, ..."
+};
+
+const std::vector<Key>& keys();
+// the key `name` of `table` (a stage kind finds its own keys and the common stage keys)
+const Key* find(std::string_view table, std::string_view name);
+std::vector<const Key*> keys_of(std::string_view table);
+
+// stage kinds by their scene-file type name, in the order of Stage::Params
+const std::vector<std::string>& stage_kinds();
+
+// a value as a TOML literal (17 significant digits for numbers: a resolved scene reads back
+// to the same bits)
+std::string toml_literal(const Value& v);
+
+// the README's scene table (Markdown), one row per key
+std::string markdown_table();
+
+}  // namespace ovallab::schema

@@ -1,0 +1,38 @@
+// The time series: one SeriesRow per output row of series.csv. Its columns are listed once, in
+// series_table(), with their name and printf format: the header, each line and the reader of
+// a line are all made from that table.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace ovallab {
+
+struct SeriesRow {
+  std::int64_t step = 0;
+  double time_s = 0;
+  int stage = 0, cycle = 0;
+  std::string phase;
+  double eps_1 = 0, eps_2 = 0, eps_v = 0, gamma = 0;
+  double sxx_Pa = 0, syy_Pa = 0, sxy_Pa = 0, p_Pa = 0, q_Pa = 0, q_over_p = 0;
+  double void_ratio = 0, Z = 0, Z_mech = 0;
+  std::int64_t n_contacts = 0, n_sliding = 0;
+  double ke_J = 0, unbalanced = 0, inertial_number = 0, dt_s = 0;
+};
+
+struct SeriesColumn {
+  const char* name;
+  const char* format;  // printf format of the value
+  std::variant<std::int64_t SeriesRow::*, int SeriesRow::*, double SeriesRow::*, std::string SeriesRow::*> member;
+};
+const std::vector<SeriesColumn>& series_table();
+
+std::vector<std::string> series_columns();
+std::string series_header();
+std::string series_line(const SeriesRow& r);
+// a line of series.csv back into a row; false if it does not have the table's columns
+bool parse_series_line(const std::string& line, SeriesRow& row);
+
+}  // namespace ovallab

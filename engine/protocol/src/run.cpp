@@ -1,0 +1,137 @@
+#include "ovallab/protocol/run.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "ovallab/engine/error.h"
+
+namespace ovallab {
+
+namespace fs = std::filesystem;
+
+Run::Run(const Scene& scene, const std::string& dir) : Run(scene, dir, true) {}
+
+Run::Run(const Scene& scene, const std::string& dir, bool fresh)
+    : scene_(std::make_unique<Scene>(scene)), dir_(dir) {
+  // a relative import path stays valid from a run directory's copy of the scene
+  if (!scene_->import_csv.empty() && fs::path(scene_->import_csv).is_relative())
+    scene_->import_csv = fs::absolute(fs::path(scene_->path).parent_path() / scene_->import_csv).string();
+  if (fresh && !dir_.empty()) {
+    if (fs::exists(dir_ + "/series.csv") || fs::exists(dir_ + "/checkpoint.bin"))
+      throw Error("'" + dir_ + "' already holds a run; continue it with ovallab run --resume " + dir_ +
+                  ", or choose another --out (nothing was overwritten)");
+    fs::create_directories(dir_);
+  }
+  sim_ = std::make_unique<Simulation>(build_simulation(*scene_));
+  protocol_ = std::make_unique<Protocol>(*scene_, *sim_);
+  if (fresh && !dir_.empty()) {
+    write_file_atomic(dir_ + "/scene.toml", scene_to_toml(*scene_));
+    write_manifest(dir_, *scene_, *sim_);
+    writer_ = std::make_unique<SeriesWriter>(dir_ + "/series.csv", false, 0);
+  }
+}
+
+Run::~Run() = default;
+
+std::unique_ptr<Run> Run::resume(const std::string& dir, const ResumeOptions& options) {
+  if (!fs::exists(dir + "/scene.toml"))
+    throw Error("'" + dir + "' holds no run to resume (scene.toml is missing); start one with ovallab run SCENE --out " + dir);
+  Scene scene = load_scene(dir + "/scene.toml", options.overrides);
+  if (options.threads > 0) scene.threads = options.threads;
+  const Checkpoint c = read_checkpoint(dir);
+  std::unique_ptr<Run> run(new Run(scene, options.write ? dir : std::string(), false));
+  run->sim_->restore(c.engine);
+  run->protocol_->resume(c.protocol);
+  run->frames_ = c.frames_written;
+  // the rows up to the checkpoint; rows written after it are taken again
+  const std::string path = dir + "/series.csv";
+  std::ifstream in(path, std::ios::binary);
+  std::string text(static_cast<std::size_t>(std::max<std::int64_t>(0, c.series_bytes)), '\0');
+  if (!in || !in.read(text.data(), static_cast<std::streamsize>(text.size())))
+    throw Error(path + " is missing or shorter than its checkpoint expects (" + std::to_string(c.series_bytes) +
+                " bytes); the run cannot be resumed from " + dir);
+  std::stringstream lines(text);
+  std::string line;
+  std::getline(lines, line);  // the header
+  while (std::getline(lines, line)) {
+    SeriesRow row;
+    if (!parse_series_line(line, row)) throw Error(path + ": a damaged row before the checkpoint: '" + line + "'");
+    run->series_.push_back(row);
+  }
+  if (options.write) run->writer_ = std::make_unique<SeriesWriter>(path, true, c.series_bytes);
+  return run;
+}
+
+void Run::add_row() {
+  series_.push_back(protocol_->measure());
+  if (writer_) writer_->append(series_.back());
+}
+
+void Run::step() {
+  events_.clear();
+  protocol_->step(events_);
+  const std::int64_t step = sim_->step_count();
+  const OutputSpec& out = scene_->output;
+  for (const auto& e : events_) {
+    if (e.kind == ProtocolEvent::Kind::Restart) {
+      // a target-void-ratio trial starts again from the initial sample (first stage only):
+      // the series keeps the trial that is under way
+      series_.clear();
+      if (writer_) writer_->truncate(static_cast<std::int64_t>(series_header().size() + 1));
+    }
+    if (out.snapshot_every == 0 && (e.kind == ProtocolEvent::Kind::Reversal || e.kind == ProtocolEvent::Kind::StageEnd))
+      write_snapshot();
+  }
+  if (step % out.series_every == 0) add_row();
+  if (out.snapshot_every > 0 && step % out.snapshot_every == 0) write_snapshot();
+  if (on_frame && out.frame_every > 0 && step % out.frame_every == 0) {
+    on_frame(*this);
+    ++frames_;
+  }
+  if (step % out.checkpoint_every == 0) write_checkpoint();
+}
+
+void Run::finish() {
+  write_checkpoint();
+  write_snapshot();
+}
+
+Checkpoint Run::checkpoint_now() const {
+  Checkpoint c;
+  c.engine = sim_->save();
+  c.protocol = protocol_->state();
+  c.frames_written = frames_;
+  if (writer_) {
+    c.series_bytes = writer_->bytes();
+  } else {
+    std::int64_t bytes = static_cast<std::int64_t>(series_header().size() + 1);
+    for (const auto& r : series_) bytes += static_cast<std::int64_t>(series_line(r).size() + 1);
+    c.series_bytes = bytes;
+  }
+  return c;
+}
+
+void Run::write_checkpoint() {
+  if (dir_.empty()) return;
+  ovallab::write_checkpoint(dir_, checkpoint_now());
+}
+
+void Run::write_snapshot() {
+  if (dir_.empty()) return;
+  ovallab::write_snapshot(dir_, *sim_, *protocol_, scene_->output.vtk);
+}
+
+void Run::save(const std::string& dir) const {
+  fs::create_directories(dir);
+  write_file_atomic(dir + "/scene.toml", scene_to_toml(*scene_));
+  write_manifest(dir, *scene_, *sim_);
+  std::string csv = series_header() + "\n";
+  for (const auto& r : series_) csv += series_line(r) + "\n";
+  write_file_atomic(dir + "/series.csv", csv);
+  Checkpoint c = checkpoint_now();
+  c.series_bytes = static_cast<std::int64_t>(csv.size());
+  ovallab::write_checkpoint(dir, c);
+}
+
+}  // namespace ovallab

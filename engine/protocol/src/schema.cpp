@@ -1,0 +1,285 @@
+#include "ovallab/protocol/schema.h"
+
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "ovallab/protocol/scene.h"
+
+namespace ovallab::schema {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::int64_t kMaxSteps = std::int64_t{1} << 40;
+
+// the struct a key's member lives in, found from the scene and the stage being read
+template <class Owner> Owner& owner(Scene& s, Stage* st);
+template <> Scene& owner<Scene>(Scene& s, Stage*) { return s; }
+template <> GridSampleSpec& owner<GridSampleSpec>(Scene& s, Stage*) { return s.sample; }
+template <> Material& owner<Material>(Scene& s, Stage*) { return s.material; }
+template <> OutputSpec& owner<OutputSpec>(Scene& s, Stage*) { return s.output; }
+template <> Stage& owner<Stage>(Scene&, Stage* st) { return *st; }
+template <> CompressionStage& owner<CompressionStage>(Scene&, Stage* st) { return std::get<CompressionStage>(st->params); }
+template <> CyclicShearStage& owner<CyclicShearStage>(Scene&, Stage* st) { return std::get<CyclicShearStage>(st->params); }
+template <class Owner> const Owner& owner(const Scene& s, const Stage* st) {
+  return owner<Owner>(const_cast<Scene&>(s), const_cast<Stage*>(st));
+}
+
+template <class T> constexpr Type type_of() {
+  if constexpr (std::is_same_v<T, double>) return Type::Number;
+  else if constexpr (std::is_same_v<T, bool>) return Type::Boolean;
+  else if constexpr (std::is_same_v<T, std::string>) return Type::Text;
+  else if constexpr (std::is_same_v<T, std::vector<double>>) return Type::Numbers;
+  else return Type::Integer;
+}
+
+template <class T> Value to_value(const T& v) {
+  if constexpr (type_of<T>() == Type::Integer) return static_cast<std::int64_t>(v);
+  else return v;
+}
+
+template <class T> void from_value(T& m, const Value& v) {
+  if constexpr (type_of<T>() == Type::Integer) m = static_cast<T>(std::get<std::int64_t>(v));
+  else m = std::get<T>(v);
+}
+
+template <class Owner, class T>
+Key field(const char* table, const char* name, T Owner::*member, const char* unit, const char* doc) {
+  Key k;
+  k.table = table;
+  k.name = name;
+  k.type = type_of<T>();
+  k.unit = unit;
+  k.doc = doc;
+  k.get = [member](const Scene& s, const Stage* st) { return to_value(owner<Owner>(s, st).*member); };
+  k.set = [member](Scene& s, Stage* st, const Value& v) { from_value(owner<Owner>(s, st).*member, v); };
+  return k;
+}
+
+template <class Owner, class T>
+Key number(const char* table, const char* name, T Owner::*member, double lo, double hi, const char* unit,
+           const char* doc) {
+  Key k = field(table, name, member, unit, doc);
+  k.lo = lo;
+  k.hi = hi;
+  return k;
+}
+
+template <class Owner, class T>
+Key integer(const char* table, const char* name, T Owner::*member, std::int64_t lo, std::int64_t hi,
+            const char* doc) {
+  Key k = field(table, name, member, "", doc);
+  k.ilo = lo;
+  k.ihi = hi;
+  return k;
+}
+
+template <class Owner, class T>
+Key text(const char* table, const char* name, T Owner::*member, std::vector<std::string> choices, const char* doc) {
+  Key k = field(table, name, member, "", doc);
+  k.choices = std::move(choices);
+  return k;
+}
+
+Key damping_mode_key() {
+  Key k;
+  k.table = "material";
+  k.name = "damping";
+  k.type = Type::Text;
+  for (const auto& d : kDampingModes) k.choices.push_back(d.name);
+  k.doc = "local (Cundall), dashpot (contact), global (mass-proportional) or none";
+  k.get = [](const Scene& s, const Stage*) { return Value(std::string(damping_name(s.material.damping))); };
+  k.set = [](Scene& s, Stage*, const Value& v) { s.material.damping = *damping_from_name(std::get<std::string>(v)); };
+  return k;
+}
+
+std::vector<Key> make_keys() {
+  using S = Scene;
+  using G = GridSampleSpec;
+  using M = Material;
+  using O = OutputSpec;
+  using C = CompressionStage;
+  using Y = CyclicShearStage;
+  return {
+      text("", "name", &S::name, {}, "shown in frames, figures and the manifest"),
+      integer("", "seed", &S::seed, 0, std::int64_t{1} << 62, "the sample's sizes and orientations"),
+      integer("", "threads", &S::threads, 1, 256, "engine threads (the same bits for any count)"),
+
+      integer("sample", "columns", &G::columns, 1, 4096, "grains along x on the sparse grid"),
+      integer("sample", "rows", &G::rows, 1, 4096, "grains along y"),
+      number("sample", "aspect_ratio", &G::aspect_ratio, 1.0, 10.0, "", "a/b; 1 = disks"),
+      number("sample", "end_radius_ratio", &G::end_radius_ratio, 0.0, 0.999, "", "r/b; 0: r = b^2/a"),
+      number("sample", "a_min_m", &G::a_min_m, 1e-9, 1e3, "m", "half-width uniform in [a_min, a_max]"),
+      number("sample", "a_max_m", &G::a_max_m, 1e-9, 1e3, "m", "largest half-width"),
+      number("sample", "gap", &G::gap, 0.0, 10.0, "", "grid spacing = 2 a_max (1 + gap)"),
+      text("sample", "import_csv", &S::import_csv, {},
+           "a packing from another code instead: id, x, y, theta, a, b[, r_end]"),
+      number("sample", "cell_x_m", &S::import_cell_x_m, 0.0, kInf, "m", "the imported packing's cell width"),
+      number("sample", "cell_y_m", &S::import_cell_y_m, 0.0, kInf, "m", "and height"),
+
+      number("material", "kn_N_m", &M::kn_N_m, 1e-3, 1e15, "N/m", "normal contact stiffness"),
+      number("material", "kt_N_m", &M::kt_N_m, 0.0, 1e15, "N/m", "tangential contact stiffness"),
+      number("material", "density_kg_m3", &M::density_kg_m3, 1e-6, 1e6, "kg/m^3", "grain density"),
+      number("material", "thickness_m", &M::thickness_m, 1e-9, 1e6, "m", "out-of-plane thickness"),
+      damping_mode_key(),
+      number("material", "damping_coefficient", &M::damping_coefficient, 0.0, 0.99, "",
+             "alpha (local) or damping ratio zeta (dashpot, global)"),
+
+      number("time", "dt_s", &S::dt_s, 1e-15, 1.0, "s", "time step"),
+      number("time", "dt_fraction", &S::dt_fraction, 0.0, 10.0, "", "or dt as a fraction of the critical step"),
+      field("time", "force_unstable", &S::force_unstable_dt, "", "run a dt above the critical step anyway"),
+
+      text("stage", "name", &Stage::name, {}, "shown in the progress, frames and series"),
+      number("stage", "damping_coefficient", &Stage::damping_coefficient, -1.0, 0.99, "",
+             "this stage's damping coefficient; < 0: the material's"),
+
+      number("compression", "pressures_Pa", &C::pressures_Pa, 1.0, 1e9, "Pa", "servo targets, in turn"),
+      number("compression", "friction", &C::friction, 0.0, 10.0, "", "Coulomb friction while compressing"),
+      number("compression", "stress_tolerance", &C::stress_tolerance, 1e-6, 0.5, "",
+             "equilibrium: relative error of sxx and syy"),
+      number("compression", "unbalanced_tolerance", &C::unbalanced_tolerance, 1e-6, 1.0, "",
+             "equilibrium: unbalanced-force ratio"),
+      number("compression", "max_strain_increment", &C::max_strain_increment, 1e-9, 1e-3, "", "servo cap per step"),
+      number("compression", "servo_gain", &C::servo_gain, 1e-3, 1.0, "", "beta: stress error closed per step"),
+      integer("compression", "max_steps", &C::max_steps, 1, kMaxSteps, "steps per pressure; reaching it is an error"),
+      number("compression", "target_void_ratio", &C::target_void_ratio, 0.0, 10.0, "",
+             "first stage only: e reached by a preparation friction (0: off)"),
+      number("compression", "void_ratio_tolerance", &C::void_ratio_tolerance, 1e-6, 1.0, "", "of the target"),
+      number("compression", "max_preparation_friction", &C::max_preparation_friction, 1e-3, 10.0, "",
+             "the loose end of the search"),
+      integer("compression", "max_trials", &C::max_trials, 2, 100, "preparation trials at the most"),
+
+      number("cyclic_shear", "friction", &Y::friction, 0.0, 10.0, "", "Coulomb friction while shearing"),
+      number("cyclic_shear", "strain_increment", &Y::strain_increment, 1e-10, 1e-3, "", "axial (y) strain per step"),
+      number("cyclic_shear", "lateral_stress_Pa", &Y::lateral_stress_Pa, 1.0, 1e9, "Pa", "sxx held by the servo"),
+      number("cyclic_shear", "amplitude", &Y::amplitude, 0.0, 0.5, "", "reversal at |eps_1| = amplitude, or"),
+      number("cyclic_shear", "q_over_p_limit", &Y::q_over_p_limit, 0.0, 0.99, "",
+             "reversal at |q/p| = limit (exactly one of the two)"),
+      integer("cyclic_shear", "cycles", &Y::cycles, 1, 100000, "loading then unloading, each"),
+      number("cyclic_shear", "max_strain_increment", &Y::max_strain_increment, 1e-9, 1e-3, "", "servo cap on x"),
+      number("cyclic_shear", "servo_gain", &Y::servo_gain, 1e-3, 1.0, "", "beta of the x servo"),
+
+      integer("output", "series_every", &O::series_every, 1, kMaxSteps, "steps between series rows"),
+      integer("output", "snapshot_every", &O::snapshot_every, 0, kMaxSteps,
+              "steps between snapshots; 0: at reversals and stage ends"),
+      integer("output", "checkpoint_every", &O::checkpoint_every, 1, kMaxSteps, "steps between checkpoints"),
+      field("output", "vtk", &O::vtk, "", "a VTK file with each snapshot, for ParaView"),
+      integer("output", "frame_every", &O::frame_every, 0, kMaxSteps, "steps between PNG frames; 0: none"),
+      integer("output", "frame_width", &O::frame_width, 16, 8192, "pixels (made even for ffmpeg)"),
+      integer("output", "frame_height", &O::frame_height, 16, 8192, "pixels"),
+      text("output", "frame_layout", &O::frame_layout, {"scene+plots", "scene"}, "the grains alone, or with the plots"),
+  };
+}
+
+bool is_stage_kind(std::string_view table) {
+  for (const auto& k : stage_kinds())
+    if (k == table) return true;
+  return false;
+}
+
+// the shortest text that reads back to the same bits
+std::string number_text(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+}  // namespace
+
+bool Key::in_stage() const { return table == "stage" || is_stage_kind(table); }
+
+Value Key::fallback(const std::string& stage_kind) const {
+  const Scene scene;
+  Stage stage;
+  const std::string kind = stage_kind.empty() ? table : stage_kind;
+  if (kind == CyclicShearStage::kType) stage.params = CyclicShearStage{};
+  return get(scene, &stage);
+}
+
+std::string Key::range_text() const {
+  switch (type) {
+    case Type::Number:
+    case Type::Numbers: {
+      std::ostringstream o;
+      o << lo << " .. " << hi;
+      return o.str();
+    }
+    case Type::Integer: return std::to_string(ilo) + " .. " + std::to_string(ihi);
+    case Type::Boolean: return "true, false";
+    case Type::Text: {
+      std::string s;
+      for (const auto& c : choices) s += (s.empty() ? "" : ", ") + ("\"" + c + "\"");
+      return s;
+    }
+  }
+  return "";
+}
+
+const std::vector<Key>& keys() {
+  static const std::vector<Key> k = make_keys();
+  return k;
+}
+
+const std::vector<std::string>& stage_kinds() {
+  static const std::vector<std::string> k = {CompressionStage::kType, CyclicShearStage::kType};
+  return k;
+}
+
+const Key* find(std::string_view table, std::string_view name) {
+  for (const auto& k : keys())
+    if (k.name == name && (k.table == table || (k.table == "stage" && is_stage_kind(table)))) return &k;
+  return nullptr;
+}
+
+std::vector<const Key*> keys_of(std::string_view table) {
+  std::vector<const Key*> out;
+  for (const auto& k : keys())
+    if (k.table == table) out.push_back(&k);
+  return out;
+}
+
+std::string toml_literal(const Value& v) {
+  return std::visit(
+      [](const auto& x) -> std::string {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, double>) return number_text(x);
+        else if constexpr (std::is_same_v<T, std::int64_t>) return std::to_string(x);
+        else if constexpr (std::is_same_v<T, bool>) return x ? "true" : "false";
+        else if constexpr (std::is_same_v<T, std::string>) {
+          std::string o = "\"";
+          for (char c : x) {
+            if (c == '"' || c == '\\') o += '\\';
+            o += c;
+          }
+          return o + "\"";
+        } else {
+          std::string o = "[";
+          for (std::size_t i = 0; i < x.size(); ++i) o += (i ? ", " : "") + number_text(x[i]);
+          return o + "]";
+        }
+      },
+      v);
+}
+
+std::string markdown_table() {
+  std::ostringstream o;
+  o << "| table | key | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
+  std::string last;
+  for (const auto& k : keys()) {
+    std::string table = k.table.empty() ? "top" : k.table;
+    if (k.table == "stage") table = "`[[stage]]` any";
+    else if (k.in_stage()) table = "`[[stage]]` " + k.table;
+    else if (!k.table.empty()) table = "`[" + k.table + "]`";
+    const bool first = table != last;
+    last = table;
+    std::string def = toml_literal(k.fallback());
+    if (def == "\"\"") def = "";
+    o << "| " << (first ? table : "") << " | `" << k.name << "` | " << k.unit << " | " << (def.empty() ? "" : "`" + def + "`")
+      << " | " << k.range_text() << " | " << k.doc << " |\n";
+  }
+  return o.str();
+}
+
+}  // namespace ovallab::schema
