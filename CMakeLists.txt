@@ -15,22 +15,14 @@ option(OVALLAB_RENDER "Build the OpenGL renderer (OSMesa) and frame output" ON)
 option(OVALLAB_GUI "Build ovallab-gui (GLFW + Dear ImGui)" ON)
 option(OVALLAB_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 
-# reproducible floating point: no fused multiply-add contraction, no fast-math
-add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wpedantic)
-if(OVALLAB_WERROR)
-  add_compile_options(-Werror)
-endif()
-if(OVALLAB_ASAN)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
-endif()
-if(OVALLAB_TSAN)
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=thread)
-endif()
+# flags per target: ovallab_options (floating point, warnings, sanitizers) on each of ours
+include(cmake/ovallab_targets.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+# found here, not in engine/protocol: imported targets are seen only below where they are found
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(engine/protocol)

@@ -2,12 +2,12 @@
 add_library(ovallab_frames STATIC common/frame_builder.cpp)
 target_include_directories(ovallab_frames PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common
                                                  ${PROJECT_SOURCE_DIR}/render/include)
-target_link_libraries(ovallab_frames PUBLIC ovallab_protocol)
+target_link_libraries(ovallab_frames PUBLIC ovallab_protocol PRIVATE ovallab_options)
 
 find_package(CLI11 REQUIRED)
 file(GLOB OVALLAB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(ovallab ${OVALLAB_CLI_SOURCES})
-target_link_libraries(ovallab PRIVATE ovallab_frames CLI11::CLI11 Threads::Threads)
+target_link_libraries(ovallab PRIVATE ovallab_frames CLI11::CLI11 Threads::Threads ovallab_options)
 if(OVALLAB_RENDER)
   target_link_libraries(ovallab PRIVATE ovallab_render)
   target_compile_definitions(ovallab PRIVATE OVALLAB_HAVE_RENDER=1)

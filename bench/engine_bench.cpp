@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "ovallab/engine/sample.h"
+#include "ovallab/engine/packing.h"
 #include "ovallab/engine/simulation.h"
 #include "ovallab/protocol/output.h"
 
@@ -58,32 +58,19 @@ int main(int argc, char** argv) {
   const int steps = argc > 1 ? std::atoi(argv[1]) : 2000;
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 5;
   const double aspect = argc > 3 ? std::atof(argv[3]) : 1.43;
-  GridSampleSpec spec;  // 64 x 128 grains, the paper's grid
-  spec.aspect_ratio = aspect;
-  Sample s = make_grid_sample(spec);
-  Material m;
-  m.friction = 0.0;
+  PackingSpec spec;  // 64 x 128 grains, the paper's grid, to 100 kPa
+  spec.grid.aspect_ratio = aspect;
   const std::string cache = argc > 4 ? argv[4] : "";
-  EngineOptions o;
-  o.threads = 2;
-  Simulation prep(s.particles, s.state, s.cell, m, o);
-  BoundaryControl c;
-  c.x = AxisControl::stress(1e5, 3e-5);
-  c.y = AxisControl::stress(1e5, 3e-5);
+  Simulation prep = compressing_packing(spec);
   if (!cache.empty() && std::filesystem::exists(cache + "/checkpoint.bin")) {
     std::printf("reading the prepared state from %s/checkpoint.bin\n", cache.c_str());
     prep.restore(read_checkpoint(cache).engine);
-    prep.set_friction(0.5);
-    c.y = AxisControl::strain(2e-7);
-    prep.set_control(c);
+    start_biaxial_shear(prep, spec);
   } else {
     std::printf("preparing: 8192 ovals, AR %.2f, compressing to 100 kPa ...\n", aspect);
-    prep.set_control(c);
     prep.run(40000);
     // then shear as in the paper: friction 0.5, y strained 2e-7 per step, x held at 100 kPa
-    prep.set_friction(0.5);
-    c.y = AxisControl::strain(2e-7);
-    prep.set_control(c);
+    start_biaxial_shear(prep, spec);
     prep.run(2000);
     if (!cache.empty()) {
       std::filesystem::create_directories(cache);
@@ -103,11 +90,10 @@ int main(int argc, char** argv) {
   std::int64_t builds[2] = {0, 0};
   for (int r = 0; r < repeats; ++r) {
     for (int threads : {1, 2}) {
-      EngineOptions ot = o;
-      ot.threads = threads;
-      Simulation sim(s.particles, snap.state, snap.cell, m, ot);
-      sim.set_friction(0.5);
-      sim.set_control(c);
+      PackingSpec st = spec;
+      st.threads = threads;
+      Simulation sim = compressing_packing(st);
+      start_biaxial_shear(sim, st);
       sim.restore(snap);
       const auto t0 = std::chrono::steady_clock::now();
       sim.run(steps);

@@ -6,11 +6,12 @@ add_library(ovallab_engine STATIC
   src/measures.cpp
   src/neighbours.cpp
   src/oval.cpp
+  src/packing.cpp
   src/particles.cpp
   src/sample.cpp
   src/simulation.cpp
   src/thread_pool.cpp
 )
 target_include_directories(ovallab_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ovallab_engine PUBLIC Eigen3::Eigen Threads::Threads)
+target_link_libraries(ovallab_engine PUBLIC Eigen3::Eigen Threads::Threads PRIVATE ovallab_options)
 target_compile_features(ovallab_engine PUBLIC cxx_std_20)

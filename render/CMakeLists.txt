@@ -38,8 +38,8 @@ target_include_directories(ovallab_render
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(ovallab_render PUBLIC cxx_std_20)
-target_link_libraries(ovallab_render PRIVATE PkgConfig::OSMESA PkgConfig::STB)
+target_link_libraries(ovallab_render PRIVATE PkgConfig::OSMESA PkgConfig::STB ovallab_options)
 
 # example and benchmark: 8192 ovals, ~12000 chains, plots at 1920x1080 (not installed)
 add_executable(render_demo demo/render_demo.cpp)
-target_link_libraries(render_demo PRIVATE ovallab_render ovallab_engine)  # the engine builds its ovals
+target_link_libraries(render_demo PRIVATE ovallab_render ovallab_engine ovallab_options)  # the engine builds its ovals

@@ -15,7 +15,7 @@ int info(const std::string& path) {
   std::printf("# resolved scene (every default filled in)\n%s\n", scene_to_toml(scene).c_str());
   const Sample sample = build_sample(scene);
   const CriticalStep crit = critical_time_step(sample.particles, scene.material);
-  const double dt = scene.dt_fraction > 0 ? scene.dt_fraction * crit.dt_s : scene.dt_s;
+  const double dt = resolved_time_step(scene, sample.particles);
   std::printf("# time step\n");
   std::printf("critical step   %.4g s (translation %.4g s, rotation %.4g s, grain %d)\n", crit.dt_s,
               crit.translation_s, crit.rotation_s, crit.grain);

@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "ovallab/engine/error.h"
+#include "ovallab/protocol/schema.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"ovallab: an interactive visual lab for DEM of ovals in a periodic cell"};
@@ -26,6 +27,8 @@ int main(int argc, char** argv) {
   std::string info_scene;
   auto* i = app.add_subcommand("info", "the resolved scene, critical step, what it models, estimated cost");
   i->add_option("scene", info_scene, "scene file")->required();
+
+  auto* k = app.add_subcommand("keys", "every scene key with its unit, default, range and meaning (Markdown)");
 
   std::string bench_scene;
   int bench_steps = 2000, bench_repeats = 5;
@@ -73,6 +76,10 @@ int main(int argc, char** argv) {
       return ovallab::cli::run(run);
     }
     if (*i) return ovallab::cli::info(info_scene);
+    if (*k) {
+      std::fputs(ovallab::schema::markdown_table().c_str(), stdout);
+      return 0;
+    }
     if (*b) return ovallab::cli::bench(bench_scene, bench_steps, bench_repeats);
     if (*re) {
       if (range.size() == 2) {

@@ -316,6 +316,9 @@ void Worker::publish() {
   p.row = protocol.measure();
   p.n_particles = static_cast<std::int64_t>(run.sim().particles().size());
   p.threads = run.sim().threads();
+  const ThreadPool::Stats pool = run.sim().pool_stats();
+  p.split_loops = pool.split_loops;
+  for (auto r : pool.ranges_by_thread) p.threads_used += r > 0;
   p.dt_s = run.sim().dt();
   p.dt_critical_s = run.sim().critical_step().dt_s;
   p.speed = e.speed;

@@ -57,6 +57,9 @@ struct PanelNumbers {
   SeriesRow row;               // step, strains, p, q/p, e, Z, contacts, sliding, inertial number
   std::int64_t n_particles = 0;
   int threads = 1;
+  // the engine's thread pool so far: loops split over the threads, and threads that ran a part
+  std::uint64_t split_loops = 0;
+  int threads_used = 0;
   double particle_steps_per_s = 0;  // while running, over the last publish interval
   double mean_particle_steps_per_s = 0;  // over all stepping time since the (re)start
   std::int64_t steps_done = 0;      // steps taken since the (re)start

@@ -1,6 +1,4 @@
 # scenes, protocols and run output: the engine plus toml++ and nlohmann-json (header-only)
-find_package(tomlplusplus REQUIRED)
-find_package(nlohmann_json REQUIRED)
 add_library(ovallab_protocol STATIC
   src/import.cpp
   src/output.cpp
@@ -11,4 +9,5 @@ add_library(ovallab_protocol STATIC
   src/series.cpp
 )
 target_include_directories(ovallab_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ovallab_protocol PUBLIC ovallab_engine tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_link_libraries(ovallab_protocol PUBLIC ovallab_engine tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+                      PRIVATE ovallab_options)

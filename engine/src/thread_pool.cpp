@@ -5,7 +5,7 @@
 
 namespace ovallab {
 
-ThreadPool::ThreadPool(int threads) {
+ThreadPool::ThreadPool(int threads) : ranges_(static_cast<std::size_t>(std::max(1, threads)), 0) {
   for (int i = 1; i < threads; ++i) workers_.emplace_back([this, i] { worker_loop(i); });
 }
 
@@ -23,16 +23,26 @@ void ThreadPool::run_range(int index) {
   const std::size_t parts = static_cast<std::size_t>(size());
   const std::size_t begin = job_size_ * static_cast<std::size_t>(index) / parts;
   const std::size_t end = job_size_ * static_cast<std::size_t>(index + 1) / parts;
-  if (begin < end) (*job_)(begin, end);
+  if (begin < end) {
+    (*job_)(begin, end);
+    ++ranges_[static_cast<std::size_t>(index)];
+  }
 }
+
+ThreadPool::Stats ThreadPool::stats() const { return {loops_, split_loops_, ranges_}; }
 
 void ThreadPool::parallel_for(std::size_t n, const std::function<void(std::size_t, std::size_t)>& fn,
                               std::size_t min_per_thread) {
+  ++loops_;
   // small loops are cheaper inline than a wake-up of the workers
   if (workers_.empty() || n < 2 * std::max<std::size_t>(1, min_per_thread)) {
-    if (n > 0) fn(0, n);
+    if (n > 0) {
+      fn(0, n);
+      ++ranges_[0];
+    }
     return;
   }
+  ++split_loops_;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     job_ = &fn;

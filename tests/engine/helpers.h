@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "ovallab/engine/packing.h"
 #include "ovallab/engine/sample.h"
 #include "ovallab/engine/simulation.h"
 
@@ -60,22 +61,16 @@ inline Material frictionless_undamped() {
 // `max_rate` per step), not yet run.
 inline Simulation compressing(int columns, int rows, double aspect, double pressure, int threads,
                               std::uint64_t seed, double friction, double max_rate) {
-  GridSampleSpec spec;
-  spec.columns = columns;
-  spec.rows = rows;
-  spec.aspect_ratio = aspect;
-  spec.seed = seed;
-  Sample s = make_grid_sample(spec);
-  Material m;
-  m.friction = friction;
-  EngineOptions o;
-  o.threads = threads;
-  Simulation sim(std::move(s.particles), std::move(s.state), s.cell, m, o);
-  BoundaryControl c;
-  c.x = AxisControl::stress(pressure, max_rate);
-  c.y = AxisControl::stress(pressure, max_rate);
-  sim.set_control(c);
-  return sim;
+  PackingSpec spec;
+  spec.grid.columns = columns;
+  spec.grid.rows = rows;
+  spec.grid.aspect_ratio = aspect;
+  spec.grid.seed = seed;
+  spec.friction = friction;
+  spec.pressure_Pa = pressure;
+  spec.max_strain_increment = max_rate;
+  spec.threads = threads;
+  return compressing_packing(spec);
 }
 
 // A small dense periodic packing: a grid sample compressed isotropically by the servo to

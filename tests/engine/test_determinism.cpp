@@ -1,4 +1,6 @@
-// Same bits for 1 and 2 threads, and run to run.
+// The same bits for 1, 2 and 4 threads, run to run, and against a pinned hash (as Box2D's
+// determinism test pins one). The packing is large enough that the pool splits both passes:
+// 4096 grains are four chunks of the grain pass and about ten of the pair pass.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -9,7 +11,7 @@ namespace ovallab {
 namespace {
 
 std::uint64_t hash_state(const Simulation& sim) {
-  // FNV-1a over the bits of every state array and the cell
+  // FNV-1a over the bits of every state array, the cell and the tangential forces
   std::uint64_t h = 1469598103934665603ull;
   auto mix = [&](const void* data, std::size_t bytes) {
     const auto* p = static_cast<const unsigned char*>(data);
@@ -20,24 +22,48 @@ std::uint64_t hash_state(const Simulation& sim) {
     mix(v->data(), v->size() * sizeof(double));
   mix(sim.cell().H.data(), 4 * sizeof(double));
   mix(sim.pairs().ft.data(), sim.pairs().ft.size() * sizeof(double));
+  const Eigen::Matrix2d sigma = sim.stress().sigma;
+  mix(sigma.data(), 4 * sizeof(double));
   return h;
 }
 
-std::uint64_t sheared_run(int threads) {
-  Simulation sim = test::compressing(24, 24, 1.67, 1e5, threads, 42, 0.5, 3e-5);
-  sim.run(24000);
+struct Result {
+  std::uint64_t hash;
+  ThreadPool::Stats pool;
+  std::int64_t contacts;
+  std::size_t pairs;
+};
+
+Result sheared_run(int threads) {
+  Simulation sim = test::compressing(64, 64, 1.67, 1e5, threads, 42, 0.5, 1e-4);
+  sim.run(10000);
   BoundaryControl c = sim.control();
   c.y = AxisControl::strain(2e-6);
   sim.set_control(c);
-  sim.run(3000);
-  EXPECT_GT(sim.stress().n_contacts, 500);
-  return hash_state(sim);
+  sim.run(600);
+  return {hash_state(sim), sim.pool_stats(), sim.stress().n_contacts, sim.pairs().size()};
 }
 
-TEST(Determinism, SameBitsForOneAndTwoThreadsAndRunToRun) {
-  const std::uint64_t one = sheared_run(1);
-  EXPECT_EQ(sheared_run(2), one);
-  EXPECT_EQ(sheared_run(1), one);
+// the pinned hash of the 4096-grain run: a change here is a change of the engine's bits, to be
+// made on purpose and said in the commit
+constexpr std::uint64_t kPinned = 0x1d278294f28268ull;
+
+TEST(Determinism, SameBitsForOneTwoAndFourThreadsRunToRunAndPinned) {
+  const Result one = sheared_run(1);
+  // dense (Z near 4), and enough pairs for four chunks of the pair pass per split
+  ASSERT_GT(one.contacts, 7000);
+  ASSERT_GT(one.pairs, 4 * kStressChunk);
+  EXPECT_EQ(one.pool.split_loops, 0u);
+  for (int threads : {2, 4}) {
+    const Result r = sheared_run(threads);
+    EXPECT_EQ(r.hash, one.hash) << threads << " threads";
+    // the pool did split, and every thread ran ranges of it
+    EXPECT_GT(r.pool.split_loops, r.pool.loops / 2) << threads << " threads";
+    ASSERT_EQ(r.pool.ranges_by_thread.size(), static_cast<std::size_t>(threads));
+    for (int t = 0; t < threads; ++t) EXPECT_GT(r.pool.ranges_by_thread[t], r.pool.split_loops / 2) << "thread " << t;
+  }
+  EXPECT_EQ(sheared_run(1).hash, one.hash);
+  EXPECT_EQ(one.hash, kPinned) << std::hex << "hash 0x" << one.hash;
 }
 
 }  // namespace

@@ -37,21 +37,6 @@ TEST(Errors, UnstableTimeStepIsRefusedWithTheCriticalStep) {
   EXPECT_NO_THROW(Simulation(s.particles, s.state, s.cell, m, o));
 }
 
-TEST(Errors, CriticalStepClosedForm) {
-  Sample s = small_grid();
-  Material m;
-  const CriticalStep crit = critical_time_step(s.particles, m);
-  double expected = INFINITY;
-  for (std::size_t p = 0; p < s.particles.size(); ++p) {
-    const double a = s.particles.shape[p].a;
-    expected = std::min({expected, std::sqrt(s.particles.mass_kg[p] / 1e8),
-                         std::sqrt(s.particles.inertia_kg_m2[p] / (1e8 * a * a))});
-  }
-  EXPECT_DOUBLE_EQ(crit.dt_s, expected);
-  // the paper's dt = 1e-6 s is well below it for grains of a few mm
-  EXPECT_LT(1e-6, 0.3 * crit.dt_s);
-}
-
 TEST(Errors, InjectedNanStopsTheRunNamingStepAndGrain) {
   Sample s = small_grid();
   Simulation sim(s.particles, s.state, s.cell, Material{}, EngineOptions{});

@@ -6,6 +6,8 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <functional>
 #include <string>
 #include <thread>
@@ -65,6 +67,31 @@ TEST(GuiWorker, StepCountIsExactAndPublished) {
   EXPECT_FALSE(s->panel.running);
   EXPECT_EQ(w.steps_done(), 300);
   EXPECT_GT(s->panel.dt_critical_s, s->panel.dt_s);
+}
+
+// a scene large enough that the engine's pool splits its loops over both threads: under
+// ThreadSanitizer this is the run that checks the engine's threads, not only the worker's
+TEST(GuiWorker, EngineThreadsSplitTheWorkWhileTheWindowReads) {
+  Worker w(OVALLAB_SPLIT_SCENE);
+  std::atomic<bool> stop{false};
+  std::thread reader([&] {
+    while (!stop.load()) {
+      const auto s = w.latest();
+      double sum = 0;
+      for (const auto& p : s->frame->particles) sum += p.x + p.fn_sum_N;
+      EXPECT_TRUE(sum == sum);
+      std::this_thread::sleep_for(1ms);
+    }
+  });
+  w.send(cmd(Command::Kind::Step, 0, 200));
+  const auto s = wait_for(w, [](const Snapshot& s) { return s.panel.row.step == 200 && !s.panel.running; }, 60s);
+  stop = true;
+  reader.join();
+  ASSERT_EQ(s->panel.row.step, 200);
+  EXPECT_EQ(s->panel.threads, 2);
+  EXPECT_GT(s->panel.split_loops, 200u);  // both passes of every step
+  EXPECT_EQ(s->panel.threads_used, 2);
+  EXPECT_GT(s->panel.row.n_contacts, 50);  // the contact law runs too
 }
 
 // a reader thread takes snapshots and sends commands while this thread sends its own
@@ -146,6 +173,52 @@ TEST(GuiWorker, CheckpointRoundTripAndRestart) {
   EXPECT_EQ(s->panel.row.step, 0);
   EXPECT_TRUE(has_message(*s, "failed: "));  // the missing checkpoint, named
   EXPECT_TRUE(s->frame->series.empty());
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int cli(const std::string& args) {
+  return std::system((std::string(OVALLAB_BIN) + " " + args + " --no-figures --no-frames --quiet > /dev/null 2>&1").c_str());
+}
+
+// a checkpoint saved in the window is a run directory that `ovallab run --resume` continues,
+// to the same bits as a headless run of the scene
+TEST(GuiWorker, GuiCheckpointIsResumedByTheCli) {
+  const std::string gui = temp_dir("gui_to_cli"), ref = temp_dir("gui_to_cli_ref");
+  {
+    Worker w(OVALLAB_QUICK_SCENE);
+    w.send(cmd(Command::Kind::Step, 0, 600));
+    wait_for(w, [](const Snapshot& s) { return s.panel.row.step == 600 && !s.panel.running; });
+    w.send(cmd(Command::Kind::SaveCheckpoint, 0, 0, gui));
+  }
+  ASSERT_TRUE(fs::exists(gui + "/scene.toml"));
+  ASSERT_EQ(cli("run --resume " + gui + " --stop-after 1600"), 0);
+  ASSERT_EQ(cli(std::string("run ") + OVALLAB_QUICK_SCENE + " --out " + ref + " --stop-after 1600"), 0);
+  EXPECT_EQ(slurp(gui + "/series.csv"), slurp(ref + "/series.csv"));
+  EXPECT_EQ(slurp(gui + "/checkpoint.bin"), slurp(ref + "/checkpoint.bin"));
+}
+
+// and a headless run opens in the window and goes on from its checkpoint, to the same bits
+TEST(GuiWorker, CliRunOpensInTheGui) {
+  const std::string run = temp_dir("cli_to_gui"), ref = temp_dir("cli_to_gui_ref");
+  ASSERT_EQ(cli(std::string("run ") + OVALLAB_QUICK_SCENE + " --out " + run + " --stop-after 600"), 0);
+  ASSERT_EQ(cli(std::string("run ") + OVALLAB_QUICK_SCENE + " --out " + ref + " --stop-after 1000"), 0);
+  Worker w(OVALLAB_SPLIT_SCENE);  // another scene: opening a run brings its own
+  w.send(cmd(Command::Kind::OpenCheckpoint, 0, 0, run));
+  auto s = wait_for(w, [](const Snapshot& s) { return s.panel.row.step == 600; });
+  ASSERT_EQ(s->panel.row.step, 600);
+  EXPECT_EQ(s->frame->particles.size(), 512u);
+  w.send(cmd(Command::Kind::Step, 0, 400));
+  s = wait_for(w, [](const Snapshot& s) { return s.panel.row.step == 1000 && !s.panel.running; });
+  ASSERT_EQ(s->panel.row.step, 1000);
+  // the window's measures at step 1000 are the headless run's row at step 1000
+  const std::string csv = slurp(ref + "/series.csv");
+  EXPECT_NE(csv.find(ovallab::series_line(s->panel.row)), std::string::npos) << ovallab::series_line(s->panel.row);
 }
 
 // closing the window while running: what was queued before the close is still carried out

@@ -112,6 +112,11 @@ void apply_override(toml::table& root, const std::string& o, const std::string& 
       throw Error("override '" + o + "': '" + parts.back() + "' is not a known key of " +
                   (table.empty() ? std::string("the top level") : "[" + table + "]") + " (known: " + known + ")");
     }
+    // a key with an alternative replaces it: dt_fraction for dt_s, a q/p limit for an amplitude
+    for (const auto& [one, other] : {std::pair{"dt_s", "dt_fraction"}, std::pair{"amplitude", "q_over_p_limit"}}) {
+      if (parts.back() == one) target->erase(other);
+      if (parts.back() == other) target->erase(one);
+    }
     target->insert_or_assign(parts.back(), *t.get("v"));
   } catch (const toml::parse_error& e) {
     throw Error("override '" + o + "': the value '" + value + "' is not a TOML value (" +
@@ -243,13 +248,17 @@ Sample build_sample(const Scene& scene) {
   return make_grid_sample(scene.sample);
 }
 
+double resolved_time_step(const Scene& scene, const ParticleTable& particles) {
+  if (scene.dt_fraction > 0.0) return scene.dt_fraction * critical_time_step(particles, scene.material).dt_s;
+  return scene.dt_s;
+}
+
 Simulation build_simulation(const Scene& scene) {
   Sample s = build_sample(scene);
   EngineOptions o;
   o.threads = scene.threads;
   o.force_unstable_dt = scene.force_unstable_dt;
-  o.dt_s = scene.dt_s;
-  if (scene.dt_fraction > 0.0) o.dt_s = scene.dt_fraction * critical_time_step(s.particles, scene.material).dt_s;
+  o.dt_s = resolved_time_step(scene, s.particles);
   try {
     return Simulation(std::move(s.particles), std::move(s.state), s.cell, scene.material, o);
   } catch (const Error& e) {

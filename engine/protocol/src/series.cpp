@@ -45,7 +45,10 @@ std::vector<std::string> series_columns() {
 
 std::string series_header() {
   std::string h;
-  for (const auto& c : series_table()) h += (h.empty() ? "" : ",") + std::string(c.name);
+  for (const auto& c : series_table()) {
+    if (!h.empty()) h += ',';
+    h += c.name;
+  }
   return h;
 }
 

@@ -87,6 +87,7 @@ class Simulation {
   std::int64_t step_count() const { return step_; }
   double time_s() const { return time_; }
   int threads() const { return pool_->size(); }
+  ThreadPool::Stats pool_stats() const { return pool_->stats(); }
 
   // evaluates contacts and stress at the current positions without advancing
   void evaluate();

@@ -32,6 +32,14 @@ class ThreadPool {
   void parallel_for(std::size_t n, const std::function<void(std::size_t, std::size_t)>& fn,
                     std::size_t min_per_thread = 1);
 
+  // what the loops did, for tests that must know the work was split: loops run, loops split
+  // over the threads, and ranges run by each thread (read between loops only)
+  struct Stats {
+    std::uint64_t loops = 0, split_loops = 0;
+    std::vector<std::uint64_t> ranges_by_thread;
+  };
+  Stats stats() const;
+
  private:
   void worker_loop(int index);
   void run_range(int index);
@@ -44,6 +52,8 @@ class ThreadPool {
   std::atomic<bool> stop_{false};
   const std::function<void(std::size_t, std::size_t)>* job_ = nullptr;
   std::size_t job_size_ = 0;
+  std::uint64_t loops_ = 0, split_loops_ = 0;  // the caller's
+  std::vector<std::uint64_t> ranges_;          // each thread its own entry
 };
 
 }  // namespace ovallab

@@ -106,6 +106,9 @@ std::string scene_to_toml(const Scene& scene);
 // are open-ended and count `open_ended_guess` each.
 std::int64_t estimated_steps(const Scene& scene, std::int64_t open_ended_guess);
 
+// The scene's time step for these grains: dt_s, or dt_fraction of their critical step.
+double resolved_time_step(const Scene& scene, const ParticleTable& particles);
+
 // Builds the sample of a scene (grid or import) and the engine around it.
 Sample build_sample(const Scene& scene);
 Simulation build_simulation(const Scene& scene);

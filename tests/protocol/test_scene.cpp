@@ -3,9 +3,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <sys/stat.h>
 
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/scene.h"
+#include "ovallab/protocol/schema.h"
 
 namespace ovallab {
 namespace {
@@ -117,6 +120,97 @@ TEST(Scene, GeneratedSampleHasNoOverlaps) {
   sim.evaluate();
   EXPECT_EQ(sim.stress().n_contacts, 0);
   EXPECT_EQ(sim.particles().size(), 512u);
+}
+
+// the README's scene table is made from the schema, so the two cannot drift apart
+TEST(Schema, ReadmeTableIsTheSchema) {
+  std::ifstream in(OVALLAB_README);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string readme = ss.str();
+  const auto begin = readme.find("<!-- scene-table:begin");
+  const auto end = readme.find("<!-- scene-table:end");
+  ASSERT_NE(begin, std::string::npos);
+  ASSERT_NE(end, std::string::npos);
+  const auto first = readme.find('\n', begin) + 1;
+  EXPECT_EQ(readme.substr(first, end - first), schema::markdown_table())
+      << "the README's scene table is stale: run bash tools/readme-scene-table.sh";
+}
+
+// every key reads back what scene_to_toml writes, and a wrong value is refused naming the key
+TEST(Schema, EveryKeyRoundTripsAndIsRangeChecked) {
+  const Scene a = load_scene(OVALLAB_ASSETS "/scenes/quick.toml");
+  const Scene b = parse_scene(scene_to_toml(a), "resolved.toml");
+  for (const auto& k : schema::keys()) {
+    const Stage* sa = nullptr;
+    const Stage* sb = nullptr;
+    for (std::size_t i = 0; i < a.stages.size(); ++i)
+      if (k.table == "stage" || k.table == a.stages[i].type()) {
+        sa = &a.stages[i];
+        sb = &b.stages[i];
+        break;
+      }
+    if (k.in_stage() && !sa) continue;
+    EXPECT_TRUE(k.get(a, sa) == k.get(b, sb)) << k.table << "." << k.name;
+    if (k.type == schema::Type::Number && std::isfinite(k.hi) && !k.in_stage()) {
+      const std::string table = k.table.empty() ? "" : "[" + k.table + "]\n";
+      const std::string m = error_of(table + k.name + " = " + std::to_string(2 * k.hi + 1) + "\n" + kStages);
+      EXPECT_NE(m.find("'" + k.name + "'"), std::string::npos) << k.name << ": " << m;
+      EXPECT_NE(m.find("out of range"), std::string::npos) << k.name << ": " << m;
+    }
+  }
+}
+
+// overrides (the trade command's --vary, the sweep's grid) set keys as the file would
+TEST(Schema, OverridesSetKeysAndNameBadOnes) {
+  const Scene s = load_scene(OVALLAB_ASSETS "/scenes/quick.toml",
+                             {"material.kn_N_m=1e7", "stage.2.strain_increment=4e-7", "seed=9", "time.dt_fraction=0.1"});
+  EXPECT_DOUBLE_EQ(s.material.kn_N_m, 1e7);
+  EXPECT_DOUBLE_EQ(std::get<CyclicShearStage>(s.stages[1].params).strain_increment, 4e-7);
+  EXPECT_EQ(s.seed, 9u);
+  EXPECT_EQ(s.sample.seed, 9u);
+  const auto err = [](const std::vector<std::string>& o) {
+    try {
+      load_scene(OVALLAB_ASSETS "/scenes/quick.toml", o);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(err({"material.stiffness=3"}).find("not a known key of [material]"), std::string::npos);
+  EXPECT_NE(err({"stage.5.friction=0.1"}).find("has 2 stages"), std::string::npos);
+  EXPECT_NE(err({"material.kn_N_m=-1"}).find("out of range"), std::string::npos);
+  EXPECT_NE(err({"material.damping=dashpot"}).find("strings need quotes"), std::string::npos);
+  EXPECT_NE(err({"kn_N_m"}).find("has no '='"), std::string::npos);
+}
+
+TEST(Scene, BothTimeStepsAreRefused) {
+  const std::string m = error_of(std::string("[time]\ndt_s = 1e-6\ndt_fraction = 0.1\n") + kStages);
+  EXPECT_NE(m.find("both dt_s and dt_fraction"), std::string::npos) << m;
+}
+
+TEST(Scene, NameWithQuotesAndBackslashRoundTrips) {
+  const Scene a = parse_scene(std::string("name = \"a \\\"b\\\" \\\\ c\"\n") + kStages, "q.toml");
+  EXPECT_EQ(a.name, "a \"b\" \\ c");
+  EXPECT_EQ(parse_scene(scene_to_toml(a), "r.toml").name, a.name);
+}
+
+TEST(Scene, DirectoryOrFifoIsNotAScene) {
+  try {
+    load_scene(OVALLAB_ASSETS "/scenes");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is not a scene file but a directory"), std::string::npos) << e.what();
+  }
+  const std::string fifo = testing::TempDir() + "/ovallab_fifo.toml";
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    load_scene(fifo);  // must not block reading it
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("special file"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
