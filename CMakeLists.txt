@@ -23,6 +23,7 @@ find_package(Threads REQUIRED)
 # found here, not in engine/protocol: imported targets are seen only below where they are found
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(ZLIB REQUIRED)  # CRC32 of checkpoints
 
 add_subdirectory(engine)
 add_subdirectory(engine/protocol)

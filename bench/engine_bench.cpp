@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
   Simulation prep = compressing_packing(spec);
   if (!cache.empty() && std::filesystem::exists(cache + "/checkpoint.bin")) {
     std::printf("reading the prepared state from %s/checkpoint.bin\n", cache.c_str());
-    prep.restore(read_checkpoint(cache).engine);
+    prep.restore(read_checkpoint(cache, prep.particles(), nullptr).engine);
     start_biaxial_shear(prep, spec);
   } else {
     std::printf("preparing: 8192 ovals, AR %.2f, compressing to 100 kPa ...\n", aspect);
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
       std::filesystem::create_directories(cache);
       Checkpoint cp;
       cp.engine = prep.save();
-      write_checkpoint(cache, cp);
+      write_checkpoint(cache, cp, prep.particles());
     }
   }
   const auto z = coordination(prep.state(), prep.stress().n_contacts);

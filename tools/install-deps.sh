@@ -5,7 +5,7 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 pkgs=(build-essential cmake pkg-config libeigen3-dev libgtest-dev libbenchmark-dev
       libosmesa6-dev libgl-dev libglfw3-dev libimgui-dev libstb-dev fonts-dejavu-core
-      libtomlplusplus-dev libcli11-dev nlohmann-json3-dev xvfb xauth)
+      libtomlplusplus-dev libcli11-dev nlohmann-json3-dev zlib1g-dev xvfb xauth)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,5 +1,6 @@
 #include "frames.h"
 
+#include <algorithm>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +16,21 @@
 #endif
 
 namespace ovallab::cli {
+
+double mean_grain_force_N(const Scene& scene, const ParticleTable& particles) {
+  double p = 0.0;
+  for (const auto& st : scene.stages) {
+    if (const auto* c = st.as<CompressionStage>())
+      for (double v : c->pressures_Pa) p = std::max(p, v);
+    if (const auto* c = st.as<CyclicShearStage>()) p = std::max(p, c->lateral_stress_Pa / (1.0 - 0.7));
+  }
+  const double n = static_cast<double>(particles.size());
+  double branch = 0.0;
+  for (const auto& s : particles.shape) branch += s.a + s.b;
+  branch /= n;
+  const double area_per_grain = 1.2 * particles.total_area() / n;
+  return 4.0 * p * scene.material.thickness_m * area_per_grain / branch;
+}
 
 std::string movie_command(const std::string& frames_dir, int framerate) {
   return "ffmpeg -y -framerate " + std::to_string(framerate) + " -i " + frames_dir +

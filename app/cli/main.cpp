@@ -5,11 +5,22 @@
 
 #include "commands.h"
 #include "ovallab/engine/error.h"
+#include "ovallab/protocol/output.h"
 #include "ovallab/protocol/schema.h"
 
+namespace {
+std::string command(const CLI::App& app) {
+  for (const auto* s : app.get_subcommands()) return s->get_name();
+  return "";
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  ovallab::set_invocation(argc, argv);
   CLI::App app{"ovallab: an interactive visual lab for DEM of ovals in a periodic cell"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("ovallab ") + ovallab::ovallab_version() + " (commit " +
+                                        ovallab::ovallab_commit() + ", " + ovallab::ovallab_build_type() + " build)");
 
   ovallab::cli::RunOptions run;
   auto* r = app.add_subcommand("run", "run a scene's protocol headless: series, snapshots, checkpoints, frames, figures");
@@ -34,8 +45,8 @@ int main(int argc, char** argv) {
   int bench_steps = 2000, bench_repeats = 5;
   auto* b = app.add_subcommand("bench", "particle-steps per second on the scene's sheared state");
   b->add_option("scene", bench_scene, "scene file")->required();
-  b->add_option("--steps", bench_steps, "steps per timed run");
-  b->add_option("--repeats", bench_repeats, "timed runs (the median is reported)");
+  b->add_option("--steps", bench_steps, "steps per timed run")->check(CLI::Range(1, 100000000));
+  b->add_option("--repeats", bench_repeats, "timed runs (the median is reported)")->check(CLI::Range(1, 1000));
 
   std::string render_dir;
   ovallab::cli::FrameSettings rs;
@@ -43,13 +54,16 @@ int main(int argc, char** argv) {
   bool render_movie = false;
   auto* re = app.add_subcommand("render", "re-render a run's snapshots to PNG with other settings");
   re->add_option("run_dir", render_dir, "a run directory")->required();
-  re->add_option("--layout", rs.layout, "scene+plots or scene");
-  re->add_option("--colour", rs.colour, "force, coordination, rotation or velocity");
-  re->add_option("--map", rs.colour_map, "viridis, magma or cividis");
-  re->add_option("--range", range, "fixed colour range MIN MAX in the quantity's unit (default: 0 .. 98th percentile)")
+  re->add_option("--layout", rs.layout, "scene+plots or scene")->check(CLI::IsMember({"scene+plots", "scene"}));
+  re->add_option("--colour", rs.colour, "force, coordination, rotation or velocity")
+      ->check(CLI::IsMember({"force", "coordination", "rotation", "velocity"}));
+  re->add_option("--map", rs.colour_map, "viridis, magma or cividis")->check(CLI::IsMember({"viridis", "magma", "cividis"}));
+  re->add_option("--range", range,
+                 "fixed colour range MIN MAX in the quantity's unit (default for force: 0 .. the largest 98th "
+                 "percentile over the run's snapshots, one range for the whole movie)")
       ->expected(2);
-  re->add_option("--width", rs.width);
-  re->add_option("--height", rs.height);
+  re->add_option("--width", rs.width)->check(CLI::Range(16, 8192));
+  re->add_option("--height", rs.height)->check(CLI::Range(16, 8192));
   re->add_flag("--strong", rs.strong_only, "strong force network only (fn > mean)");
   re->add_flag("--images", rs.periodic_images, "draw periodic images around the cell");
   re->add_flag("--movie", render_movie, "turn the frames into movie.mp4 with ffmpeg (if installed)");
@@ -59,12 +73,34 @@ int main(int argc, char** argv) {
   int fw = 1600, fh = 1200;
   auto* f = app.add_subcommand("figure", "the paper's Figs. 2-5 overlaying several runs");
   f->add_option("run_dirs", fig_dirs, "run directories")->required();
-  f->add_option("--out", fig_out, "PNG file")->required();
-  f->add_option("--kind", fig_kind, "all, 2 (q/p-eps1), 3 (q/p-gamma), 4 (q/p-epsv), 5 (Z-eps1)");
+  f->add_option("--out", fig_out, "PNG file (figures are written as PNG only)")
+      ->required()
+      ->check(CLI::Validator(
+          [](std::string& s) {
+            return s.size() > 4 && s.compare(s.size() - 4, 4, ".png") == 0
+                       ? std::string()
+                       : "figures are written as PNG: give a file name ending in .png";
+          },
+          "FILE.png"));
+  f->add_option("--kind", fig_kind, "all, 2 (q/p-eps1), 3 (q/p-gamma), 4 (q/p-epsv), 5 (Z-eps1)")
+      ->check(CLI::IsMember({"all", "2", "3", "4", "5"}));
   f->add_option("--label", fig_labels, "legend label per run (default: the scene name)");
-  f->add_option("--width", fw);
-  f->add_option("--height", fh);
+  f->add_option("--width", fw)->check(CLI::Range(16, 8192));
+  f->add_option("--height", fh)->check(CLI::Range(16, 8192));
 
+  // a first word that is no command: name it, rather than CLI11's "a subcommand is required"
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    std::string names;
+    for (const auto* s : app.get_subcommands([](const CLI::App*) { return true; })) {
+      known = known || s->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + s->get_name();
+    }
+    if (!known) {
+      std::fprintf(stderr, "ovallab: unknown command '%s'; the commands are %s (ovallab --help)\n", argv[1], names.c_str());
+      return 2;
+    }
+  }
   CLI11_PARSE(app, argc, argv);
   try {
     if (*r) {
@@ -91,10 +127,10 @@ int main(int argc, char** argv) {
     }
     if (*f) return ovallab::cli::figure(fig_dirs, fig_labels, fig_out, fig_kind, fw, fh);
   } catch (const ovallab::Error& e) {
-    std::fprintf(stderr, "ovallab: error: %s\n", e.what());
+    std::fprintf(stderr, "ovallab %s: error: %s\n", command(app).c_str(), e.what());
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "ovallab: error: %s\n", e.what());
+    std::fprintf(stderr, "ovallab %s: error: %s\n", command(app).c_str(), e.what());
     return 1;
   }
   return 0;

@@ -24,11 +24,24 @@ std::string run_name(const std::string& run_dir) {
 std::vector<render::SeriesPoint> shear_points(const std::string& run_dir) {
   const Scene s = load_scene(run_dir + "/scene.toml");
   std::vector<render::SeriesPoint> out;
-  for (const auto& p : read_series_csv(run_dir + "/series.csv"))
-    if (p.stage < static_cast<int>(s.stages.size()) &&
-        s.stages[static_cast<std::size_t>(p.stage)].is<CyclicShearStage>())
-      out.push_back(p);
+  const std::string path = run_dir + "/series.csv";
+  for (const auto& r : read_series_file(path)) {
+    if (r.stage >= static_cast<int>(s.stages.size()))
+      throw Error(path + ": a row of stage " + std::to_string(r.stage + 1) + ", but " + run_dir + "/scene.toml has " +
+                  std::to_string(s.stages.size()) + " stages");
+    if (s.stages[static_cast<std::size_t>(r.stage)].is<CyclicShearStage>()) out.push_back(series_point(r));
+  }
   return out;
+}
+
+// the 98th percentile of the grains' force sums of a frame
+double force_percentile(const render::Frame& f) {
+  std::vector<double> v;
+  for (const auto& p : f.particles) v.push_back(p.fn_sum_N);
+  if (v.empty()) return 0.0;
+  const std::size_t k = static_cast<std::size_t>(0.98 * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
 }
 
 }  // namespace
@@ -38,23 +51,42 @@ int render_snapshots(const std::string& run_dir, const FrameSettings& settings, 
   const fs::path snaps = fs::path(run_dir) / "snapshots";
   if (!fs::is_directory(snaps)) throw Error("'" + run_dir + "' has no snapshots/ directory: is it an ovallab run?");
   std::vector<long long> steps;
-  for (const auto& d : fs::directory_iterator(snaps))
-    if (d.is_directory()) steps.push_back(std::stoll(d.path().filename().string()));
+  for (const auto& d : fs::directory_iterator(snaps)) {
+    const std::string n = d.path().filename().string();
+    if (d.is_directory() && !n.empty() && n.find_first_not_of("0123456789") == std::string::npos)
+      steps.push_back(std::stoll(n));
+  }
+  if (steps.empty()) throw Error("'" + snaps.string() + "' holds no snapshots yet");
   std::sort(steps.begin(), steps.end());
   FrameSettings s = settings;
   s.width += s.width % 2;  // even sizes for ffmpeg's yuv420p
   s.height += s.height % 2;
+  const std::string name = run_name(run_dir);
+  const std::vector<SeriesRow> rows = read_series_file(run_dir + "/series.csv");
+  const auto frame_at = [&](long long step) {
+    std::vector<SeriesRow> upto;
+    for (const auto& r : rows)
+      if (r.step <= step) upto.push_back(r);
+    const int stage = upto.empty() ? 0 : upto.back().stage;
+    return frame_from_snapshot((snaps / std::to_string(step)).string(), stage_points(series_points(upto), stage), name);
+  };
+  // one colour range for the whole movie, so that its colours compare from frame to frame
+  if (!s.fixed_range && s.colour == "force") {
+    double top = 0.0;
+    for (long long step : steps) top = std::max(top, force_percentile(frame_at(step)));
+    s.fixed_range = top > 0;
+    s.range_min = 0.0;
+    s.range_max = top;
+    std::printf("force colours: 0 .. %.4g N for every frame (the largest 98th percentile; --range to set)\n", top);
+  }
   FrameRecorder rec(s);
   const std::string out = run_dir + "/rendered";
   fs::create_directories(out);
-  const std::string name = run_name(run_dir);
   int k = 0;
   for (long long step : steps) {
-    const auto series = read_series_csv(run_dir + "/series.csv", step);
     char file[64];
     std::snprintf(file, sizeof file, "/frame_%05d.png", k++);
-    const int stage = series.empty() ? 0 : series.back().stage;
-    rec.record(frame_from_snapshot((snaps / std::to_string(step)).string(), stage_points(series, stage), name), out + file);
+    rec.record(frame_at(step), out + file);
   }
   rec.wait();
   std::printf("%d frames (one per snapshot) in %s/frame_%%05d.png\n", k, out.c_str());

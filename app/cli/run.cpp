@@ -79,6 +79,7 @@ int run(const RunOptions& o) {
   const Simulation& sim = run->sim();
   const Protocol& protocol = run->protocol();
 
+  Progress progress(o.quiet);
   bool want_frames = o.frames && scene.output.frame_every > 0;
   if (want_frames && !FrameRecorder::available()) {
     std::fprintf(stderr, "ovallab: warning: built without the renderer (OVALLAB_RENDER=OFF): no frames\n");
@@ -91,6 +92,13 @@ int run(const RunOptions& o) {
     fs_.width = scene.output.frame_width;
     fs_.height = scene.output.frame_height;
     fs_.layout = scene.output.frame_layout;
+    // one force range for every frame, so that a movie's colours compare
+    fs_.fixed_range = true;
+    fs_.range_min = 0.0;
+    fs_.range_max = scene.output.frame_force_max_N > 0 ? scene.output.frame_force_max_N
+                                                       : 1.5 * mean_grain_force_N(scene, sim.particles());
+    progress.say("frames: force colours 0 .. " + std::to_string(static_cast<long>(fs_.range_max)) +
+                 " N in every frame ([output] frame_force_max_N to set)");
     recorder = std::make_unique<FrameRecorder>(fs_);
     run->on_frame = [&](const Run& r) {
       char name[64];
@@ -99,7 +107,6 @@ int run(const RunOptions& o) {
     };
   }
 
-  Progress progress(o.quiet);
   const std::int64_t total = estimated_steps(scene, 60000);
   std::signal(SIGINT, on_sigint);
   const auto t0 = Clock::now();

@@ -102,23 +102,47 @@ render::Frame frame_from_simulation(const Simulation& sim, const Protocol& proto
   f.series = series;
   f.step = sim.step_count();
   f.time_s = sim.time_s();
-  f.stage_name = protocol.stage_label();
-  f.cycle = protocol.cycle_number();
-  f.phase = protocol.phase_label();
+  // labelled as its snapshot and series row are: with the phase the last step belonged to
+  const StepLabels& labels = protocol.step_labels();
+  f.stage_name = labels.stage_label;
+  f.cycle = labels.cycle;
+  f.phase = labels.phase;
   f.title = title;
   return f;
 }
 
 namespace {
 
-// rows of a CSV with a header, as column name -> values
+// a CSV file with a header row, every cell checked when it is read: errors name the file, the
+// line and the column
 struct Csv {
+  std::string path;
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
-  int col(const std::string& name, const std::string& path) const {
+  std::vector<int> lines;  // the file line of each row
+
+  int col(const std::string& name) const {
     for (std::size_t k = 0; k < header.size(); ++k)
       if (header[k] == name) return static_cast<int>(k);
-    throw Error(path + ": no column '" + name + "'");
+    throw Error(path + ": no column '" + name + "' in the header");
+  }
+  [[noreturn]] void fail(std::size_t r, int c, const std::string& why) const {
+    throw Error(path + ":" + std::to_string(lines[r]) + ": column '" + header[static_cast<std::size_t>(c)] + "' " + why);
+  }
+  double number(std::size_t r, int c) const {
+    const std::string& cell = rows[r][static_cast<std::size_t>(c)];
+    char* end = nullptr;
+    const double v = std::strtod(cell.c_str(), &end);
+    if (cell.empty() || *end != '\0' || !std::isfinite(v)) fail(r, c, "= '" + cell + "' is not a finite number");
+    return v;
+  }
+  long integer(std::size_t r, int c, long lo, long hi) const {
+    const std::string& cell = rows[r][static_cast<std::size_t>(c)];
+    char* end = nullptr;
+    const long v = std::strtol(cell.c_str(), &end, 10);
+    if (cell.empty() || *end != '\0' || v < lo || v > hi)
+      fail(r, c, "= '" + cell + "' is not an integer in " + std::to_string(lo) + " .. " + std::to_string(hi));
+    return v;
   }
 };
 
@@ -126,104 +150,100 @@ Csv read_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw Error("cannot open '" + path + "'");
   Csv c;
+  c.path = path;
   std::string line;
-  bool first = true;
+  int no = 0;
   while (std::getline(in, line)) {
+    ++no;
     if (line.empty()) continue;
     std::vector<std::string> cells;
     std::stringstream ss(line);
     std::string cell;
     while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (first) c.header = cells;
-    else if (cells.size() == c.header.size()) c.rows.push_back(cells);  // a cut last line is skipped
-    first = false;
+    if (c.header.empty()) {
+      c.header = cells;
+      continue;
+    }
+    if (cells.size() != c.header.size())
+      throw Error(path + ":" + std::to_string(no) + ": " + std::to_string(cells.size()) + " values where the header has " +
+                  std::to_string(c.header.size()) + " (a damaged or cut file)");
+    c.rows.push_back(std::move(cells));
+    c.lines.push_back(no);
   }
+  if (c.header.empty()) throw Error(path + " is empty");
   return c;
 }
 
 }  // namespace
 
 std::vector<render::SeriesPoint> read_series_csv(const std::string& path, long long up_to_step) {
-  const Csv c = read_csv(path);
-  const int step = c.col("step", path), e1 = c.col("eps_1", path), e2 = c.col("eps_2", path),
-            ev = c.col("eps_v", path), g = c.col("gamma", path), qp = c.col("q_over_p", path),
-            p = c.col("p_Pa", path), z = c.col("Z", path), e = c.col("void_ratio", path),
-            cy = c.col("cycle", path), stg = c.col("stage", path);
-  std::vector<render::SeriesPoint> out;
-  for (const auto& r : c.rows) {
-    if (up_to_step >= 0 && std::stoll(r[step]) > up_to_step) break;
-    render::SeriesPoint s;
-    s.eps_1 = std::stod(r[e1]);
-    s.eps_2 = std::stod(r[e2]);
-    s.eps_v = std::stod(r[ev]);
-    s.gamma = std::stod(r[g]);
-    s.q_over_p = std::stod(r[qp]);
-    s.p_Pa = std::stod(r[p]);
-    s.Z = std::stod(r[z]);
-    s.void_ratio = std::stod(r[e]);
-    s.cycle = std::stoi(r[cy]);
-    s.stage = std::stoi(r[stg]);
-    out.push_back(s);
-  }
-  return out;
+  return series_points(read_series_file(path, up_to_step));
 }
 
 render::Frame frame_from_snapshot(const std::string& dir, const std::vector<render::SeriesPoint>& series,
                                   const std::string& title) {
   render::Frame f;
-  std::ifstream cj(dir + "/cell.json");
+  const std::string cpath = dir + "/cell.json";
+  std::ifstream cj(cpath);
   if (!cj) throw Error("'" + dir + "' is not a snapshot: cell.json is missing");
-  const nlohmann::json cell = nlohmann::json::parse(cj);
-  f.cell[0] = cell["H_m"][0][0];
-  f.cell[1] = cell["H_m"][1][0];
-  f.cell[2] = cell["H_m"][0][1];
-  f.cell[3] = cell["H_m"][1][1];
-  f.step = cell["step"];
-  f.time_s = cell["time_s"];
-  f.stage_name = cell["stage"];
-  f.phase = cell["phase"];
-  f.cycle = cell["cycle"];
+  try {
+    const nlohmann::json cell = nlohmann::json::parse(cj);
+    f.cell[0] = cell.at("H_m").at(0).at(0);
+    f.cell[1] = cell.at("H_m").at(1).at(0);
+    f.cell[2] = cell.at("H_m").at(0).at(1);
+    f.cell[3] = cell.at("H_m").at(1).at(1);
+    f.step = cell.at("step");
+    f.time_s = cell.at("time_s");
+    f.stage_name = cell.at("stage");
+    f.phase = cell.at("phase");
+    f.cycle = cell.at("cycle");
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(cpath + ": not a snapshot's cell.json (" + e.what() + ")");
+  }
+  if (!(f.cell[0] * f.cell[3] - f.cell[1] * f.cell[2] > 0)) throw Error(cpath + ": the cell matrix H_m is degenerate");
   f.title = title;
-  const std::string pp = dir + "/particles.csv";
-  const Csv p = read_csv(pp);
-  const int x = p.col("x", pp), y = p.col("y", pp), th = p.col("theta", pp), a = p.col("a", pp),
-            b = p.col("b", pp), r = p.col("r_end", pp), nc = p.col("n_contacts", pp), w = p.col("omega", pp),
-            vx = p.col("vx", pp), vy = p.col("vy", pp);
-  for (const auto& row : p.rows) {
+  const Csv p = read_csv(dir + "/particles.csv");
+  const int x = p.col("x"), y = p.col("y"), th = p.col("theta"), a = p.col("a"), b = p.col("b"), r = p.col("r_end"),
+            nc = p.col("n_contacts"), w = p.col("omega"), vx = p.col("vx"), vy = p.col("vy");
+  for (std::size_t k = 0; k < p.rows.size(); ++k) {
     render::ParticleView v;
-    v.x = std::stod(row[x]);
-    v.y = std::stod(row[y]);
-    v.theta = std::stod(row[th]);
-    // the shape as the engine builds it from a, b and r
-    const OvalShape shape = OvalShape::make(std::stod(row[a]), std::stod(row[b]), std::stod(row[r]));
-    v.a = shape.a;
-    v.b = shape.b;
-    v.r_end = shape.end_radius;
-    v.r_side = shape.disk ? 0.0 : shape.side_radius;
-    v.n_contacts = std::stoi(row[nc]);
-    v.omega_rad_s = std::stod(row[w]);
-    v.vx_fluct = std::stod(row[vx]);
-    v.vy_fluct = std::stod(row[vy]);
+    v.x = p.number(k, x);
+    v.y = p.number(k, y);
+    v.theta = p.number(k, th);
+    try {
+      // the shape as the engine builds it from a, b and r
+      const OvalShape shape = OvalShape::make(p.number(k, a), p.number(k, b), p.number(k, r));
+      v.a = shape.a;
+      v.b = shape.b;
+      v.r_end = shape.end_radius;
+      v.r_side = shape.disk ? 0.0 : shape.side_radius;
+    } catch (const Error& e) {
+      throw Error(p.path + ":" + std::to_string(p.lines[k]) + ": " + e.what());
+    }
+    v.n_contacts = static_cast<int>(p.integer(k, nc, 0, 1000));
+    v.omega_rad_s = p.number(k, w);
+    v.vx_fluct = p.number(k, vx);
+    v.vy_fluct = p.number(k, vy);
     f.particles.push_back(v);
   }
-  const std::string cp = dir + "/contacts.csv";
-  const Csv c = read_csv(cp);
-  const int ci = c.col("i", cp), cjj = c.col("j", cp), ix = c.col("image_x", cp), iy = c.col("image_y", cp),
-            fn = c.col("fn", cp), ft = c.col("ft", cp), sl = c.col("sliding", cp);
-  for (const auto& row : c.rows) {
+  const Csv c = read_csv(dir + "/contacts.csv");
+  const int ci = c.col("i"), cjj = c.col("j"), ix = c.col("image_x"), iy = c.col("image_y"), fn = c.col("fn"),
+            ft = c.col("ft"), sl = c.col("sliding");
+  const long last = static_cast<long>(f.particles.size()) - 1;
+  for (std::size_t k = 0; k < c.rows.size(); ++k) {
     render::ContactView v;
-    v.i = std::stoi(row[ci]);
-    v.j = std::stoi(row[cjj]);
-    const auto& pi = f.particles.at(static_cast<std::size_t>(v.i));
-    const auto& pj = f.particles.at(static_cast<std::size_t>(v.j));
-    const double kx = std::stod(row[ix]), ky = std::stod(row[iy]);
+    v.i = static_cast<int>(c.integer(k, ci, 0, last));
+    v.j = static_cast<int>(c.integer(k, cjj, 0, last));
+    const auto& pi = f.particles[static_cast<std::size_t>(v.i)];
+    const auto& pj = f.particles[static_cast<std::size_t>(v.j)];
+    const double kx = static_cast<double>(c.integer(k, ix, -8, 8)), ky = static_cast<double>(c.integer(k, iy, -8, 8));
     v.xi = pi.x;
     v.yi = pi.y;
     v.lx = pj.x + f.cell[0] * kx + f.cell[2] * ky - pi.x;
     v.ly = pj.y + f.cell[1] * kx + f.cell[3] * ky - pi.y;
-    v.fn_N = std::stod(row[fn]);
-    v.ft_N = std::stod(row[ft]);
-    v.sliding = row[sl] == "1";
+    v.fn_N = c.number(k, fn);
+    v.ft_N = c.number(k, ft);
+    v.sliding = c.integer(k, sl, 0, 1) == 1;
     f.particles[static_cast<std::size_t>(v.i)].fn_sum_N += v.fn_N;
     f.particles[static_cast<std::size_t>(v.j)].fn_sum_N += v.fn_N;
     f.contacts.push_back(v);

@@ -1,5 +1,13 @@
-# scenes, protocols and run output: the engine plus toml++ and nlohmann-json (header-only)
+# scenes, protocols and run output: the engine plus toml++, nlohmann-json (header-only) and zlib
+# the git commit and compiler for --version and the manifests, refreshed at every build
+set(OVALLAB_VERSION_H ${CMAKE_CURRENT_BINARY_DIR}/generated/version.h)
+add_custom_target(ovallab_version_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${OVALLAB_VERSION_H}
+          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}" -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${OVALLAB_VERSION_H}
+  COMMENT "ovallab version header")
 add_library(ovallab_protocol STATIC
+  src/checkpoint.cpp
   src/import.cpp
   src/output.cpp
   src/protocol.cpp
@@ -7,7 +15,10 @@ add_library(ovallab_protocol STATIC
   src/scene.cpp
   src/schema.cpp
   src/series.cpp
+  src/snapshot.cpp
 )
-target_include_directories(ovallab_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+add_dependencies(ovallab_protocol ovallab_version_header)
+target_include_directories(ovallab_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(ovallab_protocol PUBLIC ovallab_engine tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-                      PRIVATE ovallab_options)
+                      PRIVATE ZLIB::ZLIB ovallab_options)

@@ -85,10 +85,9 @@ void Simulation::set_time_step(double dt_s, bool force_unstable) {
 }
 
 void Simulation::set_friction(double mu) {
+  // a frictionless stage carries no tangential history: its contact passes write ft = 0
   law_.friction = mu;
   material_.friction = mu;
-  // a frictionless stage carries no tangential history
-  if (mu == 0.0) std::fill(pairs_.ft.begin(), pairs_.ft.end(), 0.0);
 }
 
 void Simulation::set_damping(DampingMode mode, double coefficient) {
@@ -112,9 +111,11 @@ void Simulation::rebuild_if_needed() {
 }
 
 void Simulation::evaluate() {
+  if (evaluated_) return;
   rebuild_if_needed();
   contact_pass();
   sum_grain_forces();
+  evaluated_ = true;
 }
 
 inline void Simulation::net_force(std::size_t p, double& fx, double& fy, double& tq,
@@ -155,8 +156,9 @@ void Simulation::sum_grain_forces() {
 
 namespace {
 
-// The stages of the grain pass, for one grain: net force (Simulation::net_force), damping,
-// kick, drift and turn, watch. Inline, so the pass stays one loop over the grains.
+// The stages of the grain pass, for one grain: damping, kick, drift and turn, watch (the net
+// force is summed at the end of the step before, by sum_grain_forces). Inline, so the pass
+// stays one loop over the grains.
 
 // damping, local mode: each component opposed with its own magnitude against the motion
 inline void damp_local(double& fx, double& fy, double& tq, double vx, double vy, double w, double alpha) {
@@ -225,10 +227,9 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
   double* __restrict vx_of = state_.vx.data();
   double* __restrict vy_of = state_.vy.data();
   double* __restrict w_of = state_.omega.data();
-  double* __restrict fx_of = state_.fx.data();
-  double* __restrict fy_of = state_.fy.data();
-  double* __restrict tq_of = state_.torque.data();
-  std::int32_t* __restrict touching_of = state_.n_contacts.data();
+  const double* __restrict fx_of = state_.fx.data();
+  const double* __restrict fy_of = state_.fy.data();
+  const double* __restrict tq_of = state_.torque.data();
   double* __restrict disp_x = disp_x_.data();
   double* __restrict disp_y = disp_y_.data();
   GrainHot* __restrict hot = hot_.data();
@@ -245,12 +246,8 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
     double all = 0.0, jump = -1.0;
     const std::size_t p1 = std::min(n, (c + 1) * kChunk);
     for (std::size_t p = c * kChunk; p < p1; ++p) {
-      // net force
-      double fx, fy, tq;
-      net_force(p, fx, fy, tq, touching_of[p]);
-      fx_of[p] = fx;
-      fy_of[p] = fy;
-      tq_of[p] = tq;
+      // the net force of the current positions
+      double fx = fx_of[p], fy = fy_of[p], tq = tq_of[p];
       double vx = vx_of[p], vy = vy_of[p], w = w_of[p];
       // damping
       if (alpha > 0.0) damp_local(fx, fy, tq, vx, vy, w, alpha);
@@ -316,8 +313,7 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
 }
 
 void Simulation::step() {
-  rebuild_if_needed();
-  contact_pass();
+  evaluate();  // the first step, or after an edit
   // the boundary control's strain increments, then the cell they give
   const double dex = axis_strain_increment(control_.x, stress_.sigma(0, 0), stress_.stiffness_xx);
   const double dey = axis_strain_increment(control_.y, stress_.sigma(1, 1), stress_.stiffness_yy);
@@ -341,6 +337,10 @@ void Simulation::step() {
   const double reach = 2.0 * max_radius_ + skin_;
   const double affine = (H_new * H_build_.inverse() - Eigen::Matrix2d::Identity()).norm() * reach;
   if (2.0 * std::sqrt(worst) + affine >= skin_) need_build_ = true;
+
+  // contacts, forces and stress at the new positions
+  evaluated_ = false;
+  evaluate();
 }
 
 void Simulation::run(std::int64_t steps) {
@@ -361,6 +361,7 @@ Simulation::Snapshot Simulation::save() const {
   s.builds = neighbour_stats_.builds;
   s.time = time_;
   s.need_build = need_build_;
+  s.evaluated = evaluated_;
   return s;
 }
 
@@ -377,6 +378,7 @@ void Simulation::restore(const Snapshot& s) {
   neighbour_stats_.builds = s.builds;
   time_ = s.time;
   need_build_ = s.need_build;
+  evaluated_ = s.evaluated;
   hot_stale_ = true;
 }
 

@@ -33,7 +33,7 @@ std::vector<std::uint32_t> atlas_codepoints() {
 void Font::init(const Gl& gl) {
   stbtt_fontinfo info;
   if (!stbtt_InitFont(&info, k_dejavu_sans_ttf, 0))
-    throw std::runtime_error("ovallab render: the embedded DejaVu Sans font does not parse");
+    throw std::runtime_error("renderer: the embedded DejaVu Sans font does not parse");
   int asc = 0, desc = 0, gap = 0;
   stbtt_GetFontVMetrics(&info, &asc, &desc, &gap);
   ascent_ = static_cast<float>(asc) / static_cast<float>(asc - desc);
@@ -47,7 +47,7 @@ void Font::init(const Gl& gl) {
   std::vector<unsigned char> pixels(static_cast<size_t>(atlas_w_) * atlas_h_, 0);
   stbtt_pack_context pc;
   if (!stbtt_PackBegin(&pc, pixels.data(), atlas_w_, atlas_h_, 0, 1, nullptr))
-    throw std::runtime_error("ovallab render: stbtt_PackBegin failed");
+    throw std::runtime_error("renderer: stbtt_PackBegin failed");
   std::vector<int> cps(codepoints_.begin(), codepoints_.end());
   packed_.clear();
   for (int size : sizes_) {
@@ -60,7 +60,7 @@ void Font::init(const Gl& gl) {
     range.num_chars = static_cast<int>(cps.size());
     range.chardata_for_range = reinterpret_cast<stbtt_packedchar*>(chars.data());
     if (!stbtt_PackFontRanges(&pc, k_dejavu_sans_ttf, 0, &range, 1))
-      throw std::runtime_error("ovallab render: the font atlas is full at size " + std::to_string(size));
+      throw std::runtime_error("renderer: the font atlas is full at size " + std::to_string(size));
     packed_.push_back(std::move(chars));
   }
   stbtt_PackEnd(&pc);

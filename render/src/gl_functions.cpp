@@ -5,11 +5,11 @@
 namespace ovallab::render::detail {
 
 void Gl::load(GlLoader get_proc) {
-  if (get_proc == nullptr) throw std::runtime_error("ovallab render: no GL get-proc-address callback");
+  if (get_proc == nullptr) throw std::runtime_error("renderer: no GL get-proc-address callback");
 #define OVALLAB_GL_LOAD(type, name)                                                      \
   name = reinterpret_cast<type>(get_proc("gl" #name));                                   \
   if (name == nullptr)                                                                   \
-    throw std::runtime_error("ovallab render: OpenGL function gl" #name " not found; "   \
+    throw std::runtime_error("renderer: OpenGL function gl" #name " not found; "   \
                              "is an OpenGL 3.3 core context current?");
   OVALLAB_GL_FUNCTIONS(OVALLAB_GL_LOAD)
 #undef OVALLAB_GL_LOAD
@@ -37,7 +37,7 @@ std::string Gl::error(const char* where) const {
 
 void Gl::check(const char* where) const {
   std::string e = error(where);
-  if (!e.empty()) throw std::runtime_error("ovallab render: " + e);
+  if (!e.empty()) throw std::runtime_error("renderer: " + e);
 }
 
 }  // namespace ovallab::render::detail

@@ -14,7 +14,7 @@ static GLuint compile(const Gl& gl, GLenum kind, const char* name, const char* s
     char log[4096] = {};
     gl.GetShaderInfoLog(s, sizeof log, nullptr, log);
     gl.DeleteShader(s);
-    throw std::runtime_error(std::string("ovallab render: shader '") + name + "' (" +
+    throw std::runtime_error(std::string("renderer: shader '") + name + "' (" +
                              (kind == GL_VERTEX_SHADER ? "vertex" : "fragment") +
                              ") failed to compile:\n" + log);
   }
@@ -36,7 +36,7 @@ GLuint build_program(const Gl& gl, const char* name, const char* vertex_src, con
     char log[4096] = {};
     gl.GetProgramInfoLog(p, sizeof log, nullptr, log);
     gl.DeleteProgram(p);
-    throw std::runtime_error(std::string("ovallab render: program '") + name + "' failed to link:\n" + log);
+    throw std::runtime_error(std::string("renderer: program '") + name + "' failed to link:\n" + log);
   }
   return p;
 }

@@ -27,7 +27,7 @@ OsmesaContext::OsmesaContext(int width, int height) : impl_(std::make_unique<Imp
                          0};
   impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
   if (impl_->context == nullptr)
-    throw std::runtime_error("ovallab render: OSMesa could not create an OpenGL 3.3 core context "
+    throw std::runtime_error("renderer: OSMesa could not create an OpenGL 3.3 core context "
                              "(needs Mesa >= 12 with the gallium OSMesa front end)");
   resize(width, height);
 }
@@ -38,7 +38,7 @@ OsmesaContext::~OsmesaContext() {
 
 void OsmesaContext::resize(int width, int height) {
   if (width <= 0 || height <= 0)
-    throw std::runtime_error("ovallab render: OSMesa buffer size must be positive, got " +
+    throw std::runtime_error("renderer: OSMesa buffer size must be positive, got " +
                              std::to_string(width) + "x" + std::to_string(height));
   if (width != impl_->width || height != impl_->height) {
     impl_->buffer.assign(static_cast<size_t>(width) * height * 4, 0);
@@ -51,7 +51,7 @@ void OsmesaContext::resize(int width, int height) {
 void OsmesaContext::make_current() {
   if (!OSMesaMakeCurrent(impl_->context, impl_->buffer.data(), GL_UNSIGNED_BYTE, impl_->width,
                          impl_->height))
-    throw std::runtime_error("ovallab render: OSMesaMakeCurrent failed");
+    throw std::runtime_error("renderer: OSMesaMakeCurrent failed");
   // row 0 of our buffer is the top row, as in image files
   OSMesaPixelStore(OSMESA_Y_UP, 0);
 }

@@ -12,7 +12,7 @@ Cell make_cell(const double cell[4]) {
   const double det = cell[0] * cell[3] - cell[2] * cell[1];
   const double size = std::abs(cell[0]) + std::abs(cell[1]) + std::abs(cell[2]) + std::abs(cell[3]);
   if (!(std::abs(det) > 1e-12 * size * size))
-    throw std::runtime_error("ovallab render: the periodic cell matrix is singular");
+    throw std::runtime_error("renderer: the periodic cell matrix is singular");
   c.h_inv = {cell[3] / det, -cell[2] / det, -cell[1] / det, cell[0] / det};
   return c;
 }

@@ -13,17 +13,17 @@ namespace ovallab::render {
 
 void write_png(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgba) {
   if (width <= 0 || height <= 0 || rgba.size() != static_cast<size_t>(width) * height * 4)
-    throw std::runtime_error("ovallab render: write_png(" + path + "): pixel buffer does not match " +
+    throw std::runtime_error("renderer: write_png(" + path + "): pixel buffer does not match " +
                              std::to_string(width) + "x" + std::to_string(height) + " RGBA8");
   // write beside the target, then rename: readers never see a truncated png
   const std::string tmp = path + ".tmp";
   if (!stbi_write_png(tmp.c_str(), width, height, 4, rgba.data(), width * 4)) {
     std::remove(tmp.c_str());
-    throw std::runtime_error("ovallab render: cannot write " + tmp + " (missing directory or disk full?)");
+    throw std::runtime_error("renderer: cannot write " + tmp + " (missing directory or disk full?)");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
-    throw std::runtime_error("ovallab render: cannot rename " + tmp + " to " + path);
+    throw std::runtime_error("renderer: cannot rename " + tmp + " to " + path);
   }
 }
 

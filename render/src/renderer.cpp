@@ -30,7 +30,7 @@ struct Renderer::Impl {
   // state every draw needs, set each time: the gui's own drawing may have changed it
   void begin(int width, int height, const std::array<float, 3>& background) {
     if (width <= 0 || height <= 0)
-      throw std::runtime_error("ovallab render: the image size must be positive");
+      throw std::runtime_error("renderer: the image size must be positive");
     gl.error("previous gl use");  // drain errors that are not ours
     gl.Viewport(0, 0, width, height);
     gl.Disable(GL_DEPTH_TEST);
@@ -49,7 +49,7 @@ struct Renderer::Impl {
 Renderer::Renderer(GlLoader get_proc) : impl_(std::make_unique<Impl>()) {
   impl_->gl.load(get_proc);
   const char* version = reinterpret_cast<const char*>(impl_->gl.GetString(GL_VERSION));
-  if (version == nullptr) throw std::runtime_error("ovallab render: no current OpenGL context");
+  if (version == nullptr) throw std::runtime_error("renderer: no current OpenGL context");
   impl_->font.init(impl_->gl);
   impl_->canvas.init(impl_->gl, &impl_->font);
   impl_->layers.init(impl_->gl);

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -25,6 +26,20 @@ std::string slurp(const fs::path& p) {
 int sh(const std::string& cmd) {
   const int rc = std::system((cmd + " > /dev/null 2>&1").c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// exit code (-1 for a signal, a crash) and everything printed
+struct Output {
+  int code;
+  std::string text;
+};
+Output capture(const std::string& cmd) {
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::string text;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) text += buf;
+  const int rc = pclose(p);
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, text};
 }
 
 std::string bin() { return OVALLAB_BIN; }
@@ -125,13 +140,177 @@ TEST(Cli, BadInputExitsNonZeroAndKeepsWhatWasWritten) {
   std::string text = slurp(tiny());
   text.replace(text.find("[[stage]]"), 0, "[time]\ndt_s = 1e-3\n\n");
   std::ofstream(d / "s.toml") << text;
-  const std::string cmd = bin() + " run " + (d / "s.toml").string() + " --out " + (d / "o").string() + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string msg;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) msg += buf;
-  EXPECT_NE(pclose(p), 0);
-  EXPECT_NE(msg.find("critical step"), std::string::npos) << msg;
+  const Output o = capture(bin() + " run " + (d / "s.toml").string() + " --out " + (d / "o").string());
+  EXPECT_NE(o.code, 0);
+  EXPECT_NE(o.text.find("critical step"), std::string::npos) << o.text;
+}
+
+// every line of a series ends with a newline and holds the header's number of values
+void expect_whole_rows(const fs::path& series) {
+  const std::string s = slurp(series);
+  ASSERT_FALSE(s.empty());
+  EXPECT_EQ(s.back(), '\n') << series << " ends mid-row";
+  std::stringstream ss(s);
+  std::string line;
+  std::getline(ss, line);
+  const auto fields = std::count(line.begin(), line.end(), ',');
+  int n = 1;
+  while (std::getline(ss, line)) {
+    ++n;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), fields) << series << ":" << n;
+  }
+}
+
+std::string long_scene(const fs::path& d) {
+  fs::create_directories(d);
+  std::string text = slurp(tiny());
+  text.replace(text.find("cycles = 1"), 10, "cycles = 200");
+  std::ofstream(d / "long.toml") << text;
+  return (d / "long.toml").string();
+}
+
+pid_t start(const std::string& scene, const fs::path& out) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string o = out.string();
+    execl(OVALLAB_BIN, "ovallab", "run", scene.c_str(), "--out", o.c_str(), "--no-figures", "--quiet", nullptr);
+    _exit(127);
+  }
+  return pid;
+}
+
+// SIGKILL: no whole-row guarantee can come from a handler, so it comes from how rows are
+// written; the run resumes to the same bits
+TEST(Cli, SigkillLeavesWholeRowsAndAResumableRun) {
+  const fs::path d = fresh("sigkill");
+  // the kills come well before the step both runs stop at
+  const std::string scene = long_scene(d), stop = " --stop-after 300000";
+  ASSERT_EQ(sh(bin() + " run " + scene + " --out " + (d / "ref").string() + " --no-figures --quiet" + stop), 0);
+  for (int k = 0; k < 3; ++k) {  // three kills at different moments
+    const fs::path run = d / ("run" + std::to_string(k));
+    const pid_t pid = start(scene, run);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300 + 250 * k));
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status));
+    expect_whole_rows(run / "series.csv");
+    ASSERT_TRUE(fs::exists(run / "checkpoint.bin"));
+    ASSERT_EQ(sh(bin() + " run --resume " + run.string() + " --no-figures --quiet" + stop), 0);
+    // a kill during a write leaves at most a .tmp beside the intact file; resume removes it
+    for (const auto& e : fs::recursive_directory_iterator(run)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+    EXPECT_EQ(slurp(run / "series.csv"), slurp(d / "ref/series.csv"));
+    EXPECT_EQ(slurp(run / "checkpoint.bin"), slurp(d / "ref/checkpoint.bin"));
+  }
+}
+
+// a full disk stops the run with the file and the cause; the last checkpoint stays good and
+// --resume (with space again) repairs the series to the same bits as a run that never failed
+TEST(Cli, FullDiskStopsWithTheCauseAndResumeRepairs) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root to mount a small tmpfs";
+  const fs::path d = fresh("full"), mnt = d / "mnt";
+  fs::create_directories(mnt);
+  if (sh("mount -t tmpfs -o size=96k tmpfs " + mnt.string()) != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs here (a container without CAP_SYS_ADMIN?)";
+  const Output o = capture(bin() + " run " + tiny() + " --out " + (mnt / "run").string() + " --no-figures --quiet");
+  ASSERT_EQ(sh("cp -a " + (mnt / "run").string() + " " + (d / "run").string()), 0);
+  ASSERT_EQ(sh("umount " + mnt.string()), 0);
+  EXPECT_EQ(o.code, 1) << o.text;
+  EXPECT_NE(o.text.find("No space left on device"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find(mnt.string() + "/run/"), std::string::npos) << "names no file: " << o.text;
+  ASSERT_TRUE(fs::exists(d / "run/checkpoint.bin")) << o.text;
+  expect_whole_rows(d / "run/series.csv");
+  ASSERT_EQ(sh(bin() + " run --resume " + (d / "run").string() + " --no-figures --quiet"), 0);
+  EXPECT_EQ(slurp(d / "run/series.csv"), slurp(reference_run() / "series.csv"));
+  EXPECT_EQ(slurp(d / "run/checkpoint.bin"), slurp(reference_run() / "checkpoint.bin"));
+}
+
+// two runs into one directory: the second is refused, and the first's files stay its own
+TEST(Cli, SecondRunIntoALockedDirectoryIsRefused) {
+  const fs::path d = fresh("locked");
+  const std::string scene = long_scene(d);
+  const pid_t first = start(scene, d / "run");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::string other = slurp(scene);
+  other.replace(other.find("seed = 3"), 8, "seed = 4");
+  std::ofstream(d / "other.toml") << other;
+  const Output second = capture(bin() + " run " + (d / "other.toml").string() + " --out " + (d / "run").string());
+  const Output resume = capture(bin() + " run --resume " + (d / "run").string());
+  kill(first, SIGINT);
+  int status = 0;
+  waitpid(first, &status, 0);
+  EXPECT_NE(second.code, 0);
+  EXPECT_NE(second.text.find("another ovallab run"), std::string::npos) << second.text;
+  EXPECT_NE(resume.code, 0);
+  EXPECT_NE(resume.text.find("another ovallab run"), std::string::npos) << resume.text;
+  EXPECT_NE(slurp(d / "run/scene.toml").find("seed = 3"), std::string::npos);
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_EQ(sh(bin() + " run --resume " + (d / "run").string() + " --no-figures --quiet --stop-after 30000"), 0);
+}
+
+TEST(Cli, CommandLineMistakesAreNamed) {
+  Output o = capture(bin() + " foo");
+  EXPECT_NE(o.code, 0);
+  EXPECT_NE(o.text.find("unknown command 'foo'"), std::string::npos) << o.text;
+  o = capture(bin() + " --version");
+  EXPECT_EQ(o.code, 0);
+  EXPECT_NE(o.text.find("ovallab 0.2.0 (commit "), std::string::npos) << o.text;
+  for (const char* args : {" bench TINY --repeats 0", " bench TINY --steps -5"}) {
+    std::string a = args;
+    a.replace(a.find("TINY"), 4, tiny());
+    o = capture(bin() + a);
+    EXPECT_GT(o.code, 0) << a << ": " << o.text;  // refused, not a crash (-1)
+  }
+  const fs::path ref = reference_run();
+  o = capture(bin() + " figure " + ref.string() + " --out " + (fresh("pdf") / "fig.pdf").string());
+  EXPECT_GT(o.code, 0);
+  EXPECT_NE(o.text.find(".png"), std::string::npos) << o.text;
+  o = capture(bin() + " render " + ref.string() + " --layout foo");
+  EXPECT_GT(o.code, 0);
+  EXPECT_NE(o.text.find("foo"), std::string::npos) << o.text;
+  o = capture(bin() + " render " + ref.string() + " --width 20000");
+  EXPECT_GT(o.code, 0);
+}
+
+// damaged run directories: errors that name the file and line, from the command that met them
+TEST(Cli, DamagedRunFilesAreNamed) {
+  const fs::path ref = reference_run();
+  const fs::path d = fresh("damaged");
+  ASSERT_EQ(sh("cp -a " + ref.string() + " " + d.string()), 0);
+  // a row with a negative stage
+  std::string s = slurp(d / "series.csv");
+  const auto line2 = s.find('\n') + 1;
+  const auto comma = s.find(',', s.find(',', line2) + 1);
+  s.replace(comma + 1, 1, "-1");
+  std::ofstream(d / "series.csv") << s;
+  Output o = capture(bin() + " figure " + d.string() + " --out " + (d / "f.png").string());
+  EXPECT_EQ(o.code, 1) << o.text;
+  EXPECT_NE(o.text.find("series.csv:2"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("ovallab figure: error"), std::string::npos) << o.text;
+  // a particles.csv cut short
+  fs::path snap;
+  for (const auto& e : fs::directory_iterator(d / "snapshots")) snap = e.path();
+  std::string p = slurp(snap / "particles.csv");
+  std::ofstream(snap / "particles.csv") << p.substr(0, p.size() / 2);
+  std::ofstream(d / "series.csv") << slurp(ref / "series.csv");
+  o = capture(bin() + " render " + d.string() + " --width 320 --height 240");
+  EXPECT_EQ(o.code, 1) << o.text;
+  EXPECT_NE(o.text.find("particles.csv:"), std::string::npos) << o.text;
+}
+
+// a scene name with quotes and backslashes runs; the manifest records how the run was made
+TEST(Cli, ManifestRecordsTheRunAndOddNamesRun) {
+  const fs::path d = fresh("manifest");
+  fs::create_directories(d);
+  std::string text = slurp(tiny());
+  text.replace(text.find("name = \"tiny\""), 13, "name = \"a \\\"quoted\\\" \\\\ name\"");
+  std::ofstream(d / "s.toml") << text;
+  ASSERT_EQ(sh(bin() + " run " + (d / "s.toml").string() + " --out " + (d / "run").string() + " --quiet --stop-after 200"), 0);
+  ASSERT_EQ(sh(bin() + " run --resume " + (d / "run").string() + " --quiet --no-figures"), 0);
+  const std::string m = slurp(d / "run/manifest.json");
+  for (const char* key : {"\"commit\"", "\"compiler\"", "\"host\"", "\"started\"", "\"command_line\"", "\"wall_time_s\""})
+    EXPECT_NE(m.find(key), std::string::npos) << key << " in " << m;
+  EXPECT_NE(m.find("run --resume"), std::string::npos);
 }
 
 }  // namespace

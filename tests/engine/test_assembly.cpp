@@ -29,8 +29,8 @@ TEST(Assembly, DenseFrictionlessUndampedAssemblyConservesEnergy) {
   // energy at full steps: E = U(t) + K with K from v(t) ~ (v(t - dt/2) + v(t + dt/2)) / 2
   auto energy_now = [&] {
     const ParticleState before = sim.state();
-    sim.step();  // evaluates the overlaps at t, then moves on to t + dt
-    const double U = elastic_energy(sim.pairs(), sim.material().kn_N_m, 0.0);
+    const double U = elastic_energy(sim.pairs(), sim.material().kn_N_m, 0.0);  // the overlaps at t
+    sim.step();  // on to t + dt
     const auto& after = sim.state();
     double K = 0;
     for (std::size_t p = 0; p < after.size(); ++p) {

@@ -11,7 +11,8 @@ add_executable(gui_tests worker_test.cpp screenshot_test.cpp)
 target_link_libraries(gui_tests PRIVATE ovallab_gui_worker PkgConfig::STB GTest::gtest_main ovallab_options)
 target_compile_definitions(gui_tests PRIVATE ${GUI_TEST_DEFS} OVALLAB_GUI_EXE="$<TARGET_FILE:ovallab-gui>")
 add_dependencies(gui_tests ovallab-gui ovallab)
-gtest_discover_tests(gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180)
+gtest_discover_tests(gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")
 
 # The same worker test under ThreadSanitizer, in an ordinary build: the worker and the engine,
 # protocol and frame libraries below it are copies of those targets built with

@@ -92,7 +92,9 @@ Scene target_scene(double target) {
   auto& c = std::get<CompressionStage>(s.stages[0].params);
   c.pressures_Pa = {100e3};
   c.target_void_ratio = target;
-  c.void_ratio_tolerance = 1e-3;
+  // 72 grains: e against the preparation friction scatters by several 1e-3 from trial to
+  // trial, so the search is asked for what such a sample allows
+  c.void_ratio_tolerance = 3e-3;
   return s;
 }
 
@@ -115,7 +117,7 @@ TEST(Protocol, TargetVoidRatioIsReachedByPreparationFriction) {
   EXPECT_EQ(restarts, 0);
   const double target = e0 + 0.015;
   const double e = prepare(target_scene(target), &restarts);
-  EXPECT_NEAR(e, target, 1e-3);
+  EXPECT_NEAR(e, target, 3e-3);
   EXPECT_GE(restarts, 2);  // frictionless, the upper bracket, then bisection
 }
 

@@ -9,4 +9,5 @@ add_executable(render_tests
 # the geometry helpers are tested directly, so the tests see the library's private headers
 target_include_directories(render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../render/src)
 target_link_libraries(render_tests PRIVATE ovallab_render ovallab_engine GTest::gtest_main ovallab_options)  # engine: test shapes
-gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")

@@ -10,6 +10,38 @@
 #include "ovallab/protocol/scene.h"
 
 namespace ovallab {
+namespace {
+
+const char* kColumns[] = {"id", "x", "y", "theta", "a", "b", "r_end"};
+const char* kRows = "rows are id, x, y, theta, a, b[, r_end] in SI units";
+
+// the cells of a line as numbers; false at the first cell that is not a finite number
+bool numbers(const std::string& line, std::vector<double>& v, std::string& bad, std::size_t& bad_column) {
+  v.clear();
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) {
+    const std::size_t first = cell.find_first_not_of(" \t\r");
+    const std::size_t last = cell.find_last_not_of(" \t\r");
+    const std::string c = first == std::string::npos ? "" : cell.substr(first, last - first + 1);
+    char* end = nullptr;
+    const double x = std::strtod(c.c_str(), &end);
+    if (c.empty() || *end != '\0' || !std::isfinite(x)) {
+      bad = c;
+      bad_column = v.size();
+      return false;
+    }
+    v.push_back(x);
+  }
+  if (!line.empty() && line.back() == ',') {  // a trailing empty cell
+    bad.clear();
+    bad_column = v.size();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 Sample import_packing_csv(const Scene& scene) {
   // a relative path is relative to the scene file
@@ -17,56 +49,70 @@ Sample import_packing_csv(const Scene& scene) {
   if (p.is_relative()) p = std::filesystem::path(scene.path).parent_path() / p;
   std::ifstream in(p);
   if (!in) throw Error("cannot open the packing '" + p.string() + "' named by import_csv in " + scene.path);
+  const std::string file = p.string();
+  const double Lx = scene.import_cell_x_m, Ly = scene.import_cell_y_m;
   Sample s;
   Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
-  H(0, 0) = scene.import_cell_x_m;
-  H(1, 1) = scene.import_cell_y_m;
+  H(0, 0) = Lx;
+  H(1, 1) = Ly;
   s.cell.set(H);
   s.cell.thickness_m = scene.material.thickness_m;
   std::string line;
   int line_no = 0;
-  std::vector<double> x, y, th;
+  bool first = true;
+  std::vector<double> x, y, th, v;
   while (std::getline(in, line)) {
     ++line_no;
-    if (line.empty() || line[0] == '#') continue;
-    if (line_no == 1 || (x.empty() && line.find_first_of("abcdefghijklmnopqrstuvwxyz") == 0)) continue;  // header
-    std::vector<double> v;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) {
-      try {
-        std::size_t used = 0;
-        v.push_back(std::stod(cell, &used));
-        if (cell.find_first_not_of(" \t\r", used) != std::string::npos) throw std::invalid_argument(cell);
-      } catch (const std::exception&) {
-        std::ostringstream m;
-        m << p.string() << ":" << line_no << ": '" << cell << "' is not a number; rows are id, x, y, theta, a, b[, r_end]";
-        throw Error(m.str());
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+    const auto where = [&] { return file + ":" + std::to_string(line_no) + ": "; };
+    std::string bad;
+    std::size_t col = 0;
+    const bool ok = numbers(line, v, bad, col);
+    if (first) {
+      first = false;
+      // the first line is the header if it is not a row of numbers; a file without one keeps
+      // its first grain
+      if (!ok) {
+        if (line.rfind("id,x,y,theta,a,b", 0) != 0)
+          throw Error(where() + "the header must be id,x,y,theta,a,b or id,x,y,theta,a,b,r_end; " + kRows);
+        continue;
       }
+    }
+    if (!ok) {
+      std::ostringstream m;
+      m << where() << "column '" << (col < 7 ? kColumns[col] : "?") << "' = '" << bad << "' is not a finite number; " << kRows;
+      throw Error(m.str());
     }
     if (v.size() != 6 && v.size() != 7) {
       std::ostringstream m;
-      m << p.string() << ":" << line_no << ": " << v.size()
-        << " columns; rows are id, x, y, theta, a, b[, r_end] (6 or 7 columns)";
+      m << where() << v.size() << " columns; " << kRows << " (6 or 7 columns)";
       throw Error(m.str());
     }
+    // positions within a cell's length of the cell (another code's origin may differ), wrapped in
+    if (v[1] < -Lx || v[1] > 2 * Lx || v[2] < -Ly || v[2] > 2 * Ly) {
+      std::ostringstream m;
+      m << where() << "the grain at (" << v[1] << ", " << v[2] << ") m lies far outside the cell 0 .. " << Lx << " x 0 .. "
+        << Ly << " m; check the units (metres) and cell_x_m, cell_y_m";
+      throw Error(m.str());
+    }
+    if (v.size() == 7 && v[6] < 0)
+      throw Error(where() + "r_end must be >= 0 (0: the default b^2/a); got " + std::to_string(v[6]));
     try {
       s.particles.add(OvalShape::make(v[4], v[5], v.size() == 7 ? v[6] : 0.0), scene.material.density_kg_m3,
                       scene.material.thickness_m);
     } catch (const Error& e) {
-      std::ostringstream m;
-      m << p.string() << ":" << line_no << ": " << e.what();
-      throw Error(m.str());
+      throw Error(where() + e.what());
     }
     x.push_back(v[1]);
     y.push_back(v[2]);
     th.push_back(v[3]);
   }
-  if (x.empty()) throw Error(p.string() + ": no grains in the packing (expected rows id, x, y, theta, a, b[, r_end])");
+  if (x.empty()) throw Error(file + ": no grains in the packing (" + kRows + ")");
   s.state.resize(x.size());
   for (std::size_t k = 0; k < x.size(); ++k) {
-    s.state.sx[k] = x[k] / H(0, 0);
-    s.state.sy[k] = y[k] / H(1, 1);
+    s.state.sx[k] = wrap_unit(x[k] / Lx);
+    s.state.sy[k] = wrap_unit(y[k] / Ly);
     s.state.theta[k] = th[k];
   }
   return s;

@@ -1,20 +1,27 @@
 #include "ovallab/protocol/output.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <sys/utsname.h>
+#include <unistd.h>
+
 #include <cerrno>
-#include <cmath>
+#include <chrono>
+#include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
+#include <ctime>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <toml++/toml.h>
-#include <unistd.h>
 
 #include "ovallab/engine/error.h"
+#include "version.h"
 
 namespace ovallab {
 
-const char* ovallab_version() { return "0.1.0"; }
+const char* ovallab_version() { return "0.2.0"; }
+const char* ovallab_commit() { return OVALLAB_GIT_COMMIT; }
 const char* ovallab_build_type() {
 #ifdef NDEBUG
   return "Release";
@@ -23,128 +30,94 @@ const char* ovallab_build_type() {
 #endif
 }
 
-void write_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.flush();
-    if (!out) throw Error("cannot write '" + tmp + "': " + std::strerror(errno) + " (disk full or no permission?)");
-  }
-  std::filesystem::rename(tmp, path);
-}
-
 namespace {
 
-// the position of grain p wrapped into the cell (m)
-Eigen::Vector2d wrapped_position(const Simulation& sim, std::size_t p) {
-  return sim.cell().wrapped_position(sim.state().sx[p], sim.state().sy[p]);
+std::string cause() { return std::strerror(errno) + std::string(errno == ENOSPC ? " (the disk is full)" : ""); }
+
+// the whole text, retrying short writes; false with errno set on a failure
+bool write_fully(int fd, const char* data, std::size_t n) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, data, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      if (w == 0) errno = ENOSPC;
+      return false;
+    }
+    data += w;
+    n -= static_cast<std::size_t>(w);
+  }
+  return true;
 }
 
 }  // namespace
 
-void write_snapshot(const std::string& run_dir, const Simulation& sim, const Protocol& protocol, bool vtk) {
-  const std::string dir = run_dir + "/snapshots/" + std::to_string(sim.step_count());
-  std::filesystem::create_directories(dir);
-  const auto& st = sim.state();
-  const auto& pt = sim.particles();
-  const std::size_t n = pt.size();
-  std::ostringstream p;
-  p.precision(12);
-  p << "id,x,y,theta,a,b,r_end,vx,vy,omega,fx,fy,torque,n_contacts\n";
-  for (std::size_t k = 0; k < n; ++k) {
-    const Eigen::Vector2d x = wrapped_position(sim, k);
-    const auto& s = pt.shape[k];
-    p << k << ',' << x.x() << ',' << x.y() << ',' << st.theta[k] << ',' << s.a << ',' << s.b << ','
-      << s.end_radius << ',' << st.vx[k] << ',' << st.vy[k] << ',' << st.omega[k] << ',' << st.fx[k]
-      << ',' << st.fy[k] << ',' << st.torque[k] << ',' << st.n_contacts[k] << '\n';
+void write_file_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw Error("cannot write '" + tmp + "': " + cause());
+  const bool ok = write_fully(fd, text.data(), text.size()) && ::fsync(fd) == 0;
+  const std::string why = ok ? "" : cause();
+  if (::close(fd) != 0 && ok) {
+    ::unlink(tmp.c_str());
+    throw Error("cannot write '" + tmp + "': " + cause());
   }
-  write_file_atomic(dir + "/particles.csv", p.str());
-
-  // image shift of j relative to the wrapped positions written above
-  const auto& pr = sim.pairs();
-  std::ostringstream c;
-  c.precision(12);
-  c << "i,j,image_x,image_y,cx,cy,nx,ny,overlap,fn,ft,sliding\n";
-  for (std::size_t e = 0; e < pr.size(); ++e) {
-    if (!pr.touching[e]) continue;
-    const int i = pr.i[e], j = pr.j[e];
-    const long ix = pr.kx[e] + image_index(st.sx[j]) - image_index(st.sx[i]);
-    const long iy = pr.ky[e] + image_index(st.sy[j]) - image_index(st.sy[i]);
-    const Eigen::Vector2d xi = wrapped_position(sim, static_cast<std::size_t>(i));
-    c << i << ',' << j << ',' << ix << ',' << iy << ',' << xi.x() + pr.cx[e] << ',' << xi.y() + pr.cy[e] << ','
-      << pr.nx[e] << ',' << pr.ny[e] << ',' << pr.overlap[e] << ',' << pr.fn[e] << ',' << pr.ft[e] << ','
-      << int(pr.sliding[e]) << '\n';
+  if (!ok) {
+    ::unlink(tmp.c_str());  // the previous file, if any, stays as it was
+    throw Error("cannot write '" + path + "': " + why + "; the previous version of the file is kept");
   }
-  write_file_atomic(dir + "/contacts.csv", c.str());
-
-  nlohmann::json cell;
-  const auto& H = sim.cell().H;
-  cell["H_m"] = {{H(0, 0), H(0, 1)}, {H(1, 0), H(1, 1)}};
-  cell["thickness_m"] = sim.cell().thickness_m;
-  cell["step"] = sim.step_count();
-  cell["time_s"] = sim.time_s();
-  cell["stage"] = protocol.stage_label();
-  cell["phase"] = protocol.phase_label();
-  cell["cycle"] = protocol.phase_label().empty() ? 0 : protocol.state().cycle + 1;
-  const auto& m = sim.material();
-  cell["material"] = {{"kn_N_m", m.kn_N_m}, {"kt_N_m", m.kt_N_m}, {"friction", m.friction},
-                      {"density_kg_m3", m.density_kg_m3}, {"thickness_m", m.thickness_m},
-                      {"damping_coefficient", m.damping_coefficient}};
-  const auto& sg = sim.stress().sigma;
-  cell["stress_Pa"] = {{sg(0, 0), sg(0, 1)}, {sg(1, 0), sg(1, 1)}};
-  write_file_atomic(dir + "/cell.json", cell.dump(2) + "\n");
-
-  if (!vtk) return;
-  // legacy VTK polydata: grain centres with shape and force fields, contacts as lines
-  std::ostringstream v;
-  v.precision(10);
-  v << "# vtk DataFile Version 3.0\novallab step " << sim.step_count() << "\nASCII\nDATASET POLYDATA\n";
-  v << "POINTS " << n << " double\n";
-  for (std::size_t k = 0; k < n; ++k) {
-    const Eigen::Vector2d x = wrapped_position(sim, k);
-    v << x.x() << ' ' << x.y() << " 0\n";
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string w = cause();
+    ::unlink(tmp.c_str());
+    throw Error("cannot rename '" + tmp + "' to '" + path + "': " + w);
   }
-  std::size_t lines = 0;
-  std::ostringstream l;
-  for (std::size_t e = 0; e < pr.size(); ++e) {
-    if (!pr.touching[e]) continue;
-    const int i = pr.i[e], j = pr.j[e];
-    // only chains that do not cross the boundary, so ParaView draws no cell-long lines
-    const Eigen::Vector2d d = wrapped_position(sim, static_cast<std::size_t>(j)) - wrapped_position(sim, static_cast<std::size_t>(i));
-    if ((d - Eigen::Vector2d(pr.lx[e], pr.ly[e])).norm() > 1e-9 * sim.cell().H.norm()) continue;
-    l << "2 " << i << ' ' << j << '\n';
-    ++lines;
-  }
-  v << "LINES " << lines << ' ' << 3 * lines << '\n' << l.str();
-  v << "POINT_DATA " << n << "\n";
-  const auto scalar = [&](const char* name, auto f) {
-    v << "SCALARS " << name << " double 1\nLOOKUP_TABLE default\n";
-    for (std::size_t k = 0; k < n; ++k) v << f(k) << '\n';
-  };
-  scalar("a", [&](std::size_t k) { return pt.shape[k].a; });
-  scalar("b", [&](std::size_t k) { return pt.shape[k].b; });
-  scalar("theta", [&](std::size_t k) { return st.theta[k]; });
-  scalar("n_contacts", [&](std::size_t k) { return double(st.n_contacts[k]); });
-  scalar("omega", [&](std::size_t k) { return st.omega[k]; });
-  v << "VECTORS orientation double\n";
-  for (std::size_t k = 0; k < n; ++k) v << std::cos(st.theta[k]) << ' ' << std::sin(st.theta[k]) << " 0\n";
-  v << "VECTORS force double\n";
-  for (std::size_t k = 0; k < n; ++k) v << st.fx[k] << ' ' << st.fy[k] << " 0\n";
-  write_file_atomic(dir + "/grains.vtk", v.str());
 }
 
-void write_manifest(const std::string& run_dir, const Scene& scene, const Simulation& sim) {
+namespace {
+std::string g_command_line;
+const auto g_start = std::chrono::system_clock::now();
+
+std::string iso_time(std::chrono::system_clock::time_point t) {
+  const std::time_t tt = std::chrono::system_clock::to_time_t(t);
+  std::tm tm{};
+  gmtime_r(&tt, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+}  // namespace
+
+void set_invocation(int argc, char** argv) {
+  g_command_line.clear();
+  for (int k = 0; k < argc; ++k) {
+    if (k) g_command_line += ' ';
+    g_command_line += argv[k];
+  }
+}
+
+void write_manifest(const std::string& run_dir, const Scene& scene, const Simulation& sim, const RunRecord* record) {
   nlohmann::json j;
   j["program"] = "ovallab";
   j["version"] = ovallab_version();
+  j["commit"] = ovallab_commit();
   j["build_type"] = ovallab_build_type();
+  j["compiler"] = OVALLAB_COMPILER;
+  utsname u{};
+  j["host"] = ::uname(&u) == 0 ? std::string(u.nodename) + " (" + u.sysname + " " + u.release + " " + u.machine + ")" : "";
+  j["started"] = iso_time(g_start);
+  j["command_line"] = g_command_line;
   j["scene_file"] = scene.path;
   j["seed"] = scene.seed;
   j["grains"] = sim.particles().size();
   j["dt_s"] = sim.dt();
   j["critical_dt_s"] = sim.critical_step().dt_s;
   j["threads"] = sim.threads();
+  j["hardware_threads"] = ::sysconf(_SC_NPROCESSORS_ONLN);
+  if (record) {
+    j["finished"] = record->finished;
+    j["ended"] = iso_time(std::chrono::system_clock::now());
+    j["steps_this_process"] = record->steps;
+    j["wall_time_s"] = record->wall_s;
+  }
   // the resolved scene, every default filled in, through toml++'s JSON formatter
   std::ostringstream js;
   js << toml::json_formatter{toml::parse(scene_to_toml(scene))};
@@ -152,134 +125,72 @@ void write_manifest(const std::string& run_dir, const Scene& scene, const Simula
   write_file_atomic(run_dir + "/manifest.json", j.dump(2) + "\n");
 }
 
-namespace {
-
-constexpr char kMagic[8] = {'O', 'V', 'L', 'C', 'K', 'P', 'T', '2'};
-
-struct BinOut {
-  std::string buf;
-  template <class T> void pod(const T& v) { buf.append(reinterpret_cast<const char*>(&v), sizeof v); }
-  template <class T> void vec(const std::vector<T>& v) {
-    pod<std::uint64_t>(v.size());
-    buf.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
-  }
-};
-
-struct BinIn {
-  const std::string& buf;
-  std::size_t at = 0;
-  void need(std::size_t n) {
-    if (at + n > buf.size()) throw Error("the checkpoint is truncated or damaged; start the run again");
-  }
-  template <class T> void pod(T& v) {
-    need(sizeof v);
-    std::memcpy(static_cast<void*>(&v), buf.data() + at, sizeof v);  // plain data, Eigen 2x2 included
-    at += sizeof v;
-  }
-  template <class T> void vec(std::vector<T>& v) {
-    std::uint64_t n = 0;
-    pod(n);
-    need(n * sizeof(T));
-    v.resize(n);
-    std::memcpy(v.data(), buf.data() + at, n * sizeof(T));
-    at += n * sizeof(T);
-  }
-};
-
-// field by field: ContactStress has tail padding (Eigen aligns its 2x2 matrix), and padding
-// bytes would make two checkpoints of one state differ
-template <class IO, class C>
-void visit_stress(IO& io, C& c) {
-  io.pod(c.sigma);
-  io.pod(c.stiffness_xx);
-  io.pod(c.stiffness_yy);
-  io.pod(c.n_contacts);
-  io.pod(c.n_sliding);
-  io.pod(c.sum_fn);
-}
-
-template <class IO, class S, class P>
-void visit(IO& io, S& s, P& pr) {
-  for (auto* v : {&s.sx, &s.sy, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.torque})
-    io.vec(*v);
-  io.vec(s.n_contacts);
-  PairList::for_each_index_array(pr, [&](auto& v) { io.vec(v); });
-  PairList::for_each_history_array(pr, [&](auto& v, auto) { io.vec(v); });
-  PairList::for_each_result_array(pr, [&](auto& v) { io.vec(v); });
-}
-
-}  // namespace
-
-// one field list for writing and reading, so the two cannot drift apart
-template <class IO, class C>
-void visit_checkpoint(IO& io, C& c) {
-  auto& e = c.engine;
-  visit(io, e.state, e.pairs);
-  io.pod(e.cell.H);
-  io.pod(e.cell.L);
-  io.pod(e.cell.thickness_m);
-  io.pod(e.strains);
-  visit_stress(io, e.stress);
-  io.vec(e.disp_x);
-  io.vec(e.disp_y);
-  io.pod(e.H_build);
-  io.pod(e.step);
-  io.pod(e.builds);
-  io.pod(e.time);
-  io.pod(e.need_build);
-  io.pod(c.protocol);
-  io.pod(c.series_bytes);
-  io.pod(c.frames_written);
-}
-
-void write_checkpoint(const std::string& run_dir, const Checkpoint& c) {
-  BinOut o;
-  o.buf.append(kMagic, 8);
-  visit_checkpoint(o, c);
-  write_file_atomic(run_dir + "/checkpoint.bin", o.buf);
-}
-
-Checkpoint read_checkpoint(const std::string& run_dir) {
-  const std::string path = run_dir + "/checkpoint.bin";
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("no checkpoint in '" + run_dir + "' (" + path + " is missing): nothing to resume; start with ovallab run SCENE --out DIR");
-  const std::string buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (buf.size() < 8 || std::memcmp(buf.data(), kMagic, 8) != 0)
-    throw Error(path + " is not an ovallab checkpoint of this version");
-  BinIn r{buf, 8};
-  Checkpoint c;
-  visit_checkpoint(r, c);
-  c.engine.cell.set(c.engine.cell.H);  // the inverse is derived, not stored
-  return c;
-}
-
 SeriesWriter::SeriesWriter(const std::string& path, bool resume, std::int64_t keep_bytes) : path_(path) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (resume ? 0 : O_TRUNC), 0644);
+  if (fd_ < 0) throw Error("cannot open " + path + " for writing: " + cause());
   if (resume) {
-    if (::truncate(path.c_str(), keep_bytes) != 0)
-      throw Error("cannot cut " + path + " back to the checkpoint: " + std::strerror(errno));
-    file_ = std::fopen(path.c_str(), "ab");
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0 || st.st_size < keep_bytes) {
+      ::close(fd_);
+      fd_ = -1;
+      throw Error(path + " is shorter than its checkpoint expects (" + std::to_string(keep_bytes) +
+                  " bytes): the series before the checkpoint is lost; start the run again");
+    }
+    truncate(keep_bytes);  // rows after the checkpoint are taken again
   } else {
-    file_ = std::fopen(path.c_str(), "wb");
-    if (file_) std::fprintf(file_, "%s\n", series_header().c_str());
+    write_all(series_header() + "\n");
   }
-  if (!file_) throw Error("cannot open " + path + " for writing: " + std::strerror(errno));
 }
 
 SeriesWriter::~SeriesWriter() {
-  if (file_) std::fclose(file_);
+  if (fd_ >= 0) ::close(fd_);
 }
 
-void SeriesWriter::append(const SeriesRow& row) { std::fprintf(file_, "%s\n", series_line(row).c_str()); }
+void SeriesWriter::write_all(const std::string& text) {
+  // one write for the whole row: a kill leaves whole rows; a failed or short write is cut back
+  if (::lseek(fd_, bytes_, SEEK_SET) < 0 || !write_fully(fd_, text.data(), text.size())) {
+    const std::string why = cause();
+    if (::ftruncate(fd_, bytes_) != 0) {
+      // nothing more to do: the checkpoint names the length that resume cuts back to
+    }
+    throw Error("cannot write a row to " + path_ + ": " + why +
+                ". The series holds every row up to the failed one; free space, then continue with "
+                "ovallab run --resume on the run directory (it repairs the series from the last checkpoint)");
+  }
+  bytes_ += static_cast<std::int64_t>(text.size());
+}
+
+void SeriesWriter::append(const SeriesRow& row) { write_all(series_line(row) + "\n"); }
 
 void SeriesWriter::truncate(std::int64_t bytes) {
-  std::fflush(file_);
-  if (ftruncate(fileno(file_), bytes) != 0) throw Error("cannot cut " + path_ + ": " + std::strerror(errno));
-  std::fseek(file_, 0, SEEK_END);
+  if (::ftruncate(fd_, bytes) != 0) throw Error("cannot cut " + path_ + ": " + cause());
+  bytes_ = bytes;
 }
 
-std::int64_t SeriesWriter::bytes() {
-  std::fflush(file_);
-  return static_cast<std::int64_t>(std::ftell(file_));
+void SeriesWriter::sync() {
+  if (::fdatasync(fd_) != 0) throw Error("cannot write " + path_ + " to disk: " + cause());
+}
+
+RunLock::RunLock(const std::string& dir) {
+  const std::string path = dir + "/.lock";
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw Error("cannot lock the run directory '" + dir + "' (" + path + "): " + cause());
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char pid[32] = {};
+    const ssize_t r = ::pread(fd_, pid, sizeof pid - 1, 0);
+    ::close(fd_);
+    fd_ = -1;
+    throw Error("another ovallab run" + (r > 0 ? " (pid " + std::string(pid, static_cast<std::size_t>(r)) + ")" : std::string()) +
+                " is writing to '" + dir + "'; wait for it to end, or choose another --out (nothing was written)");
+  }
+  const std::string me = std::to_string(::getpid());
+  if (::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, me.data(), me.size(), 0) < 0) {
+    // the pid is only for the message above
+  }
+}
+
+RunLock::~RunLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing releases the lock
 }
 
 }  // namespace ovallab

@@ -40,17 +40,28 @@ int Protocol::cycle_number() const {
   return s.is<CyclicShearStage>() ? state_.cycle + (done() ? 0 : 1) : 0;
 }
 
+StepLabels Protocol::current_labels() const {
+  StepLabels l;
+  // after the last stage the rows still belong to it
+  l.stage = std::min<int>(state_.stage, static_cast<int>(scene_.stages.size()) - 1);
+  l.stage_label = stage() ? stage_label() : scene_.stages.back().name;
+  l.phase = phase_label();
+  l.cycle = cycle_number();
+  l.eps0_xx = state_.eps0_xx;
+  l.eps0_yy = state_.eps0_yy;
+  return l;
+}
+
 SeriesRow Protocol::measure() const {
   SeriesRow r;
   const ContactStress& st = sim_.stress();
   r.step = sim_.step_count();
   r.time_s = sim_.time_s();
-  // after the last stage the rows still belong to it
-  r.stage = std::min<int>(state_.stage, static_cast<int>(scene_.stages.size()) - 1);
-  r.cycle = cycle_number();
-  r.phase = phase_label();
-  r.eps_1 = eps_1();
-  r.eps_2 = eps_2();
+  r.stage = labels_.stage;
+  r.cycle = labels_.cycle;
+  r.phase = labels_.phase;
+  r.eps_1 = sim_.strains().eps_yy - labels_.eps0_yy;
+  r.eps_2 = sim_.strains().eps_xx - labels_.eps0_xx;
   r.eps_v = r.eps_1 + r.eps_2;
   r.gamma = r.eps_1 - r.eps_2;
   r.sxx_Pa = st.sigma(0, 0);
@@ -300,6 +311,7 @@ void Protocol::check(const CyclicShearStage& c, std::vector<ProtocolEvent>& even
 
 void Protocol::resume(const ProtocolState& s) {
   state_ = s;
+  labels_ = current_labels();
   const Stage* st = stage();
   if (!st || !state_.started) return;
   const std::int64_t level_start = state_.level_start_step;
@@ -310,6 +322,7 @@ void Protocol::resume(const ProtocolState& s) {
 void Protocol::step(std::vector<ProtocolEvent>& events) {
   if (done()) return;
   if (!state_.started) begin_stage(events);
+  labels_ = current_labels();
   sim_.step();
   std::visit([&](const auto& k) { check(k, events); }, stage()->params);
 }

@@ -17,11 +17,12 @@ Run::Run(const Scene& scene, const std::string& dir, bool fresh)
   // a relative import path stays valid from a run directory's copy of the scene
   if (!scene_->import_csv.empty() && fs::path(scene_->import_csv).is_relative())
     scene_->import_csv = fs::absolute(fs::path(scene_->path).parent_path() / scene_->import_csv).string();
-  if (fresh && !dir_.empty()) {
-    if (fs::exists(dir_ + "/series.csv") || fs::exists(dir_ + "/checkpoint.bin"))
+  if (!dir_.empty()) {
+    fs::create_directories(dir_);
+    lock_ = std::make_unique<RunLock>(dir_);
+    if (fresh && (fs::exists(dir_ + "/series.csv") || fs::exists(dir_ + "/checkpoint.bin")))
       throw Error("'" + dir_ + "' already holds a run; continue it with ovallab run --resume " + dir_ +
                   ", or choose another --out (nothing was overwritten)");
-    fs::create_directories(dir_);
   }
   sim_ = std::make_unique<Simulation>(build_simulation(*scene_));
   protocol_ = std::make_unique<Protocol>(*scene_, *sim_);
@@ -39,32 +40,45 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, const ResumeOptions& op
     throw Error("'" + dir + "' holds no run to resume (scene.toml is missing); start one with ovallab run SCENE --out " + dir);
   Scene scene = load_scene(dir + "/scene.toml", options.overrides);
   if (options.threads > 0) scene.threads = options.threads;
-  const Checkpoint c = read_checkpoint(dir);
   std::unique_ptr<Run> run(new Run(scene, options.write ? dir : std::string(), false));
+  // what a killed run was writing when it died: the files themselves are intact
+  if (options.write)
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      if (e.path().extension() == ".tmp") fs::remove(e.path());
+  const Checkpoint c = read_checkpoint(dir, run->sim_->particles(), run->scene_.get());
   run->sim_->restore(c.engine);
   run->protocol_->resume(c.protocol);
   run->frames_ = c.frames_written;
+  run->first_step_ = c.engine.step;
   // the rows up to the checkpoint; rows written after it are taken again
   const std::string path = dir + "/series.csv";
   std::ifstream in(path, std::ios::binary);
-  std::string text(static_cast<std::size_t>(std::max<std::int64_t>(0, c.series_bytes)), '\0');
+  std::string text(static_cast<std::size_t>(c.series_bytes), '\0');
   if (!in || !in.read(text.data(), static_cast<std::streamsize>(text.size())))
     throw Error(path + " is missing or shorter than its checkpoint expects (" + std::to_string(c.series_bytes) +
                 " bytes); the run cannot be resumed from " + dir);
   std::stringstream lines(text);
   std::string line;
-  std::getline(lines, line);  // the header
+  std::getline(lines, line);
+  if (line != series_header()) throw Error(path + " does not start with the series header of this version");
+  int row = 1;
   while (std::getline(lines, line)) {
-    SeriesRow row;
-    if (!parse_series_line(line, row)) throw Error(path + ": a damaged row before the checkpoint: '" + line + "'");
-    run->series_.push_back(row);
+    SeriesRow r;
+    ++row;
+    if (!parse_series_line(line, r))
+      throw Error(path + ":" + std::to_string(row) + ": a damaged row before the checkpoint; the run cannot be resumed");
+    run->series_.push_back(r);
   }
+  if (!run->series_.empty()) run->last_row_step_ = run->series_.back().step;
   if (options.write) run->writer_ = std::make_unique<SeriesWriter>(path, true, c.series_bytes);
   return run;
 }
 
 void Run::add_row() {
+  const std::int64_t step = sim_->step_count();
+  if (step == last_row_step_) return;  // one row per step
   series_.push_back(protocol_->measure());
+  last_row_step_ = step;
   if (writer_) writer_->append(series_.back());
 }
 
@@ -73,18 +87,22 @@ void Run::step() {
   protocol_->step(events_);
   const std::int64_t step = sim_->step_count();
   const OutputSpec& out = scene_->output;
+  bool row = step % out.series_every == 0, snapshot = out.snapshot_every > 0 && step % out.snapshot_every == 0;
   for (const auto& e : events_) {
     if (e.kind == ProtocolEvent::Kind::Restart) {
       // a target-void-ratio trial starts again from the initial sample (first stage only):
       // the series keeps the trial that is under way
       series_.clear();
+      last_row_step_ = -1;
       if (writer_) writer_->truncate(static_cast<std::int64_t>(series_header().size() + 1));
     }
-    if (out.snapshot_every == 0 && (e.kind == ProtocolEvent::Kind::Reversal || e.kind == ProtocolEvent::Kind::StageEnd))
-      write_snapshot();
+    const bool end = e.kind == ProtocolEvent::Kind::Reversal || e.kind == ProtocolEvent::Kind::StageEnd;
+    row = row || end;
+    snapshot = snapshot || (out.snapshot_every == 0 && end);
   }
-  if (step % out.series_every == 0) add_row();
-  if (out.snapshot_every > 0 && step % out.snapshot_every == 0) write_snapshot();
+  // every reversal, stage end and snapshot has its row
+  if (row || snapshot) add_row();
+  if (snapshot) write_snapshot();
   if (on_frame && out.frame_every > 0 && step % out.frame_every == 0) {
     on_frame(*this);
     ++frames_;
@@ -93,8 +111,16 @@ void Run::step() {
 }
 
 void Run::finish() {
+  add_row();  // the run's end has its row (the last stage end wrote it already)
   write_checkpoint();
   write_snapshot();
+  if (!dir_.empty()) {
+    RunRecord r;
+    r.steps = sim_->step_count() - first_step_;
+    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    r.finished = done();
+    write_manifest(dir_, *scene_, *sim_, &r);
+  }
 }
 
 Checkpoint Run::checkpoint_now() const {
@@ -114,7 +140,8 @@ Checkpoint Run::checkpoint_now() const {
 
 void Run::write_checkpoint() {
   if (dir_.empty()) return;
-  ovallab::write_checkpoint(dir_, checkpoint_now());
+  if (writer_) writer_->sync();  // the rows the checkpoint counts are on disk before it names them
+  ovallab::write_checkpoint(dir_, checkpoint_now(), sim_->particles());
 }
 
 void Run::write_snapshot() {
@@ -124,6 +151,7 @@ void Run::write_snapshot() {
 
 void Run::save(const std::string& dir) const {
   fs::create_directories(dir);
+  const RunLock lock(dir);
   write_file_atomic(dir + "/scene.toml", scene_to_toml(*scene_));
   write_manifest(dir, *scene_, *sim_);
   std::string csv = series_header() + "\n";
@@ -131,7 +159,7 @@ void Run::save(const std::string& dir) const {
   write_file_atomic(dir + "/series.csv", csv);
   Checkpoint c = checkpoint_now();
   c.series_bytes = static_cast<std::int64_t>(csv.size());
-  ovallab::write_checkpoint(dir, c);
+  ovallab::write_checkpoint(dir, c, sim_->particles());
 }
 
 }  // namespace ovallab

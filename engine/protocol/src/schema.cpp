@@ -169,6 +169,8 @@ std::vector<Key> make_keys() {
       integer("output", "frame_width", &O::frame_width, 16, 8192, "pixels (made even for ffmpeg)"),
       integer("output", "frame_height", &O::frame_height, 16, 8192, "pixels"),
       text("output", "frame_layout", &O::frame_layout, {"scene+plots", "scene"}, "the grains alone, or with the plots"),
+      number("output", "frame_force_max_N", &O::frame_force_max_N, 0.0, 1e15, "N",
+             "top of the frames' force colour range, one for the whole movie; 0: 1.5 x the mean at the largest mean stress"),
   };
 }
 

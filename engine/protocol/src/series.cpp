@@ -2,7 +2,10 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
+
+#include "ovallab/engine/error.h"
 
 namespace ovallab {
 
@@ -68,6 +71,36 @@ std::string series_line(const SeriesRow& r) {
         c.member);
   }
   return line;
+}
+
+std::vector<SeriesRow> read_series_file(const std::string& path, std::int64_t up_to_step) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot open the series '" + path + "': is it an ovallab run directory?");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<SeriesRow> rows;
+  std::size_t at = 0;
+  int line_no = 0;
+  while (at < text.size()) {
+    const std::size_t end = text.find('\n', at);
+    if (end == std::string::npos) break;  // a row still being written
+    const std::string line = text.substr(at, end - at);
+    at = end + 1;
+    if (++line_no == 1) {
+      if (line != series_header())
+        throw Error(path + ":1: not the series header of this ovallab version (columns " + series_header() + ")");
+      continue;
+    }
+    SeriesRow r;
+    if (!parse_series_line(line, r))
+      throw Error(path + ":" + std::to_string(line_no) + ": a damaged row (want " + std::to_string(series_table().size()) +
+                  " values: " + series_header() + ")");
+    if (r.stage < 0 || r.cycle < 0 || r.step < 0)
+      throw Error(path + ":" + std::to_string(line_no) + ": a negative stage, cycle or step");
+    if (up_to_step >= 0 && r.step > up_to_step) break;
+    rows.push_back(r);
+  }
+  if (line_no == 0) throw Error(path + " is empty: the run wrote no series yet");
+  return rows;
 }
 
 bool parse_series_line(const std::string& line, SeriesRow& row) {

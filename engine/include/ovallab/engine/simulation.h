@@ -56,11 +56,15 @@ class Simulation {
   Simulation(ParticleTable particles, ParticleState state, const PeriodicCell& cell,
              const Material& material, const EngineOptions& options);
 
-  // One leapfrog step. Throws ovallab::Error on a NaN or a runaway grain, naming both.
+  // One leapfrog step: the grains move with the forces of their current positions, the cell
+  // deforms, then contacts, forces and stress are evaluated at the new positions, so that
+  // everything the engine shows after a step is of one instant (velocities are the leapfrog's,
+  // half a step behind). Throws ovallab::Error on a NaN or a runaway grain, naming both.
   void step();
   void run(std::int64_t steps);
 
-  // edits applied between steps
+  // edits applied between steps; the servo and damping act in the next step, the friction
+  // from the next evaluation of the contacts (the end of the next step)
   void set_control(const BoundaryControl& control) { control_ = control; }
   void set_friction(double mu);
   void set_damping(DampingMode mode, double coefficient);
@@ -73,6 +77,7 @@ class Simulation {
   // re-reads the state it returns at the next evaluation
   ParticleState& mutable_state() {
     hot_stale_ = true;
+    evaluated_ = false;
     return state_;
   }
   const PeriodicCell& cell() const { return cell_; }
@@ -89,7 +94,9 @@ class Simulation {
   int threads() const { return pool_->size(); }
   ThreadPool::Stats pool_stats() const { return pool_->stats(); }
 
-  // evaluates contacts and stress at the current positions without advancing
+  // evaluates contacts, forces and stress at the current positions if that is not done yet
+  // (a new engine, or after an edit); an evaluation after an edit advances the tangential
+  // springs by the current velocities as a step would
   void evaluate();
 
   // the full mutable state, for checkpoints: restoring it continues bit-exactly
@@ -104,6 +111,7 @@ class Simulation {
     std::int64_t step = 0, builds = 0;
     double time = 0;
     bool need_build = true;
+    bool evaluated = false;
   };
   Snapshot save() const;
   void restore(const Snapshot& s);
@@ -112,12 +120,12 @@ class Simulation {
   void rebuild_if_needed();
   void gather_hot();        // hot_ from the state, after a build or an edit
   void contact_pass();      // every pair's contact and force, and the stress, at time t
-  void sum_grain_forces();  // each grain's net force and torque (evaluate only)
+  void sum_grain_forces();  // each grain's net force and torque, from the pair forces
   // grain p's pairs summed in increasing pair order: the same bits for any thread count
   void net_force(std::size_t p, double& fx, double& fy, double& tq, std::int32_t& touching) const;
-  // the grain pass: each grain's net force, damping, kick, drift and turn into the cell of
-  // inverse H_new_inv, and the blow-up watch; returns the largest squared displacement since
-  // the last build
+  // the grain pass: each grain's damping, kick, drift and turn into the cell of inverse
+  // H_new_inv, and the blow-up watch; returns the largest squared displacement since the
+  // last build
   double integrate(const Eigen::Matrix2d& H_new_inv);
 
   ParticleTable particles_;
@@ -156,6 +164,7 @@ class Simulation {
   std::vector<double> disp_x_, disp_y_;  // fluctuating displacement since the last build
   Eigen::Matrix2d H_build_ = Eigen::Matrix2d::Identity();
   bool need_build_ = true;
+  bool evaluated_ = false;  // contacts, forces and stress are those of the current positions
   std::int64_t step_ = 0;
   double time_ = 0;
 };

@@ -31,6 +31,16 @@ struct ProtocolState {
 // checkpoints write it as raw bytes: no padding allowed
 static_assert(sizeof(ProtocolState) == 6 * 4 + 8 + 2 * 8 + 2 * 4 + 5 * 8);
 
+// What a step belonged to: the stage, phase and cycle it ran in (a reversal or a stage end at
+// that step switches the protocol only after it), and the strains that stage counts from.
+// Rows, snapshots and frames of the step are labelled with it.
+struct StepLabels {
+  int stage = 0;
+  std::string stage_label, phase;
+  int cycle = 0;
+  double eps0_xx = 0, eps0_yy = 0;
+};
+
 struct ProtocolEvent {
   // Restart: the preparation starts again from the initial sample (a target void ratio
   // trial); what was recorded since the stage start belongs to a discarded trial
@@ -42,7 +52,8 @@ struct ProtocolEvent {
 class Protocol {
  public:
   // sim must be in its initial state (target void ratio trials restart from it)
-  Protocol(const Scene& scene, Simulation& sim) : scene_(scene), sim_(sim), initial_(sim.save()) {}
+  Protocol(const Scene& scene, Simulation& sim)
+      : scene_(scene), sim_(sim), initial_(sim.save()), labels_(current_labels()) {}
 
   // one engine step, then the protocol's checks; events are appended
   void step(std::vector<ProtocolEvent>& events);
@@ -57,11 +68,14 @@ class Protocol {
   // the cycle shown to users: from 1 while shearing, the last one after the protocol ends,
   // 0 outside the cyclic stages
   int cycle_number() const;
+  // the labels of the step just taken (before any step: of the state as it is)
+  const StepLabels& step_labels() const { return labels_; }
 
   // strains of the current stage (compression positive): eps_1 axial (y), eps_2 lateral (x)
   double eps_1() const { return sim_.strains().eps_yy - state_.eps0_yy; }
   double eps_2() const { return sim_.strains().eps_xx - state_.eps0_xx; }
 
+  // the measures of the current state, labelled with the step that led to it
   SeriesRow measure() const;
 
  private:
@@ -77,11 +91,13 @@ class Protocol {
   // after the last pressure of a stage with a target void ratio: accept, or start a trial
   bool next_trial(std::vector<ProtocolEvent>& events);
   std::string summary() const;
+  StepLabels current_labels() const;
 
   const Scene& scene_;
   Simulation& sim_;
   ProtocolState state_;
   Simulation::Snapshot initial_;
+  StepLabels labels_;
 };
 
 }  // namespace ovallab

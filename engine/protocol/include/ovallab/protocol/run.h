@@ -4,6 +4,7 @@
 // a run directory the CLI resumes, and the other way round.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -34,12 +35,15 @@ class Run {
   static std::unique_ptr<Run> resume(const std::string& dir, const ResumeOptions& options);
   static std::unique_ptr<Run> resume(const std::string& dir) { return resume(dir, ResumeOptions{}); }
 
-  // one protocol step, then what the output schedule asks for at that step
+  // One protocol step, then what the output schedule asks for at that step: a series row
+  // every series_every steps and at every reversal, stage end and snapshot; snapshots; frames;
+  // checkpoints.
   void step();
   const std::vector<ProtocolEvent>& events() const { return events_; }  // of the last step
   bool done() const { return protocol_->done(); }
 
-  // the end of a finished run: the last checkpoint and snapshot
+  // the end of a finished run: the last checkpoint and snapshot, and the manifest with what
+  // the run took
   void finish();
   void write_checkpoint();  // into the run directory, now
   void write_snapshot();    // snapshots/<step>/ in the run directory, now
@@ -67,6 +71,7 @@ class Run {
   Checkpoint checkpoint_now() const;
   void add_row();
 
+  std::unique_ptr<RunLock> lock_;  // with a directory: no second run writes into it
   std::unique_ptr<Scene> scene_;  // held by pointer: the protocol keeps a reference
   std::unique_ptr<Simulation> sim_;
   std::unique_ptr<Protocol> protocol_;
@@ -75,6 +80,9 @@ class Run {
   std::vector<SeriesRow> series_;
   std::vector<ProtocolEvent> events_;
   std::int64_t frames_ = 0;
+  std::int64_t last_row_step_ = -1;
+  std::int64_t first_step_ = 0;  // of this process, for the manifest
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace ovallab

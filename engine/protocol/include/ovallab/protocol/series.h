@@ -34,5 +34,8 @@ std::string series_header();
 std::string series_line(const SeriesRow& r);
 // a line of series.csv back into a row; false if it does not have the table's columns
 bool parse_series_line(const std::string& line, SeriesRow& row);
+// the rows of a series.csv (the rows up to step up_to_step when >= 0); a last line without
+// its newline (a file being written) is left out. Throws ovallab::Error naming file and line.
+std::vector<SeriesRow> read_series_file(const std::string& path, std::int64_t up_to_step = -1);
 
 }  // namespace ovallab

@@ -1,0 +1,248 @@
+// checkpoint.bin: a header (magic, format, sizes, the grains' fingerprint, a CRC32 of the
+// payload), then the payload: the engine's and the protocol's state, field by field. Nothing
+// in a checkpoint is trusted before the checksum and every count and index are checked.
+#include <zlib.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "ovallab/engine/error.h"
+#include "ovallab/protocol/output.h"
+
+namespace ovallab {
+namespace {
+
+constexpr char kMagic[8] = {'O', 'V', 'L', 'C', 'K', 'P', 'T', '3'};
+constexpr std::uint32_t kFormat = 3;
+
+struct Header {
+  char magic[8];
+  std::uint32_t format;
+  std::uint32_t crc32;  // of the payload
+  std::uint64_t payload_bytes;
+  std::uint64_t grains;
+  std::uint64_t pairs;
+  std::uint64_t fingerprint;  // particle_fingerprint of the grains
+  std::int64_t step;
+};
+static_assert(sizeof(Header) == 56, "written as raw bytes: no padding");
+
+struct BinOut {
+  std::string buf;
+  template <class T> void pod(const T& v) { buf.append(reinterpret_cast<const char*>(&v), sizeof v); }
+  template <class T> void vec(const std::vector<T>& v) {
+    pod<std::uint64_t>(v.size());
+    buf.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+};
+
+struct BinIn {
+  const char* data;
+  std::size_t size, at = 0;
+  std::string path;
+  void need(std::size_t n) {
+    if (n > size - at) throw Error(path + " is damaged: its payload ends early (a truncated or corrupt checkpoint)");
+  }
+  template <class T> void pod(T& v) {
+    need(sizeof v);
+    std::memcpy(static_cast<void*>(&v), data + at, sizeof v);  // plain data, Eigen 2x2 included
+    at += sizeof v;
+  }
+  template <class T> void vec(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    pod(n);
+    if (n > (size - at) / sizeof(T)) throw Error(path + " is damaged: an array is longer than the file");
+    v.resize(n);
+    std::memcpy(v.data(), data + at, n * sizeof(T));
+    at += n * sizeof(T);
+  }
+};
+
+// field by field: ContactStress has tail padding (Eigen aligns its 2x2 matrix), and padding
+// bytes would make two checkpoints of one state differ
+template <class IO, class C>
+void visit_stress(IO& io, C& c) {
+  io.pod(c.sigma);
+  io.pod(c.stiffness_xx);
+  io.pod(c.stiffness_yy);
+  io.pod(c.n_contacts);
+  io.pod(c.n_sliding);
+  io.pod(c.sum_fn);
+}
+
+// one field list for writing and reading, so the two cannot drift apart
+template <class IO, class C>
+void visit_checkpoint(IO& io, C& c) {
+  auto& e = c.engine;
+  auto& s = e.state;
+  for (auto* v : {&s.sx, &s.sy, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.torque})
+    io.vec(*v);
+  io.vec(s.n_contacts);
+  PairList::for_each_index_array(e.pairs, [&](auto& v) { io.vec(v); });
+  PairList::for_each_history_array(e.pairs, [&](auto& v, auto) { io.vec(v); });
+  PairList::for_each_result_array(e.pairs, [&](auto& v) { io.vec(v); });
+  io.pod(e.cell.H);
+  io.pod(e.cell.L);
+  io.pod(e.cell.thickness_m);
+  io.pod(e.strains);
+  visit_stress(io, e.stress);
+  io.vec(e.disp_x);
+  io.vec(e.disp_y);
+  io.pod(e.H_build);
+  io.pod(e.step);
+  io.pod(e.builds);
+  io.pod(e.time);
+  io.pod(e.need_build);
+  io.pod(e.evaluated);
+  io.pod(c.protocol);
+  io.pod(c.series_bytes);
+  io.pod(c.frames_written);
+}
+
+std::uint32_t crc_of(const char* data, std::size_t n) {
+  return static_cast<std::uint32_t>(crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(data), n));
+}
+
+// every count and index of the state, so that a damaged checkpoint is refused, never run
+void check_structure(const Checkpoint& c, std::size_t n, std::size_t m, const std::string& path) {
+  const auto bad = [&](const std::string& what) {
+    throw Error(path + " is damaged: " + what + "; start the run again, or resume an earlier copy");
+  };
+  const auto& s = c.engine.state;
+  for (const auto* v : {&s.sx, &s.sy, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.torque})
+    if (v->size() != n) bad("a grain array does not have one entry per grain");
+  if (s.n_contacts.size() != n || c.engine.disp_x.size() != n || c.engine.disp_y.size() != n)
+    bad("a grain array does not have one entry per grain");
+  for (std::size_t p = 0; p < n; ++p)
+    if (!std::isfinite(s.sx[p] + s.sy[p] + s.theta[p] + s.vx[p] + s.vy[p] + s.omega[p]) || s.n_contacts[p] < 0)
+      bad("grain " + std::to_string(p) + " has a non-finite state");
+  const PairList& pr = c.engine.pairs;
+  bool sizes = pr.size() == m;
+  PairList::for_each_history_array(pr, [&](const auto& v, auto) { sizes = sizes && v.size() == m; });
+  PairList::for_each_result_array(pr, [&](const auto& v) { sizes = sizes && v.size() == m; });
+  for (const auto* v : {&pr.j, &pr.kx, &pr.ky}) sizes = sizes && v->size() == m;
+  if (!sizes) bad("a pair array does not have one entry per pair");
+  const bool built = !pr.i_start.empty();
+  if (!built && m > 0) bad("pairs without their gather lists");
+  if (built && (pr.i_start.size() != n + 1 || pr.j_start.size() != n + 1 || pr.j_pairs.size() != m))
+    bad("the gather lists do not match the grains and pairs");
+  for (std::size_t e = 0; e < m; ++e) {
+    if (pr.i[e] < 0 || pr.i[e] >= pr.j[e] || static_cast<std::size_t>(pr.j[e]) >= n || (e > 0 && pr.i[e] < pr.i[e - 1]))
+      bad("pair " + std::to_string(e) + " names grains out of order or out of range");
+    if (std::abs(pr.kx[e]) > 4 || std::abs(pr.ky[e]) > 4) bad("pair " + std::to_string(e) + " has an impossible image");
+    if (pr.touching[e] > 1 || pr.sliding[e] > 1 || (pr.arcs[e] > 15 && pr.arcs[e] != kNoArcs))
+      bad("pair " + std::to_string(e) + " has an impossible contact flag");
+  }
+  if (built) {
+    for (std::size_t p = 0; p < n; ++p)
+      if (pr.i_start[p] > pr.i_start[p + 1] || pr.j_start[p] > pr.j_start[p + 1]) bad("the gather lists are not ordered");
+    if (pr.i_start[0] != 0 || pr.j_start[0] != 0 || static_cast<std::size_t>(pr.i_start[n]) != m ||
+        static_cast<std::size_t>(pr.j_start[n]) != m)
+      bad("the gather lists do not cover the pairs");
+    for (std::size_t p = 0; p < n; ++p) {
+      for (std::int32_t e = pr.i_start[p]; e < pr.i_start[p + 1]; ++e)
+        if (static_cast<std::size_t>(pr.i[static_cast<std::size_t>(e)]) != p) bad("the gather lists do not match the pairs");
+      for (std::int32_t k = pr.j_start[p]; k < pr.j_start[p + 1]; ++k) {
+        const std::int32_t e = pr.j_pairs[static_cast<std::size_t>(k)];
+        if (e < 0 || static_cast<std::size_t>(e) >= m || static_cast<std::size_t>(pr.j[static_cast<std::size_t>(e)]) != p)
+          bad("the gather lists do not match the pairs");
+      }
+    }
+  }
+  const auto& H = c.engine.cell.H;
+  if (!H.allFinite() || !(H.determinant() > 0) || !c.engine.H_build.allFinite()) bad("the cell is degenerate");
+  if (c.engine.step < 0 || !(c.engine.time >= 0) || c.series_bytes < 0 || c.frames_written < 0) bad("a negative count");
+}
+
+// the protocol's indices against the scene the checkpoint is resumed with
+void check_protocol(const ProtocolState& p, const Scene& scene, const std::string& path) {
+  const auto bad = [&](const std::string& what) {
+    throw Error(path + " does not belong to this scene: " + what +
+                " (was scene.toml edited? resume with the scene the run was written with)");
+  };
+  const auto stages = static_cast<std::int32_t>(scene.stages.size());
+  if (p.stage < 0 || p.stage > stages) bad("it is at stage " + std::to_string(p.stage + 1) + " of " + std::to_string(stages));
+  if (p.phase < 0 || p.phase > 1 || p.cycle < 0 || p.level < 0 || p.trial < 0) bad("a negative or impossible index");
+  if (p.stage == stages) return;
+  const Stage& s = scene.stages[static_cast<std::size_t>(p.stage)];
+  if (const auto* c = s.as<CompressionStage>()) {
+    if (p.level >= static_cast<std::int32_t>(c->pressures_Pa.size()))
+      bad("pressure " + std::to_string(p.level + 1) + " of a stage with " + std::to_string(c->pressures_Pa.size()));
+  }
+  if (const auto* c = s.as<CyclicShearStage>()) {
+    if (p.cycle >= c->cycles) bad("cycle " + std::to_string(p.cycle + 1) + " of " + std::to_string(c->cycles));
+  }
+}
+
+}  // namespace
+
+std::uint64_t particle_fingerprint(const ParticleTable& particles) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+  const auto mix = [&](double v) {
+    unsigned char b[sizeof v];
+    std::memcpy(b, &v, sizeof v);
+    for (unsigned char c : b) h = (h ^ c) * 1099511628211ull;
+  };
+  for (std::size_t p = 0; p < particles.size(); ++p) {
+    mix(particles.shape[p].a);
+    mix(particles.shape[p].b);
+    mix(particles.shape[p].end_radius);
+    mix(particles.mass_kg[p]);
+  }
+  return h;
+}
+
+void write_checkpoint(const std::string& run_dir, const Checkpoint& c, const ParticleTable& particles) {
+  BinOut o;
+  visit_checkpoint(o, c);
+  Header h{};
+  std::memcpy(h.magic, kMagic, sizeof kMagic);
+  h.format = kFormat;
+  h.crc32 = crc_of(o.buf.data(), o.buf.size());
+  h.payload_bytes = o.buf.size();
+  h.grains = c.engine.state.size();
+  h.pairs = c.engine.pairs.size();
+  h.fingerprint = particle_fingerprint(particles);
+  h.step = c.engine.step;
+  std::string file(reinterpret_cast<const char*>(&h), sizeof h);
+  file += o.buf;
+  write_file_atomic(run_dir + "/checkpoint.bin", file);
+}
+
+Checkpoint read_checkpoint(const std::string& run_dir, const ParticleTable& particles, const Scene* scene) {
+  const std::string path = run_dir + "/checkpoint.bin";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("no checkpoint in '" + run_dir + "' (" + path + " is missing): nothing to resume; start with ovallab run SCENE --out DIR");
+  const std::string buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  Header h{};
+  if (buf.size() < sizeof h || std::memcmp(buf.data(), kMagic, 7) != 0)
+    throw Error(path + " is not an ovallab checkpoint (or it is cut short); start the run again");
+  std::memcpy(&h, buf.data(), sizeof h);
+  if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0 || h.format != kFormat)
+    throw Error(path + " was written by another version of ovallab (format " + std::string(h.magic + 7, 1) +
+                "); resume it with that version, or start the run again");
+  if (h.payload_bytes != buf.size() - sizeof h)
+    throw Error(path + " is damaged: " + std::to_string(buf.size() - sizeof h) + " bytes of payload where the header says " +
+                std::to_string(h.payload_bytes) + " (cut short, or written by a process that was killed)");
+  if (crc_of(buf.data() + sizeof h, h.payload_bytes) != h.crc32)
+    throw Error(path + " is damaged: its checksum does not match; start the run again, or resume an earlier copy");
+  if (h.grains != particles.size() || h.fingerprint != particle_fingerprint(particles)) {
+    std::ostringstream m;
+    m << path << " belongs to another sample: it holds " << h.grains << " grains, the scene builds "
+      << particles.size() << (h.grains == particles.size() ? " of other shapes or masses" : "")
+      << " (was scene.toml edited? resume with the scene the run was written with)";
+    throw Error(m.str());
+  }
+  BinIn r{buf.data() + sizeof h, static_cast<std::size_t>(h.payload_bytes), 0, path};
+  Checkpoint c;
+  visit_checkpoint(r, c);
+  if (r.at != r.size) throw Error(path + " is damaged: bytes after the last field");
+  check_structure(c, h.grains, h.pairs, path);
+  if (scene) check_protocol(c.protocol, *scene, path);
+  c.engine.cell.set(c.engine.cell.H);  // the inverse is derived, not stored
+  return c;
+}
+
+}  // namespace ovallab
