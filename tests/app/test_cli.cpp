@@ -2,11 +2,13 @@
 // bad input exits non-zero with a message.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -223,6 +225,33 @@ TEST(Cli, FullDiskStopsWithTheCauseAndResumeRepairs) {
   ASSERT_EQ(sh(bin() + " run --resume " + (d / "run").string() + " --no-figures --quiet"), 0);
   EXPECT_EQ(slurp(d / "run/series.csv"), slurp(reference_run() / "series.csv"));
   EXPECT_EQ(slurp(d / "run/checkpoint.bin"), slurp(reference_run() / "checkpoint.bin"));
+}
+
+// a series write that fails while the checkpoints still fit (a file-size limit: writes past
+// it fail with EFBIG): the run stops naming series.csv, instead of losing rows and exiting 0
+TEST(Cli, FailedSeriesWriteStopsTheRunAndResumeRepairs) {
+  const fs::path d = fresh("fsize");
+  fs::create_directories(d);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{40000, 40000};  // the checkpoints (~28 kB) fit, the series outgrows it
+    setrlimit(RLIMIT_FSIZE, &limit);
+    const std::string out = (d / "run").string(), log = (d / "log.txt").string();
+    if (!freopen(log.c_str(), "w", stderr)) _exit(126);
+    execl(OVALLAB_BIN, "ovallab", "run", tiny().c_str(), "--out", out.c_str(), "--no-figures", "--quiet", nullptr);
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const std::string log = slurp(d / "log.txt");
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1) << log;
+  EXPECT_NE(log.find("series.csv"), std::string::npos) << log;
+  EXPECT_NE(log.find("File too large"), std::string::npos) << log;
+  expect_whole_rows(d / "run/series.csv");
+  ASSERT_EQ(sh(bin() + " run --resume " + (d / "run").string() + " --no-figures --quiet"), 0);
+  EXPECT_EQ(slurp(d / "run/series.csv"), slurp(reference_run() / "series.csv"));
 }
 
 // two runs into one directory: the second is refused, and the first's files stay its own

@@ -48,6 +48,8 @@ std::vector<std::vector<double>> csv_numbers(const fs::path& p) {
 // parallel processes, so the directory is the process's own)
 const fs::path& tiny_run() {
   static const fs::path dir = [] {
+    // OVALLAB_CHECK_RUN_DIR: check the snapshots of a run made elsewhere (another build)
+    if (const char* other = std::getenv("OVALLAB_CHECK_RUN_DIR")) return fs::path(other);
     const fs::path d = fs::temp_directory_path() / ("ovallab_output_tiny_" + std::to_string(::getpid()));
     fs::remove_all(d);
     ovallab::Run run(load_scene(OVALLAB_TESTDATA "/tiny.toml"), d.string());
