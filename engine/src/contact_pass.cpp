@@ -29,6 +29,9 @@ void Simulation::contact_pass() {
   stress_chunks_.assign(chunks, StressSum{});
   const double dt = dt_, kn = law_.kn;
   const ContactLaw law = law_;
+  // the energy of a tangential spring is ft^2 / (2 kt)
+  const double inv_kt = law.kt > 0.0 ? 1.0 / law.kt : 0.0, half_inv_kt = 0.5 * inv_kt;
+  contact_energy_.assign(chunks, ContactEnergy{});
   // raw pointers: a store through a byte pointer (touching, sliding) may alias anything, so
   // without them the compiler reloads every array's address after each such store
   const std::int32_t* __restrict pi = pairs_.i.data();
@@ -59,6 +62,7 @@ void Simulation::contact_pass() {
   const auto chunk = [&](auto rectangular_cell, std::size_t c) {
     constexpr bool kRect = decltype(rectangular_cell)::value;
     StressSum stress;
+    ContactEnergy energy;
     const std::size_t e_end = std::min(m, (c + 1) * kStressChunk);
     // two loops over each block of pairs: the geometry, then the contact law. Each pair's
     // work is one long chain (sqrt, division, then the law); split in two, each loop is
@@ -91,7 +95,8 @@ void Simulation::contact_pass() {
       for (std::size_t e = e0; e < e1; ++e) {
         const double overlap = overlap_of[e];
         if (!(overlap > 0.0)) {
-          // an open contact forgets its history
+          // an open contact forgets its history; a tangential spring still loaded is released
+          if (touching[e]) energy.friction += ft_of[e] * ft_of[e] * half_inv_kt;
           touching[e] = 0;
           sliding[e] = 0;
           ft_of[e] = 0.0;
@@ -115,8 +120,15 @@ void Simulation::contact_pass() {
         // the reduced mass only for the dashpot: a division per contact saved otherwise
         double m_eff = 0.0;
         if (law.dashpot_ratio > 0.0) m_eff = hi.mass * hj.mass / (hi.mass + hj.mass);
-        const ContactForce f = linear_spring_slider(law, overlap, vn, vt,
-                                                    touching[e] ? ft_of[e] : 0.0, m_eff, dt);
+        const double ft_old = touching[e] ? ft_of[e] : 0.0;
+        const ContactForce f = linear_spring_slider(law, overlap, vn, vt, ft_old, m_eff, dt);
+        // energy: what the springs hold; the cap's force times the plastic slip (|ft*| - cap) / kt,
+        // as Yade counts it (a frictionless law releases the spring instead); the dashpot's share
+        energy.elastic += 0.5 * kn * overlap * overlap + f.ft * f.ft * half_inv_kt;
+        const double cap = std::fabs(f.ft);
+        energy.friction += law.friction > 0.0 ? std::max(0.0, std::fabs(f.ft_trial) - cap) * cap * inv_kt
+                                              : ft_old * ft_old * half_inv_kt;
+        if (law.dashpot_ratio > 0.0) energy.dashpot += (kn * overlap - f.fn) * vn * dt;
         touching[e] = 1;
         sliding[e] = f.sliding ? 1 : 0;
         fn_of[e] = f.fn;
@@ -128,6 +140,7 @@ void Simulation::contact_pass() {
       }
     }
     stress_chunks_[c] = stress;
+    contact_energy_[c] = energy;
   };
   pool_->parallel_for(chunks, [&](std::size_t c0, std::size_t c1) {
     for (std::size_t c = c0; c < c1; ++c) {
@@ -136,6 +149,14 @@ void Simulation::contact_pass() {
     }
   }, 2);
   stress_ = total_stress(stress_chunks_.data(), chunks, cell_);
+  // the chunks in chunk order: the same bits for any thread count
+  double elastic = 0.0;
+  for (const ContactEnergy& ce : contact_energy_) {
+    elastic += ce.elastic;
+    energy_.friction_J += ce.friction;
+    energy_.dashpot_J += ce.dashpot;
+  }
+  energy_.elastic_J = elastic;
 }
 
 }  // namespace ovallab

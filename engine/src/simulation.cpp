@@ -116,6 +116,17 @@ void Simulation::evaluate() {
   contact_pass();
   sum_grain_forces();
   evaluated_ = true;
+  if (!energy_started_) {
+    // the budget counts from the first evaluated state
+    energy_.initial_J = energy_.elastic_J + kinetic_energy(particles_, state_);
+    energy_started_ = true;
+  }
+}
+
+EnergyBudget Simulation::energy() const {
+  EnergyBudget e = energy_;
+  e.kinetic_J = kinetic_energy(particles_, state_);
+  return e;
 }
 
 inline void Simulation::net_force(std::size_t p, double& fx, double& fy, double& tq,
@@ -215,6 +226,8 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
   std::vector<std::int32_t>& bad = chunk_bad_;
   max_disp.resize(chunks);  // every chunk writes its own entries
   bad.resize(chunks);
+  chunk_damping_.resize(chunks);
+  const double global_rate = damping_.global_rate;
   const double alpha = damping_.local_alpha;
   const double c_half = 0.5 * damping_.global_rate * dt;
   // raw pointers: the loop is long, and the compiler keeps them in registers only when it
@@ -241,7 +254,7 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
   const bool rectangular = h01 == 0.0 && h10 == 0.0;  // no bit changes without its zeros
   const auto chunk = [&](auto rectangular_cell, std::size_t c) {
     constexpr bool kRect = decltype(rectangular_cell)::value;
-    double worst = 0.0;
+    double worst = 0.0, damped = 0.0;
     // blow-up watch, per chunk: a NaN or an infinity anywhere makes the sum non-finite
     double all = 0.0, jump = -1.0;
     const std::size_t p1 = std::min(n, (c + 1) * kChunk);
@@ -249,10 +262,18 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
       // the net force of the current positions
       double fx = fx_of[p], fy = fy_of[p], tq = tq_of[p];
       double vx = vx_of[p], vy = vy_of[p], w = w_of[p];
+      const double fx0 = fx, fy0 = fy, tq0 = tq, vx0 = vx, vy0 = vy, w0 = w;
       // damping
       if (alpha > 0.0) damp_local(fx, fy, tq, vx, vy, w, alpha);
       // kick
       kick(vx, vy, w, fx, fy, tq, inv_mass[p], inv_inertia[p], dt, c_half);
+      // the energy the damping took: its force against the mid-step velocity
+      if (alpha > 0.0)
+        damped += 0.5 * dt * ((fx0 - fx) * (vx0 + vx) + (fy0 - fy) * (vy0 + vy) + (tq0 - tq) * (w0 + w));
+      if (c_half > 0.0) {
+        const double mx = 0.5 * (vx0 + vx), my = 0.5 * (vy0 + vy), mw = 0.5 * (w0 + w);
+        damped += global_rate * dt * (mass[p] * (mx * mx + my * my) + mw * mw / inv_inertia[p]);
+      }
       vx_of[p] = vx;
       vy_of[p] = vy;
       w_of[p] = w;
@@ -276,6 +297,7 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
       jump = std::max(jump, dx * dx + dy * dy - runaway2[p]);
     }
     max_disp[c] = worst;
+    chunk_damping_[c] = damped;
     // a NaN, or a grain that jumps a tenth of its half-height in one step, is a blow-up:
     // rare, so the chunk is searched for the first such grain only when it happens
     bad[c] = -1;
@@ -309,6 +331,10 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
   }
   double worst = 0.0;
   for (double d : max_disp) worst = std::max(worst, d);
+  double damped = 0.0;  // in chunk order
+  for (double d : chunk_damping_) damped += d;
+  if (alpha > 0.0) energy_.local_damping_J += damped;
+  else energy_.global_damping_J += damped;
   return worst;
 }
 
@@ -321,6 +347,8 @@ void Simulation::step() {
   E(0, 0) = dex;
   E(1, 1) = dey;
   const Eigen::Matrix2d H_new = (Eigen::Matrix2d::Identity() - E) * cell_.H;
+  // S = sum f (x) l = V sigma, before and after the step: the boundary work by the trapezoid
+  const Eigen::Matrix2d S0 = stress_.sigma * (cell_.area() * cell_.thickness_m);
   const double worst = integrate(H_new.inverse());
 
   cell_.L = (H_new - cell_.H) * cell_.H_inv / dt_;
@@ -341,6 +369,8 @@ void Simulation::step() {
   // contacts, forces and stress at the new positions
   evaluated_ = false;
   evaluate();
+  const Eigen::Matrix2d S1 = stress_.sigma * (cell_.area() * cell_.thickness_m);
+  energy_.boundary_work_J += 0.5 * (S0 + S1).cwiseProduct(E).sum();
 }
 
 void Simulation::run(std::int64_t steps) {
@@ -362,6 +392,7 @@ Simulation::Snapshot Simulation::save() const {
   s.time = time_;
   s.need_build = need_build_;
   s.evaluated = evaluated_;
+  s.energy = energy_;
   return s;
 }
 
@@ -379,6 +410,8 @@ void Simulation::restore(const Snapshot& s) {
   time_ = s.time;
   need_build_ = s.need_build;
   evaluated_ = s.evaluated;
+  energy_ = s.energy;
+  energy_started_ = s.evaluated;
   hot_stale_ = true;
 }
 

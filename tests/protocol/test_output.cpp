@@ -155,6 +155,24 @@ TEST(Snapshot, LabelledWithThePhaseItEndsAndEveryOneHasItsRow) {
   EXPECT_EQ(rows.back().step, std::stoll(snapshots().back().filename().string()));
 }
 
+// the energy budget of a whole packing run (compression from a sparse grid, then shear):
+// nearly all the work is dissipated, and what it does not account for stays small
+TEST(Energy, BudgetOfAWholeRunCloses) {
+  const auto rows = read_series_file((tiny_run() / "series.csv").string());
+  const SeriesRow& end = rows.back();
+  // once the work is a tenth of the run's (before, a few first collisions: the ratio of small
+  // numbers breathes by omega dt / 2, see Energy.UndampedCollisionConservesEnergy)
+  double worst = 0;
+  for (const auto& r : rows)
+    if (r.work_J > 0.1 * end.work_J) worst = std::max(worst, std::fabs(r.energy_residual));
+  EXPECT_GT(end.work_J, 0.0);
+  EXPECT_GT(end.local_damping_J, 0.5 * end.work_J);  // the preparation's collapse is damped out
+  EXPECT_GT(end.friction_J, 0.0);                    // the shear slides
+  EXPECT_EQ(end.dashpot_J + end.global_damping_J, 0.0);
+  EXPECT_LT(worst, 5e-3) << "the residual (W - U - K - D) / W";  // 3.0e-3 measured
+  EXPECT_LT(std::fabs(end.energy_residual), 2e-3);                // 9.8e-4 measured
+}
+
 // Damaged checkpoints: single-byte flips and truncations are refused with a message (or, if
 // one should pass, resume to the same bits); none crashes.
 TEST(Checkpoint, DamagedOnesAreRefusedNeverRun) {

@@ -14,8 +14,8 @@
 namespace ovallab {
 namespace {
 
-constexpr char kMagic[8] = {'O', 'V', 'L', 'C', 'K', 'P', 'T', '3'};
-constexpr std::uint32_t kFormat = 3;
+constexpr char kMagic[8] = {'O', 'V', 'L', 'C', 'K', 'P', 'T', '4'};
+constexpr std::uint32_t kFormat = 4;
 
 struct Header {
   char magic[8];
@@ -96,6 +96,7 @@ void visit_checkpoint(IO& io, C& c) {
   io.pod(e.time);
   io.pod(e.need_build);
   io.pod(e.evaluated);
+  io.pod(e.energy);  // plain doubles
   io.pod(c.protocol);
   io.pod(c.series_bytes);
   io.pod(c.frames_written);

@@ -76,7 +76,8 @@ SeriesRow Protocol::measure() const {
   r.Z_mech = z.Z_mech;
   r.n_contacts = st.n_contacts;
   r.n_sliding = st.n_sliding;
-  r.ke_J = kinetic_energy(sim_.particles(), sim_.state());
+  const EnergyBudget energy = sim_.energy();
+  r.ke_J = energy.kinetic_J;
   r.unbalanced = unbalanced_force_ratio(sim_.state(), st);
   // inertial number I = rate d sqrt(rho / p), rate the larger of the shear and volume rates
   const auto& e = sim_.strains();
@@ -86,6 +87,13 @@ SeriesRow Protocol::measure() const {
   d /= static_cast<double>(sim_.particles().size());
   r.inertial_number = r.p_Pa > 0 ? rate * d * std::sqrt(sim_.material().density_kg_m3 / r.p_Pa) : 0.0;
   r.dt_s = sim_.dt();
+  r.work_J = energy.boundary_work_J;
+  r.elastic_J = energy.elastic_J;
+  r.friction_J = energy.friction_J;
+  r.local_damping_J = energy.local_damping_J;
+  r.dashpot_J = energy.dashpot_J;
+  r.global_damping_J = energy.global_damping_J;
+  r.energy_residual = energy.residual_fraction();
   return r;
 }
 

@@ -36,6 +36,13 @@ const std::vector<SeriesColumn>& series_table() {
       {"unbalanced", "%.6g", &R::unbalanced},
       {"inertial_number", "%.6g", &R::inertial_number},
       {"dt_s", "%.6g", &R::dt_s},
+      {"work_J", "%.10g", &R::work_J},
+      {"elastic_J", "%.10g", &R::elastic_J},
+      {"friction_J", "%.10g", &R::friction_J},
+      {"local_damping_J", "%.10g", &R::local_damping_J},
+      {"dashpot_J", "%.10g", &R::dashpot_J},
+      {"global_damping_J", "%.10g", &R::global_damping_J},
+      {"energy_residual", "%.6g", &R::energy_residual},
   };
   return t;
 }

@@ -221,6 +221,7 @@ struct ContactLaw {
 struct ContactForce {
   double fn = 0;  // normal force on B, >= 0 (N)
   double ft = 0;  // tangential force on B along t = (-ny, nx) (N)
+  double ft_trial = 0;  // the tangential spring's force before the Coulomb cap (N)
   bool sliding = false;
 };
 
@@ -235,6 +236,7 @@ inline ContactForce linear_spring_slider(const ContactLaw& law, double overlap, 
   f.fn = fn > 0.0 ? fn : 0.0;
   if (law.friction > 0.0) {
     const double ft = ft_old - law.kt * vt * dt;
+    f.ft_trial = ft;
     const double cap = law.friction * f.fn;
     // the cap as a clamp, not a branch: which contacts slide is not predictable
     f.sliding = std::fabs(ft) > cap;

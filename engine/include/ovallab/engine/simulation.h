@@ -10,6 +10,7 @@
 #include "ovallab/engine/contact.h"
 #include "ovallab/engine/control.h"
 #include "ovallab/engine/damping.h"
+#include "ovallab/engine/energy.h"
 #include "ovallab/engine/measures.h"
 #include "ovallab/engine/neighbours.h"
 #include "ovallab/engine/pairs.h"
@@ -88,6 +89,8 @@ class Simulation {
   const ContactStress& stress() const { return stress_; }  // at the current positions
   const NeighbourStats& neighbour_stats() const { return neighbour_stats_; }
   const CriticalStep& critical_step() const { return critical_; }
+  // the energy budget so far, with the elastic and kinetic energy of the current state
+  EnergyBudget energy() const;
   double dt() const { return dt_; }
   std::int64_t step_count() const { return step_; }
   double time_s() const { return time_; }
@@ -112,6 +115,7 @@ class Simulation {
     double time = 0;
     bool need_build = true;
     bool evaluated = false;
+    EnergyBudget energy;
   };
   Snapshot save() const;
   void restore(const Snapshot& s);
@@ -157,6 +161,13 @@ class Simulation {
   };
   std::vector<PairForce> pair_force_;
   std::vector<StressSum> stress_chunks_;
+  struct ContactEnergy {
+    double elastic = 0, friction = 0, dashpot = 0;  // (J)
+  };
+  std::vector<ContactEnergy> contact_energy_;  // the contact pass's, per chunk
+  std::vector<double> chunk_damping_;          // the grain pass's, per chunk
+  EnergyBudget energy_;
+  bool energy_started_ = false;
   double max_radius_ = 0;          // largest bounding radius (m)
   std::vector<double> runaway2_;   // squared step displacement that counts as a blow-up (m^2)
   std::vector<double> chunk_max_disp_;       // integrate's per-chunk results

@@ -20,6 +20,10 @@ struct SeriesRow {
   double void_ratio = 0, Z = 0, Z_mech = 0;
   std::int64_t n_contacts = 0, n_sliding = 0;
   double ke_J = 0, unbalanced = 0, inertial_number = 0, dt_s = 0;
+  // the energy budget (J): boundary work, elastic energy, dissipation by friction and by each
+  // damping mode, and the residual as a fraction of the energy put in
+  double work_J = 0, elastic_J = 0, friction_J = 0, local_damping_J = 0, dashpot_J = 0, global_damping_J = 0;
+  double energy_residual = 0;
 };
 
 struct SeriesColumn {
