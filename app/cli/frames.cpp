@@ -143,6 +143,42 @@ void FrameRecorder::wait() {
   impl_->changed.wait(lock, [&] { return impl_->queue.empty(); });
 }
 
+void draw_energy_figure(const std::vector<SeriesRow>& rows, const std::string& title, const std::string& path) {
+  render::ChartPanel energy, residual;
+  const SeriesRow last = rows.empty() ? SeriesRow{} : rows.back();
+  char head[200];
+  std::snprintf(head, sizeof head, "%s: energy budget (residual %+.2g of the work at the end)", title.c_str(),
+                last.energy_residual);
+  energy.title = head;
+  energy.x_label = "time t (s)";
+  energy.y_label = "energy (J)";
+  const auto line = [&](const char* label, auto value) {
+    render::ChartLine l;
+    l.label = label;
+    for (const auto& r : rows) {
+      l.x.push_back(r.time_s);
+      l.y.push_back(value(r));
+    }
+    energy.lines.push_back(std::move(l));
+  };
+  line("boundary work W", [](const SeriesRow& r) { return r.work_J; });
+  line("stored in the springs U", [](const SeriesRow& r) { return r.elastic_J; });
+  line("kinetic K", [](const SeriesRow& r) { return r.ke_J; });
+  line("friction", [](const SeriesRow& r) { return r.friction_J; });
+  line("damping", [](const SeriesRow& r) { return r.local_damping_J + r.dashpot_J + r.global_damping_J; });
+  residual.title = "what the budget does not account for";
+  residual.x_label = "time t (s)";
+  residual.y_label = "(W - U - K - D) / W";
+  render::ChartLine l;
+  l.label = "";
+  for (const auto& r : rows) {
+    l.x.push_back(r.time_s);
+    l.y.push_back(r.energy_residual);
+  }
+  residual.lines.push_back(std::move(l));
+  render::render_chart_png({energy, residual}, 2, 1600, 700, path);
+}
+
 std::vector<std::string> draw_figures(const std::vector<std::string>& labels,
                                       const std::vector<std::vector<render::SeriesPoint>>& series,
                                       const std::string& kind, const std::string& out, int w, int h) {
@@ -184,6 +220,9 @@ FrameRecorder::~FrameRecorder() = default;
 bool FrameRecorder::available() { return false; }
 void FrameRecorder::record(const render::Frame&, const std::string&) {}
 void FrameRecorder::wait() {}
+void draw_energy_figure(const std::vector<SeriesRow>&, const std::string&, const std::string&) {
+  throw Error("this ovallab was built without the renderer (OVALLAB_RENDER=OFF): no figures");
+}
 std::vector<std::string> draw_figures(const std::vector<std::string>&, const std::vector<std::vector<render::SeriesPoint>>&,
                                       const std::string&, const std::string&, int, int) {
   throw Error("this ovallab was built without the renderer (OVALLAB_RENDER=OFF): no figures");

@@ -44,6 +44,10 @@ class FrameRecorder {
   std::unique_ptr<Impl> impl_;
 };
 
+// The energy budget of a run against time: boundary work, stored, kinetic, dissipated by friction
+// and by damping, and what they leave unaccounted (the residual), into path (PNG)
+void draw_energy_figure(const std::vector<SeriesRow>& rows, const std::string& title, const std::string& path);
+
 // Figs. 2-5 and the 2x2 panel of a set of runs into dir (fig2_qp_eps1.png, ...); returns the
 // paths written. kind: "all", "2", "3", "4", "5" or "each" (the four and the panel).
 std::vector<std::string> draw_figures(const std::vector<std::string>& labels,

@@ -152,6 +152,8 @@ int run(const RunOptions& o) {
       if (scene.stages[static_cast<std::size_t>(r.stage)].is<CyclicShearStage>()) shear.push_back(series_point(r));
     for (const auto& f : draw_figures({scene.name}, {shear}, "each", dir + "/figures", 1600, 1200))
       progress.say("  figure: " + f);
+    draw_energy_figure(run->series(), scene.name, dir + "/figures/energy.png");
+    progress.say("  figure: " + dir + "/figures/energy.png");
   }
   if (want_frames) {
     progress.say("  frames: " + dir + "/frames/frame_%05d.png (" + std::to_string(run->frames_written()) + ")");

@@ -19,6 +19,9 @@ void draw_frame_overlay(Canvas& canvas, const Frame& frame, const RenderSettings
 PlotSpec series_plot(FigureKind kind, float font_px);
 Point series_point(FigureKind kind, const SeriesPoint& s);
 
+// a chart's panels over the whole image
+void draw_chart_canvas(Canvas& canvas, const std::vector<ChartPanel>& panels, int columns, int width, int height);
+
 // a report figure over the whole image
 void draw_figure_canvas(Canvas& canvas, const std::vector<RunSeries>& runs, FigureKind kind, int width,
                         int height);

@@ -76,12 +76,15 @@ void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& spec) {
 
   // data range, padded so curves do not run along the frame
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  const auto extend = [&](const Point& p) {
+    if (std::isfinite(p.x) && std::isfinite(p.y)) {
+      x0 = std::min<double>(x0, p.x), x1 = std::max<double>(x1, p.x);
+      y0 = std::min<double>(y0, p.y), y1 = std::max<double>(y1, p.y);
+    }
+  };
   for (const PlotLine& l : spec.lines)
-    for (const Point& p : l.data)
-      if (std::isfinite(p.x) && std::isfinite(p.y)) {
-        x0 = std::min<double>(x0, p.x), x1 = std::max<double>(x1, p.x);
-        y0 = std::min<double>(y0, p.y), y1 = std::max<double>(y1, p.y);
-      }
+    for (const Point& p : l.data) extend(p);
+  for (const PlotMark& m : spec.marks) extend(m.at);
   if (x0 > x1) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   auto pad = [](double& lo, double& hi) {
     const double span = hi - lo;
@@ -121,8 +124,26 @@ void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& spec) {
     for (size_t k = stride; k < n + stride - 1; k += stride) {
       const size_t i = std::min(k, n - 1);
       Point a{px(l.data[k - stride].x), py(l.data[k - stride].y)}, b{px(l.data[i].x), py(l.data[i].y)};
-      if (clip_segment(a, b, f.x, f.y, f.x + f.w, f.y + f.h)) canvas.line(a, b, l.width_px, l.colour);
+      if (!clip_segment(a, b, f.x, f.y, f.x + f.w, f.y + f.h)) continue;
+      if (!l.dashed) {
+        canvas.line(a, b, l.width_px, l.colour);
+        continue;
+      }
+      // dashes of 0.6 font sizes, gaps of 0.4
+      const float len = std::hypot(b.x - a.x, b.y - a.y), dash = 0.6f * fs, gap = 0.4f * fs;
+      for (float s = 0; s < len; s += dash + gap) {
+        const float e = std::min(len, s + dash);
+        canvas.line({a.x + (b.x - a.x) * s / len, a.y + (b.y - a.y) * s / len},
+                    {a.x + (b.x - a.x) * e / len, a.y + (b.y - a.y) * e / len}, l.width_px, l.colour);
+      }
     }
+  }
+  for (const PlotMark& m : spec.marks) {
+    const Point p{px(m.at.x), py(m.at.y)};
+    canvas.disk(p, 0.42f * fs, grey(255));
+    canvas.disk(p, 0.3f * fs, m.colour);
+    if (!m.label.empty())
+      canvas.text(m.label, p.x + 0.5f * fs, p.y - 0.1f * fs, 0.8f * fs, ink, Align::Start, Align::End, false, true);
   }
   if (spec.has_marker) {
     const Point m{px(spec.marker.x), py(spec.marker.y)};

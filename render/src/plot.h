@@ -15,6 +15,14 @@ struct PlotLine {
   float width_px = 2.0f;
   std::string label;        // "" = not in the legend
   bool plain_label = true;  // user text: no markup
+  bool dashed = false;
+};
+
+// a marked point with its label written beside it
+struct PlotMark {
+  Point at;
+  Rgba colour{0, 0, 0, 255};
+  std::string label;
 };
 
 struct PlotSpec {
@@ -24,6 +32,7 @@ struct PlotSpec {
   Point marker{0, 0};
   Rgba marker_colour{220, 30, 30, 255};
   std::string marker_label = "now";
+  std::vector<PlotMark> marks;
   float font_px = 14.0f;
   bool legend = true;
   std::string panel_tag;  // e.g. "(a)", drawn at the top-left outside the frame

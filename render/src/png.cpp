@@ -63,6 +63,15 @@ void render_frame_png(const Frame& frame, const RenderSettings& settings, int wi
   write_png(path, width, height, h.context->read_pixels());
 }
 
+void render_chart_png(const std::vector<ChartPanel>& panels, int columns, int width, int height,
+                      const std::string& path) {
+  Headless& h = headless();
+  std::lock_guard<std::mutex> lock(h.mutex);
+  Renderer& r = h.at_size(width, height);
+  r.draw_chart(panels, columns, width, height);
+  write_png(path, width, height, h.context->read_pixels());
+}
+
 void render_figure_png(const std::vector<RunSeries>& runs, FigureKind kind, int width, int height,
                        const std::string& path) {
   Headless& h = headless();

@@ -73,6 +73,15 @@ void Renderer::draw(const Frame& frame, const RenderSettings& settings, int widt
   m.gl.check("overlay (cell, header, colour bar, plots)");
 }
 
+void Renderer::draw_chart(const std::vector<ChartPanel>& panels, int columns, int width, int height) {
+  Impl& m = *impl_;
+  m.begin(width, height, {1.0f, 1.0f, 1.0f});
+  m.canvas.clear();
+  detail::draw_chart_canvas(m.canvas, panels, columns, width, height);
+  m.canvas.flush(m.gl, width, height);
+  m.gl.check("chart");
+}
+
 void Renderer::draw_figure(const std::vector<RunSeries>& runs, FigureKind kind, int width, int height) {
   Impl& m = *impl_;
   m.begin(width, height, {1.0f, 1.0f, 1.0f});

@@ -47,6 +47,25 @@ enum class FigureKind {
   AllFour,                      // 2x2 panel of Figs. 2-5
 };
 
+// A chart that is not one of the paper's figures (the energy budget, the speed/accuracy trade):
+// lines, labelled points and dashed reference levels, in one or more panels.
+struct ChartLine {
+  std::vector<double> x, y;
+  std::string label;      // "" = not in the legend
+  int colour = -1;        // index into the run colours; -1 = the line's own index
+  bool dashed = false;    // a reference level (noise floor, seed scatter)
+};
+struct ChartPoint {
+  double x = 0, y = 0;
+  std::string label;      // written beside the point
+  int colour = 0;
+};
+struct ChartPanel {
+  std::string title, x_label, y_label;  // labels take the light markup (_x subscripts)
+  std::vector<ChartLine> lines;
+  std::vector<ChartPoint> points;
+};
+
 struct RenderSettings {
   ColourQuantity colour_by = ColourQuantity::NormalForceSum;
   ColourMap colour_map = ColourMap::Viridis;
@@ -123,6 +142,8 @@ class Renderer {
   void draw(const Frame& frame, const RenderSettings& settings, int width, int height);
   // Draws a report figure (white background, one colour per run, legend).
   void draw_figure(const std::vector<RunSeries>& runs, FigureKind kind, int width, int height);
+  // panels in a grid of `columns`
+  void draw_chart(const std::vector<ChartPanel>& panels, int columns, int width, int height);
   // The bound framebuffer as top-row-first RGBA8, width * height * 4 bytes.
   std::vector<std::uint8_t> read_pixels(int width, int height);
   // Waits until the GL has finished drawing (for timing; read_pixels waits anyway).
@@ -144,6 +165,8 @@ void write_png(const std::string& path, int width, int height, const std::vector
 void render_frame_png(const Frame& frame, const RenderSettings& settings, int width, int height,
                       const std::string& path);
 // Same for a report figure.
+void render_chart_png(const std::vector<ChartPanel>& panels, int columns, int width, int height,
+                      const std::string& path);
 void render_figure_png(const std::vector<RunSeries>& runs, FigureKind kind, int width, int height,
                        const std::string& path);
 
