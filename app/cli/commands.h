@@ -22,6 +22,15 @@ struct RunOptions {
 };
 
 int run(const RunOptions& o);
+
+struct TradeOptions {
+  std::string scene_path, out_dir;
+  std::vector<std::string> vary;  // KEY=V1,V2,...
+  int seeds = 0;                  // other seeds for the sample-to-sample scatter
+  int threads = 0;                // 0: the scene's
+  bool quiet = false;
+};
+int trade(const TradeOptions& o);
 int info(const std::string& scene_path);
 int bench(const std::string& scene_path, int steps, int repeats);
 int render_snapshots(const std::string& run_dir, const FrameSettings& settings, bool movie);

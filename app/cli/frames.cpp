@@ -143,6 +143,11 @@ void FrameRecorder::wait() {
   impl_->changed.wait(lock, [&] { return impl_->queue.empty(); });
 }
 
+void draw_chart(const std::vector<render::ChartPanel>& panels, int columns, int width, int height,
+                const std::string& path) {
+  render::render_chart_png(panels, columns, width, height, path);
+}
+
 void draw_energy_figure(const std::vector<SeriesRow>& rows, const std::string& title, const std::string& path) {
   render::ChartPanel energy, residual;
   const SeriesRow last = rows.empty() ? SeriesRow{} : rows.back();
@@ -176,7 +181,7 @@ void draw_energy_figure(const std::vector<SeriesRow>& rows, const std::string& t
     l.y.push_back(r.energy_residual);
   }
   residual.lines.push_back(std::move(l));
-  render::render_chart_png({energy, residual}, 2, 1600, 700, path);
+  draw_chart({energy, residual}, 2, 1600, 700, path);
 }
 
 std::vector<std::string> draw_figures(const std::vector<std::string>& labels,
@@ -220,6 +225,9 @@ FrameRecorder::~FrameRecorder() = default;
 bool FrameRecorder::available() { return false; }
 void FrameRecorder::record(const render::Frame&, const std::string&) {}
 void FrameRecorder::wait() {}
+void draw_chart(const std::vector<render::ChartPanel>&, int, int, int, const std::string&) {
+  throw Error("this ovallab was built without the renderer (OVALLAB_RENDER=OFF): no figures");
+}
 void draw_energy_figure(const std::vector<SeriesRow>&, const std::string&, const std::string&) {
   throw Error("this ovallab was built without the renderer (OVALLAB_RENDER=OFF): no figures");
 }

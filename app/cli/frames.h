@@ -44,6 +44,10 @@ class FrameRecorder {
   std::unique_ptr<Impl> impl_;
 };
 
+// a chart's panels as a PNG, `columns` panels a row
+void draw_chart(const std::vector<render::ChartPanel>& panels, int columns, int width, int height,
+                const std::string& path);
+
 // The energy budget of a run against time: boundary work, stored, kinetic, dissipated by friction
 // and by damping, and what they leave unaccounted (the residual), into path (PNG)
 void draw_energy_figure(const std::vector<SeriesRow>& rows, const std::string& title, const std::string& path);

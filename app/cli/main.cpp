@@ -35,6 +35,18 @@ int main(int argc, char** argv) {
   r->add_flag("--movie", run.movie, "turn the frames into movie.mp4 with ffmpeg at the end (if installed)");
   r->add_option("--stages", run.stages, "stop with a checkpoint when this many stages are done (prepare once, shear later)");
 
+  ovallab::cli::TradeOptions trade;
+  auto* t = app.add_subcommand("trade", "the speed/accuracy trade: each setting's cost and error against the scene, "
+                                        "its noise floor and the seed scatter");
+  t->add_option("scene", trade.scene_path, "scene file")->required();
+  t->add_option("--vary", trade.vary, "KEY=V1,V2,... a scene key and the values to try, one at a time (repeatable), "
+                                      "e.g. time.dt_fraction=0.1,0.2 or stage.2.strain_increment=4e-7,1e-6")
+      ->required();
+  t->add_option("--out", trade.out_dir, "output directory (trade.csv, trade.md, trade.png, runs/, prepared/)")->required();
+  t->add_option("--seeds", trade.seeds, "other seeds run for the sample-to-sample scatter")->check(CLI::Range(0, 100));
+  t->add_option("--threads", trade.threads, "engine threads (default: the scene's)")->check(CLI::Range(0, 256));
+  t->add_flag("--quiet", trade.quiet, "no progress output");
+
   std::string info_scene;
   auto* i = app.add_subcommand("info", "the resolved scene, critical step, what it models, estimated cost");
   i->add_option("scene", info_scene, "scene file")->required();
@@ -112,6 +124,7 @@ int main(int argc, char** argv) {
       return ovallab::cli::run(run);
     }
     if (*i) return ovallab::cli::info(info_scene);
+    if (*t) return ovallab::cli::trade(trade);
     if (*k) {
       std::fputs(ovallab::schema::markdown_table().c_str(), stdout);
       return 0;

@@ -8,6 +8,7 @@ add_custom_target(ovallab_version_header
   COMMENT "ovallab version header")
 add_library(ovallab_protocol STATIC
   src/checkpoint.cpp
+  src/compare.cpp
   src/import.cpp
   src/output.cpp
   src/protocol.cpp

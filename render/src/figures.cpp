@@ -79,6 +79,7 @@ void draw_chart_canvas(Canvas& canvas, const std::vector<ChartPanel>& panels, in
     spec.font_px = fs;
     spec.x_label = panel.x_label;
     spec.y_label = panel.y_label;
+    spec.log_y = panel.log_y;
     for (std::size_t l = 0; l < panel.lines.size(); ++l) {
       const ChartLine& c = panel.lines[l];
       PlotLine line;

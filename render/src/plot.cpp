@@ -1,6 +1,7 @@
 #include "plot.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -69,7 +70,27 @@ bool clip_segment(Point& a, Point& b, float x0, float y0, float x1, float y1) {
 
 }  // namespace
 
-void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& spec) {
+void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& in) {
+  // a log axis: the plot works on log10(y) throughout, and labels its ticks as decades
+  PlotSpec logged;
+  if (in.log_y) {
+    logged = in;
+    const auto to_log = [](std::vector<Point>& pts) {
+      std::vector<Point> out;
+      for (const Point& p : pts)
+        if (p.y > 0) out.push_back({p.x, static_cast<float>(std::log10(p.y))});
+      pts = out;
+    };
+    for (PlotLine& l : logged.lines) to_log(l.data);
+    std::vector<PlotMark> marks;
+    for (PlotMark m : logged.marks)
+      if (m.at.y > 0) {
+        m.at.y = static_cast<float>(std::log10(m.at.y));
+        marks.push_back(m);
+      }
+    logged.marks = marks;
+  }
+  const PlotSpec& spec = in.log_y ? logged : in;
   const PixelRect f = plot_frame(outer, spec.font_px);
   const float fs = spec.font_px, tick_fs = 0.86f * fs;
   const Rgba ink = grey(30), grid = grey(228), frame = grey(90);
@@ -100,7 +121,24 @@ void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& spec) {
   canvas.rect(f.x, f.y, f.w, f.h, grey(255));
   int dx = 0, dy = 0;
   const int nx = std::max(2, f.w / static_cast<int>(fs * 5.5f)), ny = std::max(2, f.h / static_cast<int>(fs * 3.0f));
-  const auto xt = nice_ticks(x0, x1, std::min(nx, 7), &dx), yt = nice_ticks(y0, y1, std::min(ny, 8), &dy);
+  const auto xt = nice_ticks(x0, x1, std::min(nx, 7), &dx);
+  std::vector<double> yt;
+  std::vector<std::string> ylabels;
+  if (spec.log_y) {
+    // decades, and 2 and 5 times them when the range spans less than two
+    const bool fine = y1 - y0 < 2.0;
+    for (double d = std::floor(y0); d <= std::ceil(y1); d += 1.0)
+      for (double m : fine ? std::vector<double>{1, 2, 5} : std::vector<double>{1}) {
+        const double t = d + std::log10(m);
+        if (t < y0 || t > y1) continue;
+        yt.push_back(t);
+        const std::string exp = tick_label(d, 0);
+        ylabels.push_back((m == 1 ? std::string() : tick_label(m, 0) + "·") + "10^{" + exp + "}");
+      }
+  } else {
+    yt = nice_ticks(y0, y1, std::min(ny, 8), &dy);
+    for (double t : yt) ylabels.push_back(tick_label(t, dy));
+  }
   const float tick_len = 0.35f * fs;
   for (double t : xt) {
     const float x = px(t);
@@ -108,14 +146,14 @@ void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& spec) {
     canvas.line({x, float(f.y + f.h)}, {x, f.y + f.h - tick_len}, 1.0f, frame);
     canvas.text(tick_label(t, dx), x, f.y + f.h + 0.3f * fs, tick_fs, ink, Align::Centre, Align::Start);
   }
-  for (double t : yt) {
-    const float y = py(t);
+  for (std::size_t k = 0; k < yt.size(); ++k) {
+    const float y = py(yt[k]);
     canvas.line({float(f.x), y}, {float(f.x + f.w), y}, 1.0f, grid);
     canvas.line({float(f.x), y}, {f.x + tick_len, y}, 1.0f, frame);
-    canvas.text(tick_label(t, dy), f.x - 0.35f * fs, y, tick_fs, ink, Align::End, Align::Centre);
+    canvas.text(ylabels[k], f.x - 0.35f * fs, y, tick_fs, ink, Align::End, Align::Centre);
   }
   // a zero line helps read loading against unloading
-  if (y0 < 0 && y1 > 0) canvas.line({float(f.x), py(0)}, {float(f.x + f.w), py(0)}, 1.0f, grey(180));
+  if (!spec.log_y && y0 < 0 && y1 > 0) canvas.line({float(f.x), py(0)}, {float(f.x + f.w), py(0)}, 1.0f, grey(180));
 
   // series, clipped to the frame; long runs are thinned to ~4000 points (a few per pixel),
   // keeping the last one, so a million-row series still draws in a few milliseconds
@@ -138,12 +176,26 @@ void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& spec) {
       }
     }
   }
+  // marked points, each label beside its point (left of it in the right third of the frame),
+  // moved down a row while it would overlap a label already written
+  std::vector<std::array<float, 4>> placed;  // x0, y0, x1, y1 of the labels
   for (const PlotMark& m : spec.marks) {
     const Point p{px(m.at.x), py(m.at.y)};
     canvas.disk(p, 0.42f * fs, grey(255));
     canvas.disk(p, 0.3f * fs, m.colour);
-    if (!m.label.empty())
-      canvas.text(m.label, p.x + 0.5f * fs, p.y - 0.1f * fs, 0.8f * fs, ink, Align::Start, Align::End, false, true);
+    if (m.label.empty()) continue;
+    const float lfs = 0.8f * fs, w = canvas.text_width(m.label, lfs, true);
+    const bool left = p.x > f.x + 0.66f * f.w;
+    const float x0 = left ? p.x - 0.5f * fs - w : p.x + 0.5f * fs;
+    float y = p.y - 0.1f * fs;
+    for (int tries = 0; tries < 8; ++tries) {
+      bool clash = false;
+      for (const auto& r : placed) clash = clash || (x0 < r[2] && x0 + w > r[0] && y - lfs < r[3] && y > r[1]);
+      if (!clash) break;
+      y += 1.15f * lfs;
+    }
+    placed.push_back({x0, y - lfs, x0 + w, y});
+    canvas.text(m.label, x0, y, lfs, ink, Align::Start, Align::End, false, true);
   }
   if (spec.has_marker) {
     const Point m{px(spec.marker.x), py(spec.marker.y)};
@@ -181,11 +233,13 @@ void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& spec) {
     const float cx = corner % 2 == 0 ? f.x + 0.5f * fs : f.x + f.w - 0.5f * fs - lw;
     const float cy = corner / 2 == 0 ? f.y + 0.5f * fs : f.y + f.h - 0.5f * fs - lh;
     int hidden = 0;
+    const auto covers = [&](const Point& p) {
+      const float x = px(p.x), y = py(p.y);
+      return x >= cx && x <= cx + lw && y >= cy && y <= cy + lh;
+    };
     for (const PlotLine& l : spec.lines)
-      for (const Point& p : l.data) {
-        const float x = px(p.x), y = py(p.y);
-        hidden += x >= cx && x <= cx + lw && y >= cy && y <= cy + lh;
-      }
+      for (const Point& p : l.data) hidden += covers(p);
+    for (const PlotMark& m : spec.marks) hidden += 50 * covers(m.at);  // a marked point counts much
     if (fewest < 0 || hidden < fewest) fewest = hidden, lx = cx, ly = cy;
   }
   canvas.rect(lx, ly, lw, lh, {255, 255, 255, 225});

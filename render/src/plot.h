@@ -33,6 +33,7 @@ struct PlotSpec {
   Rgba marker_colour{220, 30, 30, 255};
   std::string marker_label = "now";
   std::vector<PlotMark> marks;
+  bool log_y = false;  // decades on y; values <= 0 are left out
   float font_px = 14.0f;
   bool legend = true;
   std::string panel_tag;  // e.g. "(a)", drawn at the top-left outside the frame

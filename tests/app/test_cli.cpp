@@ -327,6 +327,47 @@ TEST(Cli, DamagedRunFilesAreNamed) {
   EXPECT_NE(o.text.find("particles.csv:"), std::string::npos) << o.text;
 }
 
+// ovallab trade on the tiny scene: the reference, the noise floor, a seed, a shear variant
+// resumed from the prepared packing and a full variant with its own preparation
+TEST(Cli, TradeMeasuresVariantsAgainstTheFloorAndTheScatter) {
+  const fs::path d = fresh("trade");
+  const Output o = capture(bin() + " trade " + tiny() + " --vary stage.2.strain_increment=2e-6 --vary material.kn_N_m=5e7" +
+                           " --seeds 1 --out " + d.string() + " --quiet");
+  ASSERT_EQ(o.code, 0) << o.text;
+  for (const char* f : {"trade.csv", "trade.md", "prepared/checkpoint.bin", "runs/reference.csv", "runs/noise floor.csv"})
+    EXPECT_TRUE(fs::exists(d / f)) << f;
+  if (OVALLAB_HAS_RENDER) {
+    EXPECT_TRUE(fs::exists(d / "trade.png"));
+  }
+  std::stringstream csv(slurp(d / "trade.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  ASSERT_EQ(rows.size(), 5u);  // reference, floor, one seed, two variants
+  EXPECT_EQ(rows[0][1], "reference");
+  EXPECT_EQ(rows[1][1], "noise floor");
+  EXPECT_EQ(rows[3][1], "shear variant");
+  EXPECT_EQ(rows[4][1], "full variant");
+  const auto qp = [&](int r) { return std::stod(rows[static_cast<std::size_t>(r)][9]); };
+  EXPECT_GT(qp(1), 0.0);                              // the chaos floor is not zero...
+  EXPECT_LT(qp(1), qp(2));                            // ...and well below another sample's difference
+  EXPECT_GT(qp(3), 0.0);                              // a variant differs from the reference
+  EXPECT_TRUE(rows[3][19].empty());                   // a shear variant keeps the reference's packing
+  EXPECT_FALSE(rows[4][19].empty());                  // a full variant prepares its own
+  EXPECT_NE(o.text.find("| noise floor |"), std::string::npos) << o.text;
+  // a bad key is refused before anything runs
+  const Output bad = capture(bin() + " trade " + tiny() + " --vary material.stiffness=1 --out " + (d / "bad").string());
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.text.find("not a known key of [material]"), std::string::npos) << bad.text;
+  EXPECT_FALSE(fs::exists(d / "bad/prepared"));
+}
+
 // a scene name with quotes and backslashes runs; the manifest records how the run was made
 TEST(Cli, ManifestRecordsTheRunAndOddNamesRun) {
   const fs::path d = fresh("manifest");

@@ -47,25 +47,6 @@ enum class FigureKind {
   AllFour,                      // 2x2 panel of Figs. 2-5
 };
 
-// A chart that is not one of the paper's figures (the energy budget, the speed/accuracy trade):
-// lines, labelled points and dashed reference levels, in one or more panels.
-struct ChartLine {
-  std::vector<double> x, y;
-  std::string label;      // "" = not in the legend
-  int colour = -1;        // index into the run colours; -1 = the line's own index
-  bool dashed = false;    // a reference level (noise floor, seed scatter)
-};
-struct ChartPoint {
-  double x = 0, y = 0;
-  std::string label;      // written beside the point
-  int colour = 0;
-};
-struct ChartPanel {
-  std::string title, x_label, y_label;  // labels take the light markup (_x subscripts)
-  std::vector<ChartLine> lines;
-  std::vector<ChartPoint> points;
-};
-
 struct RenderSettings {
   ColourQuantity colour_by = ColourQuantity::NormalForceSum;
   ColourMap colour_map = ColourMap::Viridis;

@@ -1,0 +1,334 @@
+// ovallab trade: what each cheaper setting costs in accuracy, measured against the scene as
+// written, its noise floor (the same run with 1e-12 m moved in one grain) and the seed scatter.
+//
+// Decisions where the issue is silent:
+// - each --vary is tried on its own, one setting at a time (no grid of combinations);
+// - keys of a cyclic_shear stage, [time], the damping mode and coefficient and [output] are
+//   shear settings: their variants resume the reference's prepared packing, so they differ only
+//   in the shear. Every other key (the sample, contact stiffness, density, the compression
+//   stages, the seed) changes the preparation: those variants are run whole, and the prepared
+//   state they reach is reported beside the reference's;
+// - every run writes about 200 series rows per half cycle, whatever its strain increment, so
+//   the curves are compared at the same resolution;
+// - cost is the wall time of the whole run (the reference's preparation plus the variant's
+//   shear for a shear variant), measured in this process, run after run.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "commands.h"
+#include "frames.h"
+#include "ovallab/engine/error.h"
+#include "ovallab/protocol/compare.h"
+#include "ovallab/protocol/run.h"
+
+namespace ovallab::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct Entry {
+  std::string name, kind, key, value;
+  double prep_s = 0, shear_s = 0;  // wall time of what this run stepped itself
+  double cost_s = 0;               // of the whole run from scratch
+  std::int64_t steps = 0;          // of the shear
+  double rate = 0;                 // particle-steps/s of the shear
+  CurveErrors err;
+  double residual = 0;
+  bool prepared = false;           // ran its own preparation
+  SeriesRow prep;                  // the state at the end of its preparation
+  double stress_error = 0;
+  std::int64_t prep_steps = 0;
+  std::vector<SeriesRow> rows;
+  std::string verdict;
+};
+
+Entry entry(std::string name, std::string kind, std::string key = {}, std::string value = {}) {
+  Entry e;
+  e.name = std::move(name);
+  e.kind = std::move(kind);
+  e.key = std::move(key);
+  e.value = std::move(value);
+  return e;
+}
+
+int first_shear_stage(const Scene& s) {
+  for (std::size_t k = 0; k < s.stages.size(); ++k)
+    if (s.stages[k].is<CyclicShearStage>()) return static_cast<int>(k);
+  throw Error(s.path + ": the scene has no cyclic_shear stage, so there is no shear to trade");
+}
+
+// a key that changes only the shear (see above)
+bool is_shear_key(const Scene& s, const std::string& key) {
+  const auto dot = key.find('.');
+  const std::string table = key.substr(0, dot);
+  if (table == "time" || table == "output" || key == "threads" || key == "material.damping" ||
+      key == "material.damping_coefficient")
+    return true;
+  if (table == "stage") {
+    const auto second = key.find('.', dot + 1);
+    const std::size_t n = std::stoul(key.substr(dot + 1, second - dot - 1));
+    return n >= 1 && n <= s.stages.size() && s.stages[n - 1].is<CyclicShearStage>();
+  }
+  return false;
+}
+
+// ~200 rows per half cycle of the (first) shear stage
+std::string sampling_override(const Scene& s) {
+  const auto& c = *s.stages[static_cast<std::size_t>(first_shear_stage(s))].as<CyclicShearStage>();
+  if (!(c.amplitude > 0)) return "output.series_every=" + std::to_string(s.output.series_every);
+  const auto every = std::max<std::int64_t>(1, static_cast<std::int64_t>(2 * c.amplitude / (c.strain_increment * 200)));
+  return "output.series_every=" + std::to_string(every);
+}
+
+bool prepared(const Run& r, int shear) { return r.protocol().state().stage >= shear && r.protocol().state().started; }
+
+double stress_error(const Run& r, const Scene& s) {
+  double P = 0;
+  for (const auto& st : s.stages)
+    if (const auto* c = st.as<CompressionStage>()) P = c->pressures_Pa.back();
+  if (!(P > 0)) return 0.0;
+  const auto& sg = r.sim().stress().sigma;
+  return std::max(std::fabs(sg(0, 0) / P - 1), std::fabs(sg(1, 1) / P - 1));
+}
+
+// steps a run to its end, timing the preparation and the shear apart
+void run_out(Run& r, int shear, Entry& e, bool quiet) {
+  auto t = Clock::now();
+  const std::int64_t s0 = r.sim().step_count();
+  while (!prepared(r, shear)) r.step();
+  if (r.sim().step_count() > s0) {
+    e.prepared = true;
+    e.prep_s = std::chrono::duration<double>(Clock::now() - t).count();
+    e.prep = r.protocol().measure();
+    e.prep_steps = r.sim().step_count() - s0;
+    e.stress_error = stress_error(r, r.scene());
+  }
+  t = Clock::now();
+  const std::int64_t s1 = r.sim().step_count();
+  while (!r.done()) r.step();
+  e.shear_s = std::chrono::duration<double>(Clock::now() - t).count();
+  e.steps = r.sim().step_count() - s1;
+  e.rate = static_cast<double>(e.steps) * static_cast<double>(r.sim().particles().size()) / std::max(1e-9, e.shear_s);
+  e.rows = r.series();
+  e.residual = r.series().empty() ? 0.0 : r.series().back().energy_residual;
+  if (!quiet)
+    std::fprintf(stderr, "  %-36s %s%.1f s shear, %.3g particle-steps/s, energy residual %+.2g\n", e.name.c_str(),
+                 e.prepared ? ("preparation " + std::to_string(e.prep_steps) + " steps " +
+                               std::to_string(static_cast<int>(std::lround(e.prep_s))) + " s, ").c_str()
+                            : "",
+                 e.shear_s, e.rate, e.residual);
+}
+
+std::vector<std::string> split_values(const std::string& vary, std::string& key) {
+  const auto eq = vary.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw Error("--vary '" + vary + "': give KEY=V1,V2,... (e.g. time.dt_fraction=0.1,0.2,0.3)");
+  key = vary.substr(0, eq);
+  std::vector<std::string> values;
+  std::stringstream ss(vary.substr(eq + 1));
+  for (std::string v; std::getline(ss, v, ',');)
+    if (!v.empty()) values.push_back(v);
+  if (values.empty()) throw Error("--vary '" + vary + "' gives no values");
+  return values;
+}
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+}  // namespace
+
+int trade(const TradeOptions& o) {
+  Scene base = load_scene(o.scene_path);
+  const int shear = first_shear_stage(base);
+  const std::string dir = o.out_dir;
+  fs::create_directories(dir + "/runs");
+  const auto load = [&](std::vector<std::string> overrides) {
+    if (o.threads > 0) overrides.push_back("threads=" + std::to_string(o.threads));
+    Scene s = load_scene(o.scene_path, overrides);
+    overrides.push_back(sampling_override(s));
+    return load_scene(o.scene_path, overrides);
+  };
+  // every variant is checked before anything runs: a bad key or value stops here
+  std::vector<std::pair<std::string, std::string>> variants;
+  for (const auto& v : o.vary) {
+    std::string key;
+    for (const auto& value : split_values(v, key)) {
+      load({key + "=" + value});
+      variants.emplace_back(key, value);
+    }
+  }
+  if (!o.quiet)
+    std::fprintf(stderr, "ovallab trade: %s, %zu variants, the noise floor and %d seeds -> %s\n", base.name.c_str(),
+                 variants.size(), o.seeds, dir.c_str());
+
+  std::vector<Entry> entries;
+  // the reference: the scene as written; its prepared packing is kept for the shear variants
+  Entry ref = entry("reference", "reference");
+  {
+    Run r(load({}));
+    auto t = Clock::now();
+    while (!prepared(r, shear)) r.step();
+    ref.prepared = true;
+    ref.prep_s = std::chrono::duration<double>(Clock::now() - t).count();
+    ref.prep = r.protocol().measure();
+    ref.prep_steps = r.sim().step_count();
+    ref.stress_error = stress_error(r, r.scene());
+    fs::remove_all(dir + "/prepared");
+    r.save(dir + "/prepared");
+    run_out(r, shear, ref, o.quiet);
+  }
+  ref.cost_s = ref.prep_s + ref.shear_s;
+  const std::string prepared_dir = dir + "/prepared";
+  const auto shear_run = [&](Entry e, const std::vector<std::string>& overrides, bool perturb) {
+    Run::ResumeOptions ro;
+    ro.write = false;
+    ro.threads = o.threads;
+    ro.overrides = overrides;
+    std::unique_ptr<Run> r = Run::resume(prepared_dir, ro);
+    {
+      // the shear's own sampling, after the overrides
+      Scene s = r->scene();
+      ro.overrides.push_back(sampling_override(s));
+      r = Run::resume(prepared_dir, ro);
+    }
+    if (perturb) r->sim().mutable_state().sx[0] += 1e-12 / r->sim().cell().H(0, 0);  // 1e-12 m in one grain
+    run_out(*r, shear, e, o.quiet);
+    e.cost_s = ref.prep_s + e.shear_s;
+    return e;
+  };
+  const auto full_run = [&](Entry e, const std::vector<std::string>& overrides) {
+    Run r(load(overrides));
+    run_out(r, shear, e, o.quiet);
+    e.cost_s = e.prep_s + e.shear_s;
+    return e;
+  };
+  entries.push_back(ref);
+  const Entry floor = shear_run(entry("noise floor", "noise floor", "", "1e-12 m in grain 0"), {}, true);
+  entries.push_back(floor);
+  std::vector<Entry> seeds;
+  for (int k = 0; k < o.seeds; ++k) {
+    const std::string seed = std::to_string(base.seed + 1 + static_cast<std::uint64_t>(k));
+    seeds.push_back(full_run(entry("seed " + seed, "seed", "seed", seed), {"seed=" + seed}));
+    entries.push_back(seeds.back());
+  }
+  for (const auto& [key, value] : variants) {
+    const std::string kv = key + "=" + value;
+    entries.push_back(is_shear_key(base, key) ? shear_run(entry(kv, "shear variant", key, value), {kv}, false)
+                                              : full_run(entry(kv, "full variant", key, value), {kv}));
+  }
+
+  // errors against the reference, and what they mean against the floor and the scatter
+  double scatter_qp = 0, scatter_Z = 0;
+  for (auto& e : entries) {
+    if (&e != &entries[0]) e.err = compare_shear(ref.rows, e.rows, shear);
+    std::ofstream(dir + "/runs/" + (e.name == "reference" ? "reference" : e.name) + ".csv") << [&] {
+      std::string csv = series_header() + "\n";
+      for (const auto& r : e.rows) csv += series_line(r) + "\n";
+      return csv;
+    }();
+  }
+  const Entry& fl = entries[1];
+  for (const auto& e : entries)
+    if (e.kind == "seed") scatter_qp += e.err.qp_rms / o.seeds, scatter_Z += e.err.Z_rms / o.seeds;
+  for (auto& e : entries) {
+    if (e.kind == "reference" || e.kind == "noise floor" || e.kind == "seed") continue;
+    if (e.err.qp_rms <= fl.err.qp_rms && e.err.Z_rms <= fl.err.Z_rms) e.verdict = "below the noise floor";
+    else if (o.seeds > 0 && e.err.qp_rms <= scatter_qp && e.err.Z_rms <= scatter_Z) e.verdict = "within the seed scatter";
+    else e.verdict = o.seeds > 0 ? "beyond the seed scatter" : "above the noise floor";
+  }
+
+  // trade.csv
+  std::ostringstream csv;
+  csv << "run,kind,key,value,cost_s,speedup,shear_s,shear_steps,particle_steps_per_s,qp_rms,qp_max,Z_rms,Z_max,"
+         "epsv_rms,epsv_max,qp_reversal_max,Z_reversal_max,half_cycles,energy_residual,prep_steps,prep_s,"
+         "prep_void_ratio,prep_Z,prep_Z_mech,prep_stress_error,verdict\n";
+  csv.precision(6);
+  for (const auto& e : entries) {
+    csv << '"' << e.name << "\"," << e.kind << ',' << e.key << ',' << e.value << ',' << e.cost_s << ','
+        << ref.cost_s / e.cost_s << ',' << e.shear_s << ',' << e.steps << ',' << e.rate << ',' << e.err.qp_rms << ','
+        << e.err.qp_max << ',' << e.err.Z_rms << ',' << e.err.Z_max << ',' << e.err.epsv_rms << ',' << e.err.epsv_max << ','
+        << e.err.qp_reversal_max << ',' << e.err.Z_reversal_max << ',' << e.err.half_cycles << ',' << e.residual << ',';
+    if (e.prepared)
+      csv << e.prep_steps << ',' << e.prep_s << ',' << e.prep.void_ratio << ',' << e.prep.Z << ',' << e.prep.Z_mech << ','
+          << e.stress_error;
+    else
+      csv << ",,,,,";
+    csv << ',' << e.verdict << '\n';
+  }
+  write_file_atomic(dir + "/trade.csv", csv.str());
+
+  // trade.md
+  std::ostringstream md;
+  md << "# Speed/accuracy trade: " << base.name << "\n\n"
+     << "Errors are against the reference (the scene as written), curve against curve on the same strain path "
+        "(q/p, Z and eps_v against eps_1, half cycle by half cycle, RMS), and at the reversals (largest). The noise "
+        "floor is the reference run again with 1e-12 m moved in one grain";
+  if (o.seeds > 0) md << "; the seed scatter is the mean error of " << o.seeds << " other seeds";
+  md << ". Cost: wall time of the whole run on " << (o.threads > 0 ? o.threads : base.threads)
+     << " threads, measured run after run in one process.\n\n"
+     << "| run | cost (s) | speed-up | q/p RMS | Z RMS | eps_v RMS | q/p at reversals | Z at reversals | energy residual "
+        "| prepared e, Z | verdict |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& e : entries) {
+    md << "| " << e.name << " | " << fmt("%.1f", e.cost_s) << " | " << fmt("%.2f", ref.cost_s / e.cost_s) << " | "
+       << (e.kind == "reference" ? "-" : fmt("%.3g", e.err.qp_rms)) << " | "
+       << (e.kind == "reference" ? "-" : fmt("%.3g", e.err.Z_rms)) << " | "
+       << (e.kind == "reference" ? "-" : fmt("%.3g", e.err.epsv_rms)) << " | "
+       << (e.kind == "reference" ? "-" : fmt("%.3g", e.err.qp_reversal_max)) << " | "
+       << (e.kind == "reference" ? "-" : fmt("%.3g", e.err.Z_reversal_max)) << " | " << fmt("%+.1e", e.residual) << " | "
+       << (e.prepared ? fmt("%.4f", e.prep.void_ratio) + ", " + fmt("%.3f", e.prep.Z) : std::string("as reference"))
+       << " | " << e.verdict << " |\n";
+  }
+  md << "\nNoise floor: q/p RMS " << fmt("%.3g", fl.err.qp_rms) << ", Z RMS " << fmt("%.3g", fl.err.Z_rms) << ".";
+  if (o.seeds > 0) md << " Seed scatter: q/p RMS " << fmt("%.3g", scatter_qp) << ", Z RMS " << fmt("%.3g", scatter_Z) << ".";
+  md << " A variant below the floor changes nothing measurable; one within the seed scatter changes no conclusion "
+        "drawn from one sample.\n";
+  write_file_atomic(dir + "/trade.md", md.str());
+
+  // trade.png: error against cost, one labelled point per run, the floor and the scatter dashed
+  if (FrameRecorder::available()) {
+    std::vector<render::ChartPanel> panels(2);
+    const char* what[2] = {"q/p", "Z"};
+    for (int k = 0; k < 2; ++k) {
+      auto& p = panels[static_cast<std::size_t>(k)];
+      p.title = std::string(k == 0 ? "stress ratio q/p" : "coordination number Z") +
+                ": error against cost (the reference is the scene as written)";
+      p.log_y = true;
+      p.x_label = "cost of the whole run (s)";
+      p.y_label = std::string("RMS error of ") + what[k] + "(eps_1) against the reference";
+      double x0 = 1e300, x1 = 0;
+      for (const auto& e : entries) {
+        if (e.kind == "reference") continue;  // no error against itself
+        const double err = k == 0 ? e.err.qp_rms : e.err.Z_rms;
+        const int colour = e.kind == "reference" ? 0 : e.kind == "noise floor" ? 1 : e.kind == "seed" ? 2 : 3;
+        p.points.push_back({e.cost_s, err, e.name, colour});
+        x0 = std::min(x0, e.cost_s), x1 = std::max(x1, e.cost_s);
+      }
+      const auto level = [&](double y, const std::string& label, int colour) {
+        render::ChartLine l;
+        l.x = {x0, x1};
+        l.y = {y, y};
+        l.label = label;
+        l.colour = colour;
+        l.dashed = true;
+        p.lines.push_back(l);
+      };
+      level(k == 0 ? fl.err.qp_rms : fl.err.Z_rms, "noise floor", 1);
+      if (o.seeds > 0) level(k == 0 ? scatter_qp : scatter_Z, "seed scatter (" + std::to_string(o.seeds) + " seeds)", 2);
+    }
+    draw_chart(panels, 2, 1800, 800, dir + "/trade.png");
+  }
+  if (!o.quiet) std::fprintf(stderr, "wrote %s/trade.csv, trade.md, trade.png; the reference's prepared packing: %s\n",
+                             dir.c_str(), prepared_dir.c_str());
+  std::fputs(md.str().c_str(), stdout);
+  return 0;
+}
+
+}  // namespace ovallab::cli
