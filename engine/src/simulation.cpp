@@ -338,11 +338,27 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
   return worst;
 }
 
+double Simulation::sparse_strain_increment() const {
+  if (stress_.n_contacts > 0) return 0.0;
+  double ratio = INFINITY;  // the smallest gap over its branch
+  for (std::size_t e = 0; e < pairs_.size(); ++e) {
+    const double lx = pairs_.lx[e], ly = pairs_.ly[e], l = std::sqrt(lx * lx + ly * ly);
+    if (!(l > 0.0)) return 0.0;
+    const auto i = static_cast<std::size_t>(pairs_.i[e]), j = static_cast<std::size_t>(pairs_.j[e]);
+    const double ux = lx / l, uy = ly / l;
+    const double gap = l - support_distance(particles_.geometry[i], state_.cos_theta[i], state_.sin_theta[i], ux, uy) -
+                       support_distance(particles_.geometry[j], state_.cos_theta[j], state_.sin_theta[j], -ux, -uy);
+    ratio = std::min(ratio, gap / l);
+  }
+  return std::clamp(0.5 * ratio, 0.0, 0.02);
+}
+
 void Simulation::step() {
   evaluate();  // the first step, or after an edit
   // the boundary control's strain increments, then the cell they give
-  const double dex = axis_strain_increment(control_.x, stress_.sigma(0, 0), stress_.stiffness_xx);
-  const double dey = axis_strain_increment(control_.y, stress_.sigma(1, 1), stress_.stiffness_yy);
+  const double sparse = stress_.n_contacts == 0 ? sparse_strain_increment() : 0.0;
+  const double dex = axis_strain_increment(control_.x, stress_.sigma(0, 0), stress_.stiffness_xx, sparse);
+  const double dey = axis_strain_increment(control_.y, stress_.sigma(1, 1), stress_.stiffness_yy, sparse);
   Eigen::Matrix2d E = Eigen::Matrix2d::Zero();
   E(0, 0) = dex;
   E(1, 1) = dey;

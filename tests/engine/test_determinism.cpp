@@ -46,7 +46,7 @@ Result sheared_run(int threads) {
 
 // the pinned hash of the 4096-grain run: a change here is a change of the engine's bits, to be
 // made on purpose and said in the commit
-constexpr std::uint64_t kPinned = 0x181f071c1a4f0a4cull;
+constexpr std::uint64_t kPinned = 0xa9f62ab8a85f1b2bull;
 
 TEST(Determinism, SameBitsForOneTwoAndFourThreadsRunToRunAndPinned) {
   const Result one = sheared_run(1);

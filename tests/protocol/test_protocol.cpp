@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/protocol.h"
@@ -132,6 +133,65 @@ TEST(Protocol, UnreachableTargetVoidRatioGivesTheReachableRange) {
     EXPECT_NE(m.find("out of reach"), std::string::npos) << m;
     EXPECT_NE(m.find("reachable e >="), std::string::npos) << m;
   }
+}
+
+}  // namespace
+}  // namespace ovallab
+
+namespace ovallab {
+namespace {
+
+std::uint64_t state_hash(const Simulation& sim) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const void* data, std::size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t k = 0; k < bytes; ++k) h = (h ^ p[k]) * 1099511628211ull;
+  };
+  const auto& s = sim.state();
+  for (const auto* v : {&s.sx, &s.sy, &s.theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy})
+    mix(v->data(), v->size() * sizeof(double));
+  mix(sim.cell().H.data(), 4 * sizeof(double));
+  return h;
+}
+
+// A target-void-ratio trial restarts from the last state before the first contact: friction
+// plays no part up to there, so the trial has the bits of a run from the initial sample with
+// that friction.
+TEST(Protocol, TrialRestartedBeforeTheFirstContactHasTheBitsOfARunFromTheGrid) {
+  Scene scene = target_scene(0.2);  // looser than frictionless: at least one restart
+  // two trials at the most: the protocol stops at the end of the second one, before it restarts
+  std::get<CompressionStage>(scene.stages[0].params).max_trials = 2;
+  Simulation sim = build_simulation(scene);
+  Protocol protocol(scene, sim);
+  std::vector<ProtocolEvent> events;
+  std::int64_t restart_step = -1;
+  double mu = 0;
+  try {
+    for (;;) {
+      events.clear();
+      protocol.step(events);
+      for (const auto& e : events)
+        if (e.kind == ProtocolEvent::Kind::Restart) restart_step = protocol.restart_step(), mu = protocol.state().trial_friction;
+    }
+  } catch (const Error& e) {
+    ASSERT_NE(std::string(e.what()).find("not reached within 2 trials"), std::string::npos) << e.what();
+  }
+  ASSERT_GT(restart_step, 0);  // not the initial sample: the sparse phase was kept
+  const std::uint64_t trial = state_hash(sim);
+  const std::int64_t trial_end = sim.step_count();
+  // the same compression with that friction, from the grid
+  Scene plain = scene;
+  auto& c = std::get<CompressionStage>(plain.stages[0].params);
+  c.target_void_ratio = 0;
+  c.friction = mu;
+  Simulation sim2 = build_simulation(plain);
+  Protocol p2(plain, sim2);
+  while (p2.state().stage == 0) {
+    events.clear();
+    p2.step(events);
+  }
+  EXPECT_EQ(sim2.step_count(), trial_end);
+  EXPECT_EQ(state_hash(sim2), trial);
 }
 
 }  // namespace

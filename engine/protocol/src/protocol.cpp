@@ -164,6 +164,10 @@ void Protocol::end_stage(std::vector<ProtocolEvent>& events) {
 }
 
 void Protocol::check(const CompressionStage& c, std::vector<ProtocolEvent>& events) {
+  // a target-void-ratio stage keeps the last state no contact has touched yet (every velocity
+  // still zero): its trials restart from there
+  if (c.target_void_ratio > 0 && state_.trial == 0 && sim_.stress().n_contacts == 0 && sim_.energy().kinetic_J == 0.0)
+    before_contact_ = sim_.save();
   const double P = c.pressures_Pa[static_cast<std::size_t>(state_.level)];
   const auto& st = sim_.stress();
   const bool at_stress = std::fabs(st.sigma(0, 0) / P - 1.0) < c.stress_tolerance &&
@@ -194,6 +198,8 @@ void Protocol::check(const CompressionStage& c, std::vector<ProtocolEvent>& even
 
 namespace {
 
+constexpr double kVoidRatioPerFriction = 0.7;
+
 // the friction at which the chord through (mu_lo, e_lo) and (mu_hi, e_hi) meets the target
 double secant(double mu_lo, double e_lo, double mu_hi, double e_hi, double target) {
   if (!(e_hi > e_lo)) return 0.5 * (mu_lo + mu_hi);
@@ -219,6 +225,7 @@ bool Protocol::next_trial(std::vector<ProtocolEvent>& events) {
   };
   if (std::fabs(e - target) <= tol) return accept();
   double next;
+  const bool bracketed = state_.e_hi > 0.0;  // a trial above the target is known
   if (state_.trial == 0) {
     // frictionless: the densest packing this preparation makes
     state_.mu_lo = state_.trial_friction;
@@ -231,17 +238,28 @@ bool Protocol::next_trial(std::vector<ProtocolEvent>& events) {
         << ". Lower target_void_ratio, or change the sample (size distribution, aspect ratio)";
       throw Error(m.str());
     }
-    next = c.max_preparation_friction;
-  } else if (state_.trial == 1) {
-    state_.mu_hi = state_.trial_friction;
-    state_.e_hi = e;
-    if (e < target - tol) {
+    // e rises by about 0.7 per unit of preparation friction near 0 (measured on the paper's
+    // three samples: 0.68 for AR 1.43, 0.71 for AR 1.67): the first guess
+    next = std::min(c.max_preparation_friction, state_.mu_lo + (target - e) / kVoidRatioPerFriction);
+  } else if (!bracketed && e < target) {
+    // still denser than the target: extrapolate along the chord from the last lower point,
+    // at most three times as far, and no further than the largest friction allowed
+    if (state_.trial_friction >= c.max_preparation_friction) {
       std::ostringstream m;
       m << "target void ratio " << target << " is out of reach: preparation friction 0 .. "
         << c.max_preparation_friction << " gives e from " << state_.e_lo << " to " << e
         << ". Raise max_preparation_friction or lower target_void_ratio";
       throw Error(m.str());
     }
+    const double mu0 = state_.mu_lo, e0 = state_.e_lo, mu1 = state_.trial_friction;
+    state_.mu_lo = mu1;
+    state_.e_lo = e;
+    const double slope = e > e0 && mu1 > mu0 ? (e - e0) / (mu1 - mu0) : kVoidRatioPerFriction;
+    next = std::min({c.max_preparation_friction, mu1 + (target - e) / slope, mu1 + 3.0 * (mu1 - mu0)});
+  } else if (!bracketed) {
+    // the first trial above the target: the bracket is found
+    state_.mu_hi = state_.trial_friction;
+    state_.e_hi = e;
     next = secant(state_.mu_lo, state_.e_lo, state_.mu_hi, state_.e_hi, target);
   } else {
     // e grows with the preparation friction, steeply near 0: keep the bracket around the
@@ -265,17 +283,19 @@ bool Protocol::next_trial(std::vector<ProtocolEvent>& events) {
       << ", bracket e " << state_.e_lo << " .. " << state_.e_hi << "); raise max_trials or void_ratio_tolerance";
     throw Error(m.str());
   }
-  // start again from the initial sample with the next friction
+  // start again with the next friction, from the last state before the first contact: up to
+  // there friction plays no part, so the trial has the bits of one run from the initial sample
   ProtocolState keep = state_;
-  sim_.restore(initial_);
+  sim_.restore(before_contact_ ? *before_contact_ : initial_);
+  restart_step_ = sim_.step_count();
   state_ = keep;
   ++state_.trial;
   state_.trial_friction = next;
   state_.level = 0;
-  state_.eps0_xx = sim_.strains().eps_xx;
-  state_.eps0_yy = sim_.strains().eps_yy;
+  state_.level_start_step = restart_step_;
   apply_stage_settings();
-  std::snprintf(buf, sizeof buf, "restart from the initial sample with preparation friction %.4f", next);
+  std::snprintf(buf, sizeof buf, "restart from step %lld (before the first contact) with preparation friction %.4f",
+                static_cast<long long>(restart_step_), next);
   events.push_back({ProtocolEvent::Kind::Restart, buf});
   return true;
 }

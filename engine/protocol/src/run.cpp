@@ -90,11 +90,16 @@ void Run::step() {
   bool row = step % out.series_every == 0, snapshot = out.snapshot_every > 0 && step % out.snapshot_every == 0;
   for (const auto& e : events_) {
     if (e.kind == ProtocolEvent::Kind::Restart) {
-      // a target-void-ratio trial starts again from the initial sample (first stage only):
-      // the series keeps the trial that is under way
-      series_.clear();
-      last_row_step_ = -1;
-      if (writer_) writer_->truncate(static_cast<std::int64_t>(series_header().size() + 1));
+      // a target-void-ratio trial starts again from an earlier step (first stage only): the
+      // rows up to it are those of every trial, the rows after it belonged to the last one
+      const std::int64_t from = protocol_->restart_step();
+      std::int64_t bytes = static_cast<std::int64_t>(series_header().size() + 1);
+      std::size_t keep = 0;
+      while (keep < series_.size() && series_[keep].step <= from)
+        bytes += static_cast<std::int64_t>(series_line(series_[keep++]).size() + 1);
+      series_.resize(keep);
+      last_row_step_ = keep ? series_.back().step : -1;
+      if (writer_) writer_->truncate(bytes);
     }
     const bool end = e.kind == ProtocolEvent::Kind::Reversal || e.kind == ProtocolEvent::Kind::StageEnd;
     row = row || end;

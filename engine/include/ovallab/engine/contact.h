@@ -76,6 +76,15 @@ inline bool inside_range(const WorldArc& a, double Dx, double Dy, double D2) {
 
 }  // namespace detail
 
+// The support distance of a grain in the unit direction (ux, uy): how far it reaches from its
+// centre along it, max p.u over its outline. The support point lies on the arc whose normal
+// range holds u, so it is that arc's centre along u plus its radius.
+inline double support_distance(const GrainGeometry& g, double c, double s, double ux, double uy) {
+  const int k = detail::primary_arc(g, c, s, ux, uy);
+  const detail::WorldArc a = detail::arc_in_world(g, c, s, 0.0, 0.0, k);
+  return a.cx * ux + a.cy * uy + a.radius;
+}
+
 // The contact by arcs ia of A and ib of B, if they give it (see oval_contact below): true
 // with the geometry in out when both arcs' normal ranges hold the line of their centres and
 // the overlap is at most the rolling radius r_A + r_B; false when the pair must be searched.

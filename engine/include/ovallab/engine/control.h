@@ -35,6 +35,8 @@ struct BoundaryControl {
 
 // This step's strain increment of one axis (compression positive), from the measured stress
 // and the contact stiffness of the cell along that axis, K = (1/V) sum kn (n_a l_a)^2 (Pa).
-double axis_strain_increment(const AxisControl& c, double stress_Pa, double stiffness_Pa);
+// With no contact the servo closes the cell at its cap, or at sparse_cap when that is larger
+// (see Simulation::sparse_strain_increment).
+double axis_strain_increment(const AxisControl& c, double stress_Pa, double stiffness_Pa, double sparse_cap = 0.0);
 
 }  // namespace ovallab

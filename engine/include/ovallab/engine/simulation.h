@@ -97,6 +97,13 @@ class Simulation {
   int threads() const { return pool_->size(); }
   ThreadPool::Stats pool_stats() const { return pool_->stats(); }
 
+  // While no two grains touch, the affine field moves them all at once and no grain feels it:
+  // the largest strain increment that closes no candidate pair's gap by more than half in one
+  // step (the gap along the branch, |l| minus both grains' support distances, is a lower bound
+  // of the true gap), at most 0.02. New contacts then form at the servo's own cap, since every
+  // gap that closes slows the cell as it shrinks. 0 while any contact exists.
+  double sparse_strain_increment() const;
+
   // evaluates contacts, forces and stress at the current positions if that is not done yet
   // (a new engine, or after an edit); an evaluation after an edit advances the tangential
   // springs by the current velocities as a step would

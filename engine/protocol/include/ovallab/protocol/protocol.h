@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,8 +43,8 @@ struct StepLabels {
 };
 
 struct ProtocolEvent {
-  // Restart: the preparation starts again from the initial sample (a target void ratio
-  // trial); what was recorded since the stage start belongs to a discarded trial
+  // Restart: a target-void-ratio trial starts again from the last state before the first
+  // contact (Protocol::restart_step); what was recorded after it belongs to a discarded trial
   enum class Kind { StageStart, LevelReached, Reversal, CycleEnd, StageEnd, Done, Restart };
   Kind kind;
   std::string text;
@@ -62,6 +63,8 @@ class Protocol {
   const ProtocolState& state() const { return state_; }
   // restores a checkpointed state and re-applies its stage's friction and boundary control
   void resume(const ProtocolState& s);
+  // the step a preparation trial restarted from at the last Restart event (rows up to it stay)
+  std::int64_t restart_step() const { return restart_step_; }
   const Stage* stage() const;
   std::string stage_label() const;   // e.g. "compression 25 kPa", "cyclic shear"
   std::string phase_label() const;   // "loading", "unloading" or ""
@@ -97,6 +100,8 @@ class Protocol {
   Simulation& sim_;
   ProtocolState state_;
   Simulation::Snapshot initial_;
+  std::optional<Simulation::Snapshot> before_contact_;  // the last state before the first contact
+  std::int64_t restart_step_ = 0;
   StepLabels labels_;
 };
 
