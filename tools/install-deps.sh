@@ -5,7 +5,8 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 pkgs=(build-essential cmake pkg-config libeigen3-dev libgtest-dev libbenchmark-dev
       libosmesa6-dev libgl-dev libglfw3-dev libimgui-dev libstb-dev fonts-dejavu-core
-      libtomlplusplus-dev libcli11-dev nlohmann-json3-dev zlib1g-dev xvfb xauth)
+      libtomlplusplus-dev libcli11-dev nlohmann-json3-dev zlib1g-dev xvfb xauth
+      python3-dev pybind11-dev python3-numpy python3-pytest python3-pandas python3-matplotlib snakemake)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -19,6 +19,7 @@ struct RunOptions {
   long long stop_after = -1;  // stop (with a checkpoint) after this many steps, for tests
   int stages = -1;            // stop (with a checkpoint) when this many stages are done
   bool movie = false;         // run ffmpeg on the frames at the end
+  std::vector<std::string> set;  // KEY=VALUE overrides of the scene (a new run only)
 };
 
 int run(const RunOptions& o);
@@ -31,7 +32,14 @@ struct TradeOptions {
   bool quiet = false;
 };
 int trade(const TradeOptions& o);
+
+// mode: "local" (snakemake here), "slurm" (snakemake --slurm) or "none" (write the files only)
+int sweep(const std::string& sweep_path, const std::string& out, const std::string& mode);
+int sweep_point(const std::string& dir, const std::string& id);
+int summarize(const std::string& dir);
 int info(const std::string& scene_path);
+// the cyclic shear of run B against run A, curve against curve (see compare.h)
+int compare(const std::string& run_a, const std::string& run_b);
 int bench(const std::string& scene_path, int steps, int repeats);
 int render_snapshots(const std::string& run_dir, const FrameSettings& settings, bool movie);
 int figure(const std::vector<std::string>& run_dirs, const std::vector<std::string>& labels,

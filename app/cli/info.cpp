@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "ovallab/engine/error.h"
+#include "ovallab/protocol/estimate.h"
 #include "ovallab/protocol/protocol.h"
 
 namespace ovallab::cli {
@@ -50,16 +51,17 @@ int info(const std::string& path) {
               o.frame_every ? ("every " + std::to_string(o.frame_every) + " steps, " + std::to_string(o.frame_width) + "x" +
                                std::to_string(o.frame_height) + " " + o.frame_layout).c_str()
                             : "off");
-  // the compression stages end at equilibrium: their length is only estimated
-  const std::int64_t compression_guess = 60000;
-  const std::int64_t shear_steps = estimated_steps(scene, 0);
-  const double rate = 7e6 * std::min(scene.threads, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-  const double total = static_cast<double>(shear_steps + compression_guess) * static_cast<double>(sample.particles.size());
-  std::printf("\n# cost\nsteps           ~%lld (shear %lld exactly; compression ~%lld, ends at equilibrium)\n",
-              static_cast<long long>(shear_steps + compression_guess), static_cast<long long>(shear_steps),
-              static_cast<long long>(compression_guess));
-  std::printf("run time        ~%.0f s at ~%.2g particle-steps/s (dense ovals, %d threads; measure with ovallab bench)\n",
-              total / rate, rate, scene.threads);
+  // the shear is counted; a preparation ends at equilibrium, so it is estimated (estimate.h)
+  const RunEstimate est = estimate_run(scene, sample.particles, scene.threads);
+  std::printf("\n# cost (%d threads; the preparation ends at equilibrium, so its steps are an estimate)\n", scene.threads);
+  std::printf("shear           %lld steps%s\n", static_cast<long long>(est.shear_steps),
+              est.shear_steps ? " (counted from the amplitude and cycles)" : "");
+  std::printf("preparation     ~%lld steps (seen on this kind of scene: %lld .. %lld)%s\n",
+              static_cast<long long>(est.preparation_steps), static_cast<long long>(est.preparation_low),
+              static_cast<long long>(est.preparation_high),
+              est.trials > 1 ? (", " + std::to_string(static_cast<int>(est.trials)) + " target-void-ratio trials").c_str() : "");
+  std::printf("run time        ~%.0f s (%.0f .. %.0f s) at ~%.2g particle-steps/s sheared, %.2g preparing\n", est.seconds(),
+              est.seconds_low(), est.seconds_high(), est.shear_rate, est.preparation_rate);
   return 0;
 }
 

@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   r->add_option("--stop-after", run.stop_after, "stop after this many steps with a checkpoint (tests)");
   r->add_flag("--movie", run.movie, "turn the frames into movie.mp4 with ffmpeg at the end (if installed)");
   r->add_option("--stages", run.stages, "stop with a checkpoint when this many stages are done (prepare once, shear later)");
+  r->add_option("--set", run.set, "KEY=VALUE: change a scene key for this run, as table.key or stage.N.key "
+                                  "(e.g. --set material.kn_N_m=5e7 --set stage.2.cycles=1); the run's scene.toml records it");
 
   ovallab::cli::TradeOptions trade;
   auto* t = app.add_subcommand("trade", "the speed/accuracy trade: each setting's cost and error against the scene, "
@@ -46,6 +48,24 @@ int main(int argc, char** argv) {
   t->add_option("--seeds", trade.seeds, "other seeds run for the sample-to-sample scatter")->check(CLI::Range(0, 100));
   t->add_option("--threads", trade.threads, "engine threads (default: the scene's)")->check(CLI::Range(0, 256));
   t->add_flag("--quiet", trade.quiet, "no progress output");
+
+  std::string sweep_file, sweep_out, sweep_mode = "local", point_dir, point_id, summary_dir;
+  auto* sw = app.add_subcommand("sweep", "a grid of scene keys as one run per point, a Snakemake workflow that runs them "
+                                         "(here or on Slurm) and summary.csv");
+  sw->add_option("sweep", sweep_file, "the sweep file (TOML): scene = \"base.toml\" and a [grid] of keys")->required();
+  sw->add_option("--out", sweep_out, "the sweep directory")->required();
+  sw->add_option("--run", sweep_mode, "local (snakemake here), slurm (snakemake --slurm) or none (the files only)")
+      ->check(CLI::IsMember({"local", "slurm", "none"}));
+  auto* sp = app.add_subcommand("sweep-point", "run or resume one point of a sweep (the workflow's step)");
+  sp->add_option("dir", point_dir, "the sweep directory")->required();
+  sp->add_option("id", point_id, "the point (p000, ...)")->required();
+  auto* su = app.add_subcommand("summarize", "summary.csv, failures.csv and figures/ of a sweep's points");
+  su->add_option("dir", summary_dir, "the sweep directory")->required();
+
+  std::string cmp_a, cmp_b;
+  auto* cm = app.add_subcommand("compare", "run B's cyclic shear against run A's: q/p, Z and eps_v against eps_1, per half cycle");
+  cm->add_option("run_a", cmp_a, "the reference run directory")->required();
+  cm->add_option("run_b", cmp_b, "the run directory compared with it")->required();
 
   std::string info_scene;
   auto* i = app.add_subcommand("info", "the resolved scene, critical step, what it models, estimated cost");
@@ -125,6 +145,10 @@ int main(int argc, char** argv) {
     }
     if (*i) return ovallab::cli::info(info_scene);
     if (*t) return ovallab::cli::trade(trade);
+    if (*cm) return ovallab::cli::compare(cmp_a, cmp_b);
+    if (*sw) return ovallab::cli::sweep(sweep_file, sweep_out, sweep_mode);
+    if (*sp) return ovallab::cli::sweep_point(point_dir, point_id);
+    if (*su) return ovallab::cli::summarize(summary_dir);
     if (*k) {
       std::fputs(ovallab::schema::markdown_table().c_str(), stdout);
       return 0;

@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "frames.h"
 #include "ovallab/engine/error.h"
+#include "ovallab/protocol/compare.h"
 #include "ovallab/protocol/scene.h"
 
 namespace ovallab::cli {
@@ -91,6 +92,20 @@ int render_snapshots(const std::string& run_dir, const FrameSettings& settings, 
   rec.wait();
   std::printf("%d frames (one per snapshot) in %s/frame_%%05d.png\n", k, out.c_str());
   make_movie(out, 4, movie);
+  return 0;
+}
+
+int compare(const std::string& a, const std::string& b) {
+  const Scene scene = load_scene(a + "/scene.toml");
+  int shear = -1;
+  for (std::size_t k = 0; k < scene.stages.size() && shear < 0; ++k)
+    if (scene.stages[k].is<CyclicShearStage>()) shear = static_cast<int>(k);
+  if (shear < 0) throw Error(a + "/scene.toml has no cyclic_shear stage to compare");
+  const CurveErrors e = compare_shear(read_series_file(a + "/series.csv"), read_series_file(b + "/series.csv"), shear);
+  std::printf("%s against %s, %d half cycles, %d points:\n", b.c_str(), a.c_str(), e.half_cycles, e.points);
+  std::printf("q/p(eps_1)   RMS %.4g  max %.4g\nZ(eps_1)     RMS %.4g  max %.4g\neps_v(eps_1) RMS %.4g  max %.4g\n"
+              "at reversals: q/p %.4g, Z %.4g (largest differences)\n",
+              e.qp_rms, e.qp_max, e.Z_rms, e.Z_max, e.epsv_rms, e.epsv_max, e.qp_reversal_max, e.Z_reversal_max);
   return 0;
 }
 

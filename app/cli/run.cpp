@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "frames.h"
 #include "ovallab/engine/error.h"
+#include "ovallab/protocol/estimate.h"
 #include "ovallab/protocol/run.h"
 
 namespace ovallab::cli {
@@ -26,19 +27,19 @@ using Clock = std::chrono::steady_clock;
 class Progress {
  public:
   explicit Progress(bool quiet) : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0) {}
-  void update(const Protocol& p, const Simulation& sim, std::int64_t steps_total_estimate) {
+  // executed: steps taken by this process (trials included); steps_left: the estimate's
+  void update(const Protocol& p, const Simulation& sim, std::int64_t executed, std::int64_t steps_left) {
     if (quiet_) return;
     const auto now = Clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();
     if (since < (tty_ ? 0.25 : 10.0)) return;
-    const double rate = static_cast<double>(sim.step_count() - last_step_) / since;
+    const double rate = static_cast<double>(executed - last_step_) / since;
     last_ = now;
-    last_step_ = sim.step_count();
+    last_step_ = executed;
     const auto& sg = sim.stress().sigma;
     const double pm = mean_stress_p(sg), qp = pm > 0 ? deviator_q(sg) / pm : 0.0;
     char eta[32] = "?";
-    if (steps_total_estimate > sim.step_count() && rate > 0)
-      std::snprintf(eta, sizeof eta, "%.0f s", (steps_total_estimate - sim.step_count()) / rate);
+    if (rate > 0) std::snprintf(eta, sizeof eta, "%.0f s", static_cast<double>(steps_left) / rate);
     char cycle[48] = "";
     if (!p.phase_label().empty()) std::snprintf(cycle, sizeof cycle, "cycle %d %s", p.cycle_number(), p.phase_label().c_str());
     std::fprintf(stderr, "%s%-24s %-17s step %9lld  eps_1 %+.4f%%  q/p %+.3f  p %7.1f kPa  %.2g p-steps/s  left ~%s%s",
@@ -67,11 +68,12 @@ int run(const RunOptions& o) {
   const std::string dir = o.out_dir;
   std::unique_ptr<Run> run;
   if (o.resume) {
+    if (!o.set.empty()) throw Error("--set changes a new run's scene; a resumed run keeps the scene it was written with");
     Run::ResumeOptions r;
     r.threads = o.threads;
     run = Run::resume(dir, r);
   } else {
-    Scene scene = load_scene(o.scene_path);
+    Scene scene = load_scene(o.scene_path, o.set);
     if (o.threads > 0) scene.threads = o.threads;
     run = std::make_unique<Run>(scene, dir);
   }
@@ -107,7 +109,8 @@ int run(const RunOptions& o) {
     };
   }
 
-  const std::int64_t total = estimated_steps(scene, 60000);
+  const RunEstimate estimate = estimate_run(scene, sim.particles(), sim.threads());
+  std::int64_t executed = 0, preparing = 0, shear_start = -1;
   std::signal(SIGINT, on_sigint);
   const auto t0 = Clock::now();
   const std::int64_t step0 = sim.step_count();
@@ -117,7 +120,20 @@ int run(const RunOptions& o) {
   try {
     while (!run->done()) {
       run->step();
+      ++executed;
       const std::int64_t step = sim.step_count();
+      const Stage* current = protocol.stage();
+      const bool shearing = current && current->is<CyclicShearStage>();
+      if (shearing && shear_start < 0) {
+        // the shear's first row (a resumed run started it before this process)
+        shear_start = step;
+        for (const auto& r : run->series())
+          if (r.stage == protocol.state().stage) {
+            shear_start = std::min(shear_start, r.step);
+            break;
+          }
+      }
+      if (!shearing) ++preparing;
       for (const auto& e : run->events())
         if (e.kind != ProtocolEvent::Kind::StageStart) progress.say("  " + e.text);
       const bool stages_done = o.stages >= 0 && protocol.state().stage >= o.stages && !run->done();
@@ -128,7 +144,8 @@ int run(const RunOptions& o) {
         progress.say("stopped at step " + std::to_string(step) + " with a checkpoint; continue with: ovallab run --resume " + dir);
         return g_interrupted.load() ? 130 : 0;
       }
-      progress.update(protocol, sim, total);
+      progress.update(protocol, sim, executed,
+                      estimated_steps_left(estimate, preparing, shearing, shearing ? step - shear_start : 0));
     }
   } catch (const Error& e) {
     for (const auto& ev : run->events()) progress.say("  " + ev.text);  // what the step found before it stopped

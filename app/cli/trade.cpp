@@ -275,7 +275,7 @@ int trade(const TradeOptions& o) {
   md << ". Cost: wall time of the whole run on " << (o.threads > 0 ? o.threads : base.threads)
      << " threads, measured run after run in one process.\n\n"
      << "| run | cost (s) | speed-up | q/p RMS | Z RMS | eps_v RMS | q/p at reversals | Z at reversals | energy residual "
-        "| prepared e, Z | verdict |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "| prepared e, Z, Z_mech (steps) | verdict |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& e : entries) {
     md << "| " << e.name << " | " << fmt("%.1f", e.cost_s) << " | " << fmt("%.2f", ref.cost_s / e.cost_s) << " | "
        << (e.kind == "reference" ? "-" : fmt("%.3g", e.err.qp_rms)) << " | "
@@ -283,11 +283,26 @@ int trade(const TradeOptions& o) {
        << (e.kind == "reference" ? "-" : fmt("%.3g", e.err.epsv_rms)) << " | "
        << (e.kind == "reference" ? "-" : fmt("%.3g", e.err.qp_reversal_max)) << " | "
        << (e.kind == "reference" ? "-" : fmt("%.3g", e.err.Z_reversal_max)) << " | " << fmt("%+.1e", e.residual) << " | "
-       << (e.prepared ? fmt("%.4f", e.prep.void_ratio) + ", " + fmt("%.3f", e.prep.Z) : std::string("as reference"))
+       << (e.prepared ? fmt("%.4f", e.prep.void_ratio) + ", " + fmt("%.3f", e.prep.Z) + ", " + fmt("%.3f", e.prep.Z_mech) +
+                            " (" + std::to_string(e.prep_steps) + ")"
+                      : std::string("as reference"))
        << " | " << e.verdict << " |\n";
   }
   md << "\nNoise floor: q/p RMS " << fmt("%.3g", fl.err.qp_rms) << ", Z RMS " << fmt("%.3g", fl.err.Z_rms) << ".";
-  if (o.seeds > 0) md << " Seed scatter: q/p RMS " << fmt("%.3g", scatter_qp) << ", Z RMS " << fmt("%.3g", scatter_Z) << ".";
+  if (o.seeds > 0) {
+    md << " Seed scatter: q/p RMS " << fmt("%.3g", scatter_qp) << ", Z RMS " << fmt("%.3g", scatter_Z) << ".";
+    // the prepared state over the reference and the seeds: mean and standard deviation
+    double n = 0, se = 0, se2 = 0, sz = 0, sz2 = 0, sm = 0, sm2 = 0;
+    for (const auto& e : entries)
+      if (e.kind == "reference" || e.kind == "seed") {
+        n += 1, se += e.prep.void_ratio, se2 += e.prep.void_ratio * e.prep.void_ratio;
+        sz += e.prep.Z, sz2 += e.prep.Z * e.prep.Z, sm += e.prep.Z_mech, sm2 += e.prep.Z_mech * e.prep.Z_mech;
+      }
+    const auto sd = [&](double s, double s2) { return std::sqrt(std::max(0.0, (s2 - s * s / n) / (n - 1))); };
+    md << " Prepared state over the reference and the seeds (mean, standard deviation): e " << fmt("%.4f", se / n)
+       << " +- " << fmt("%.4f", sd(se, se2)) << ", Z " << fmt("%.3f", sz / n) << " +- " << fmt("%.3f", sd(sz, sz2))
+       << ", Z_mech " << fmt("%.3f", sm / n) << " +- " << fmt("%.3f", sd(sm, sm2)) << ".";
+  }
   md << " A variant below the floor changes nothing measurable; one within the seed scatter changes no conclusion "
         "drawn from one sample.\n";
   write_file_atomic(dir + "/trade.md", md.str());

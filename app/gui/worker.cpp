@@ -202,7 +202,7 @@ void Worker::set_shear_parameter(Command::Kind kind, double value) {
   // a running shear stage takes the new settings now: resume() rebuilds its boundary control
   Protocol& protocol = e.run->protocol();
   const Stage* s = protocol.stage();
-  if (s && s->is<CyclicShearStage>() && protocol.state().started) protocol.resume(protocol.state());
+  if (s && s->is<CyclicShearStage>() && protocol.state().started) protocol.resume(protocol.state(), protocol.restart_points());
   post("set " + name + fmt(" = %g", value));
 }
 

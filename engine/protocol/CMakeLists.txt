@@ -9,6 +9,7 @@ add_custom_target(ovallab_version_header
 add_library(ovallab_protocol STATIC
   src/checkpoint.cpp
   src/compare.cpp
+  src/estimate.cpp
   src/import.cpp
   src/output.cpp
   src/protocol.cpp

@@ -1,6 +1,9 @@
 // The pair loop of a step: narrow phase, contact law and the stress, in one pass.
 #include <algorithm>
+#include <sstream>
 #include <type_traits>
+
+#include "ovallab/engine/error.h"
 
 #include "ovallab/engine/simulation.h"
 
@@ -32,6 +35,7 @@ void Simulation::contact_pass() {
   // the energy of a tangential spring is ft^2 / (2 kt)
   const double inv_kt = law.kt > 0.0 ? 1.0 / law.kt : 0.0, half_inv_kt = 0.5 * inv_kt;
   contact_energy_.assign(chunks, ContactEnergy{});
+  chunk_deep_.assign(chunks, -1);
   // raw pointers: a store through a byte pointer (touching, sliding) may alias anything, so
   // without them the compiler reloads every array's address after each such store
   const std::int32_t* __restrict pi = pairs_.i.data();
@@ -63,6 +67,7 @@ void Simulation::contact_pass() {
     constexpr bool kRect = decltype(rectangular_cell)::value;
     StressSum stress;
     ContactEnergy energy;
+    std::int32_t deep = -1;  // the first pair of the chunk that overlaps beyond the guard
     const std::size_t e_end = std::min(m, (c + 1) * kStressChunk);
     // two loops over each block of pairs: the geometry, then the contact law. Each pair's
     // work is one long chain (sqrt, division, then the law); split in two, each loop is
@@ -84,6 +89,8 @@ void Simulation::contact_pass() {
         g.overlap = -1.0;
         if (lx * lx + ly * ly < reach * reach)
           g = shape_contact(gi, hi.cos_t, hi.sin_t, gj, hj.cos_t, hj.sin_t, lx, ly, &arcs[e]);
+        // beyond half the smaller end radius the four-arc contact loses its meaning
+        if (g.overlap > 0.5 * std::min(gi.radius[0], gj.radius[0]) && deep < 0) deep = static_cast<std::int32_t>(e);
         lx_of[e] = lx;
         ly_of[e] = ly;
         overlap_of[e] = g.overlap;
@@ -141,6 +148,7 @@ void Simulation::contact_pass() {
     }
     stress_chunks_[c] = stress;
     contact_energy_[c] = energy;
+    chunk_deep_[c] = deep;
   };
   pool_->parallel_for(chunks, [&](std::size_t c0, std::size_t c1) {
     for (std::size_t c = c0; c < c1; ++c) {
@@ -148,6 +156,19 @@ void Simulation::contact_pass() {
       else chunk(std::false_type{}, c);
     }
   }, 2);
+  for (std::size_t c = 0; c < chunks; ++c) {
+    if (chunk_deep_[c] < 0) continue;
+    const auto e = static_cast<std::size_t>(chunk_deep_[c]);
+    const auto i = static_cast<std::size_t>(pi[e]), j = static_cast<std::size_t>(pj[e]);
+    const double r = std::min(geometry[i].radius[0], geometry[j].radius[0]);
+    std::ostringstream m;
+    m << "at step " << step_ << " grains " << i << " and " << j << " overlap by " << overlap_of[e] << " m, "
+      << overlap_of[e] / r << " of the smaller end radius " << r
+      << " m: beyond half of it the four-arc contact loses its meaning. The contacts are too soft for this "
+         "stress (overlaps are about p d / kn): raise kn_N_m or lower the stress; a blow-up looks the same: "
+         "reduce dt or the strain rate";
+    throw Error(m.str());
+  }
   stress_ = total_stress(stress_chunks_.data(), chunks, cell_);
   // the chunks in chunk order: the same bits for any thread count
   double elastic = 0.0;

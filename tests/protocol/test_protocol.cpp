@@ -3,9 +3,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/protocol.h"
+#include "ovallab/protocol/run.h"
 
 namespace ovallab {
 namespace {
@@ -192,6 +195,55 @@ TEST(Protocol, TrialRestartedBeforeTheFirstContactHasTheBitsOfARunFromTheGrid) {
   }
   EXPECT_EQ(sim2.step_count(), trial_end);
   EXPECT_EQ(state_hash(sim2), trial);
+}
+
+// A run stopped in a later trial and resumed from its checkpoint restarts its next trial from
+// the same saved state as the run never stopped (the checkpoint carries it): the same bits at
+// the end of the preparation, whichever state the trials restart from. (From the first contact
+// a lost restart state would cost only time: a trial from the grid has the same bits; from a
+// gas state of the network it would change the bits.)
+TEST(Protocol, ResumedPreparationRestartsItsTrialsFromTheSameState) {
+  int restarts = 0;
+  const double e0 = prepare(target_scene(0.0), &restarts);
+  for (const char* restart : {"first_contact", "network"}) {
+    SCOPED_TRACE(restart);
+    Scene scene = target_scene(e0 + 0.015);
+    auto& c0 = std::get<CompressionStage>(scene.stages[0].params);
+    c0.restart = restart;
+    c0.gas_strain_increment = 1e-4;  // as in the paper's scenes: a gas phase to save states in
+    const auto base = std::filesystem::temp_directory_path() / ("ovallab_prep_resume_" + std::string(restart));
+    std::filesystem::remove_all(base);
+    std::filesystem::create_directories(base);
+    std::uint64_t whole = 0;
+    std::int64_t whole_steps = 0;
+    {
+      ovallab::Run a(scene, (base / "a").string());
+      while (a.protocol().state().stage == 0) a.step();
+      whole = state_hash(a.sim());
+      whole_steps = a.sim().step_count();
+    }
+    {
+      ovallab::Run b(scene, (base / "b").string());
+      int seen = 0;
+      while (seen < 1 || b.sim().step_count() < b.protocol().restart_step() + 300) {
+        b.step();
+        for (const auto& e : b.events()) seen += e.kind == ProtocolEvent::Kind::Restart;
+      }
+      ASSERT_EQ(b.protocol().state().stage, 0);
+      b.write_checkpoint();
+    }
+    std::unique_ptr<ovallab::Run> c = ovallab::Run::resume((base / "b").string());
+    int later = 0;
+    while (c->protocol().state().stage == 0) {
+      c->step();
+      for (const auto& e : c->events()) later += e.kind == ProtocolEvent::Kind::Restart;
+    }
+    EXPECT_GE(later, 1);  // the resumed run did restart a trial
+    EXPECT_EQ(c->sim().step_count(), whole_steps);
+    EXPECT_EQ(state_hash(c->sim()), whole);
+    c.reset();
+    std::filesystem::remove_all(base);
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
 
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/output.h"
@@ -14,8 +15,8 @@
 namespace ovallab {
 namespace {
 
-constexpr char kMagic[8] = {'O', 'V', 'L', 'C', 'K', 'P', 'T', '4'};
-constexpr std::uint32_t kFormat = 4;
+constexpr char kMagic[8] = {'O', 'V', 'L', 'C', 'K', 'P', 'T', '5'};
+constexpr std::uint32_t kFormat = 5;
 
 struct Header {
   char magic[8];
@@ -73,9 +74,8 @@ void visit_stress(IO& io, C& c) {
 }
 
 // one field list for writing and reading, so the two cannot drift apart
-template <class IO, class C>
-void visit_checkpoint(IO& io, C& c) {
-  auto& e = c.engine;
+template <class IO, class E>
+void visit_snapshot(IO& io, E& e) {
   auto& s = e.state;
   for (auto* v : {&s.sx, &s.sy, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.torque})
     io.vec(*v);
@@ -97,6 +97,26 @@ void visit_checkpoint(IO& io, C& c) {
   io.pod(e.need_build);
   io.pod(e.evaluated);
   io.pod(e.energy);  // plain doubles
+}
+
+// a snapshot that may be absent: a flag byte, then the snapshot
+template <class IO, class O>
+void visit_optional(IO& io, O& o) {
+  std::uint8_t present = o.has_value() ? 1 : 0;
+  io.pod(present);
+  if (present > 1) throw Error("a checkpoint's restart flag is neither 0 nor 1 (a damaged checkpoint)");
+  if constexpr (!std::is_const_v<O>) {
+    if (present && !o.has_value()) o.emplace();
+  }
+  if (present) visit_snapshot(io, *o);
+}
+
+template <class IO, class C>
+void visit_checkpoint(IO& io, C& c) {
+  visit_snapshot(io, c.engine);
+  // a preparation trial restarts from these: without them a resumed run would restart elsewhere
+  visit_optional(io, c.restart.before_contact);
+  visit_optional(io, c.restart.before_network);
   io.pod(c.protocol);
   io.pod(c.series_bytes);
   io.pod(c.frames_written);
@@ -107,19 +127,20 @@ std::uint32_t crc_of(const char* data, std::size_t n) {
 }
 
 // every count and index of the state, so that a damaged checkpoint is refused, never run
-void check_structure(const Checkpoint& c, std::size_t n, std::size_t m, const std::string& path) {
+void check_structure(const Simulation::Snapshot& c, std::size_t n, const std::string& path) {
+  const std::size_t m = c.pairs.size();
   const auto bad = [&](const std::string& what) {
     throw Error(path + " is damaged: " + what + "; start the run again, or resume an earlier copy");
   };
-  const auto& s = c.engine.state;
+  const auto& s = c.state;
   for (const auto* v : {&s.sx, &s.sy, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.torque})
     if (v->size() != n) bad("a grain array does not have one entry per grain");
-  if (s.n_contacts.size() != n || c.engine.disp_x.size() != n || c.engine.disp_y.size() != n)
+  if (s.n_contacts.size() != n || c.disp_x.size() != n || c.disp_y.size() != n)
     bad("a grain array does not have one entry per grain");
   for (std::size_t p = 0; p < n; ++p)
     if (!std::isfinite(s.sx[p] + s.sy[p] + s.theta[p] + s.vx[p] + s.vy[p] + s.omega[p]) || s.n_contacts[p] < 0)
       bad("grain " + std::to_string(p) + " has a non-finite state");
-  const PairList& pr = c.engine.pairs;
+  const PairList& pr = c.pairs;
   bool sizes = pr.size() == m;
   PairList::for_each_history_array(pr, [&](const auto& v, auto) { sizes = sizes && v.size() == m; });
   PairList::for_each_result_array(pr, [&](const auto& v) { sizes = sizes && v.size() == m; });
@@ -152,9 +173,9 @@ void check_structure(const Checkpoint& c, std::size_t n, std::size_t m, const st
       }
     }
   }
-  const auto& H = c.engine.cell.H;
-  if (!H.allFinite() || !(H.determinant() > 0) || !c.engine.H_build.allFinite()) bad("the cell is degenerate");
-  if (c.engine.step < 0 || !(c.engine.time >= 0) || c.series_bytes < 0 || c.frames_written < 0) bad("a negative count");
+  const auto& H = c.cell.H;
+  if (!H.allFinite() || !(H.determinant() > 0) || !c.H_build.allFinite()) bad("the cell is degenerate");
+  if (c.step < 0 || !(c.time >= 0)) bad("a negative count");
 }
 
 // the protocol's indices against the scene the checkpoint is resumed with
@@ -240,9 +261,15 @@ Checkpoint read_checkpoint(const std::string& run_dir, const ParticleTable& part
   Checkpoint c;
   visit_checkpoint(r, c);
   if (r.at != r.size) throw Error(path + " is damaged: bytes after the last field");
-  check_structure(c, h.grains, h.pairs, path);
+  if (c.engine.pairs.size() != h.pairs) throw Error(path + " is damaged: the header and the payload count other pairs");
+  if (c.series_bytes < 0 || c.frames_written < 0) throw Error(path + " is damaged: a negative count");
+  for (Simulation::Snapshot* s : {&c.engine, c.restart.before_contact ? &*c.restart.before_contact : nullptr,
+                                  c.restart.before_network ? &*c.restart.before_network : nullptr}) {
+    if (!s) continue;
+    check_structure(*s, h.grains, path);
+    s->cell.set(s->cell.H);  // the inverse is derived, not stored
+  }
   if (scene) check_protocol(c.protocol, *scene, path);
-  c.engine.cell.set(c.engine.cell.H);  // the inverse is derived, not stored
   return c;
 }
 

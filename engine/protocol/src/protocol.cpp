@@ -8,6 +8,14 @@
 #include "ovallab/engine/error.h"
 
 namespace ovallab {
+namespace {
+// e rises by about 0.7 per unit of preparation friction near 0 (measured on the paper's three
+// samples: 0.68 for AR 1.43, 0.71 for AR 1.67), and the paper's samples need 0.004 to 0.008:
+// the first trial is at 0.005 above the stage's friction, since a frictionless trial is the
+// slowest of all (1.8e5 steps against 7e4 for AR 1.43: a frictionless packing creeps)
+constexpr double kVoidRatioPerFriction = 0.7;
+constexpr double kFirstPreparationFriction = 0.005;
+}  // namespace
 
 const Stage* Protocol::stage() const {
   if (state_.stage >= static_cast<int>(scene_.stages.size())) return nullptr;
@@ -105,19 +113,33 @@ std::string Protocol::summary() const {
   return buf;
 }
 
+bool Protocol::gas_now() const {
+  const Stage* s = stage();
+  const auto* c = s ? s->as<CompressionStage>() : nullptr;
+  if (!c || (!(c->gas_strain_increment > c->max_strain_increment) && c->gas_damping_coefficient < 0)) return false;
+  const double P = c->pressures_Pa[static_cast<std::size_t>(std::min<std::size_t>(static_cast<std::size_t>(state_.level),
+                                                                                   c->pressures_Pa.size() - 1))];
+  // a gas: fewer contacts than one per grain, or a stress below 1 % of the target
+  const double Z = 2.0 * static_cast<double>(sim_.stress().n_contacts) / static_cast<double>(sim_.particles().size());
+  return Z < 1.0 || mean_stress_p(sim_.stress().sigma) < 0.01 * P;
+}
+
 void Protocol::apply_compression_level() {
   const auto& c = *stage()->as<CompressionStage>();
   const double P = c.pressures_Pa[static_cast<std::size_t>(state_.level)];
+  const double cap = gas_ && c.gas_strain_increment > c.max_strain_increment ? c.gas_strain_increment : c.max_strain_increment;
   BoundaryControl bc;
-  bc.x = AxisControl::stress(P, c.max_strain_increment, c.servo_gain);
-  bc.y = AxisControl::stress(P, c.max_strain_increment, c.servo_gain);
+  bc.x = AxisControl::stress(P, cap, c.servo_gain);
+  bc.y = AxisControl::stress(P, cap, c.servo_gain);
   sim_.set_control(bc);
   state_.level_start_step = sim_.step_count();
 }
 
 void Protocol::apply_stage_settings() {
   const Stage* s = stage();
-  const double alpha = s->damping_coefficient >= 0 ? s->damping_coefficient : scene_.material.damping_coefficient;
+  gas_ = gas_now();  // from the state as it is: a resumed or restarted run takes the same cap
+  double alpha = s->damping_coefficient >= 0 ? s->damping_coefficient : scene_.material.damping_coefficient;
+  if (const auto* c = s->as<CompressionStage>(); c && gas_ && c->gas_damping_coefficient >= 0) alpha = c->gas_damping_coefficient;
   sim_.set_damping(scene_.material.damping, alpha);
   std::visit([&](const auto& k) { apply(k); }, s->params);
 }
@@ -144,7 +166,12 @@ void Protocol::begin_stage(std::vector<ProtocolEvent>& events) {
   state_.eps0_xx = sim_.strains().eps_xx;
   state_.eps0_yy = sim_.strains().eps_yy;
   state_.trial = 0;
-  if (const auto* c = stage()->as<CompressionStage>()) state_.trial_friction = c->friction;
+  if (const auto* c = stage()->as<CompressionStage>()) {
+    state_.trial_friction =
+        c->target_void_ratio > 0 ? std::min(c->max_preparation_friction, c->friction + kFirstPreparationFriction) : c->friction;
+    state_.mu_lo = state_.e_lo = state_.mu_hi = state_.e_hi = state_.slope = 0;
+    state_.last_moved = 0;
+  }
   apply_stage_settings();
   state_.level_start_step = sim_.step_count();
   events.push_back({ProtocolEvent::Kind::StageStart, "start " + stage_label()});
@@ -167,14 +194,26 @@ void Protocol::check(const CompressionStage& c, std::vector<ProtocolEvent>& even
   // a target-void-ratio stage keeps the last state no contact has touched yet (every velocity
   // still zero): its trials restart from there
   if (c.target_void_ratio > 0 && state_.trial == 0 && sim_.stress().n_contacts == 0 && sim_.energy().kinetic_J == 0.0)
-    before_contact_ = sim_.save();
+    restart_.before_contact = sim_.save();
+  // a gas state of the first trial, every 500 steps until the network forms
+  if (c.target_void_ratio > 0 && c.restart == "network" && state_.trial == 0 && state_.level == 0 && gas_ &&
+      sim_.step_count() % 500 == 0)
+    restart_.before_network = sim_.save();
+  if (gas_now() != gas_) {
+    // into or out of the gas: its cap and damping, or the stage's
+    const std::int64_t start = state_.level_start_step;
+    apply_stage_settings();
+    state_.level_start_step = start;
+  }
   const double P = c.pressures_Pa[static_cast<std::size_t>(state_.level)];
   const auto& st = sim_.stress();
   const bool at_stress = std::fabs(st.sigma(0, 0) / P - 1.0) < c.stress_tolerance &&
                          std::fabs(st.sigma(1, 1) / P - 1.0) < c.stress_tolerance;
   // the unbalanced force is an O(N) sum: only look when the stress is there
+  const bool last = state_.level + 1 == static_cast<int>(c.pressures_Pa.size());
+  const bool balance = last || c.equilibrium == "each";
   if (at_stress && sim_.step_count() % 20 == 0 &&
-      unbalanced_force_ratio(sim_.state(), st) < c.unbalanced_tolerance) {
+      (!balance || unbalanced_force_ratio(sim_.state(), st) < c.unbalanced_tolerance)) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%g kPa reached: ", P / 1e3);
     events.push_back({ProtocolEvent::Kind::LevelReached, buf + summary()});
@@ -198,7 +237,6 @@ void Protocol::check(const CompressionStage& c, std::vector<ProtocolEvent>& even
 
 namespace {
 
-constexpr double kVoidRatioPerFriction = 0.7;
 
 // the friction at which the chord through (mu_lo, e_lo) and (mu_hi, e_hi) meets the target
 double secant(double mu_lo, double e_lo, double mu_hi, double e_hi, double target) {
@@ -224,58 +262,47 @@ bool Protocol::next_trial(std::vector<ProtocolEvent>& events) {
     return false;
   };
   if (std::fabs(e - target) <= tol) return accept();
-  double next;
-  const bool bracketed = state_.e_hi > 0.0;  // a trial above the target is known
-  if (state_.trial == 0) {
-    // frictionless: the densest packing this preparation makes
-    state_.mu_lo = state_.trial_friction;
-    state_.e_lo = e;
-    if (e > target + tol) {
+  // the bracket: lo (e below the target) and hi (e above), each known once e_lo / e_hi > 0
+  const double mu = state_.trial_friction, mu_min = c.friction;
+  if (e > target) {
+    if (mu <= mu_min) {
       std::ostringstream m;
-      m << "target void ratio " << target << " is out of reach: the packing prepared with friction "
-        << state_.trial_friction << " is already looser (e = " << e
-        << ", " << summary() << ") and friction only loosens it; reachable e >= " << e
+      m << "target void ratio " << target << " is out of reach: the packing prepared with friction " << mu
+        << " is already looser (e = " << e << ", " << summary()
+        << ") and friction only loosens it; reachable e >= " << e
         << ". Lower target_void_ratio, or change the sample (size distribution, aspect ratio)";
       throw Error(m.str());
     }
-    // e rises by about 0.7 per unit of preparation friction near 0 (measured on the paper's
-    // three samples: 0.68 for AR 1.43, 0.71 for AR 1.67): the first guess
-    next = std::min(c.max_preparation_friction, state_.mu_lo + (target - e) / kVoidRatioPerFriction);
-  } else if (!bracketed && e < target) {
-    // still denser than the target: extrapolate along the chord from the last lower point,
-    // at most three times as far, and no further than the largest friction allowed
-    if (state_.trial_friction >= c.max_preparation_friction) {
+    if (state_.e_lo > 0 && state_.last_moved == 1) state_.e_lo = target - 0.5 * (target - state_.e_lo);  // Illinois
+    state_.mu_hi = mu;
+    state_.e_hi = e;
+    state_.last_moved = 1;
+  } else {
+    if (mu >= c.max_preparation_friction) {
       std::ostringstream m;
-      m << "target void ratio " << target << " is out of reach: preparation friction 0 .. "
-        << c.max_preparation_friction << " gives e from " << state_.e_lo << " to " << e
+      m << "target void ratio " << target << " is out of reach: preparation friction " << mu_min << " .. "
+        << c.max_preparation_friction << " gives e up to " << e
         << ". Raise max_preparation_friction or lower target_void_ratio";
       throw Error(m.str());
     }
-    const double mu0 = state_.mu_lo, e0 = state_.e_lo, mu1 = state_.trial_friction;
-    state_.mu_lo = mu1;
+    if (state_.e_hi > 0 && state_.last_moved == -1) state_.e_hi = target + 0.5 * (state_.e_hi - target);  // Illinois
+    const double mu0 = state_.mu_lo, e0 = state_.e_lo;
+    state_.mu_lo = mu;
     state_.e_lo = e;
-    const double slope = e > e0 && mu1 > mu0 ? (e - e0) / (mu1 - mu0) : kVoidRatioPerFriction;
-    next = std::min({c.max_preparation_friction, mu1 + (target - e) / slope, mu1 + 3.0 * (mu1 - mu0)});
-  } else if (!bracketed) {
-    // the first trial above the target: the bracket is found
-    state_.mu_hi = state_.trial_friction;
-    state_.e_hi = e;
+    state_.last_moved = -1;
+    if (e0 > 0 && e > e0 && mu > mu0) state_.slope = (e - e0) / (mu - mu0);
+  }
+  const double slope = state_.slope > 0 ? state_.slope : kVoidRatioPerFriction;
+  double next;
+  if (state_.e_lo > 0 && state_.e_hi > 0) {
+    // bracketed: e grows with the friction, steeply near 0; secant steps that keep the bracket
     next = secant(state_.mu_lo, state_.e_lo, state_.mu_hi, state_.e_hi, target);
+  } else if (state_.e_lo > 0) {
+    // still denser than the target: up along the slope, at most three times as far
+    next = std::min({c.max_preparation_friction, mu + (target - e) / slope, mu_min + 3.0 * (mu - mu_min) + 1e-3});
   } else {
-    // e grows with the preparation friction, steeply near 0: keep the bracket around the
-    // target and step by the secant (Illinois: a bracket end kept twice counts half)
-    if (e < target) {
-      if (state_.last_moved == -1) state_.e_hi = target + 0.5 * (state_.e_hi - target);
-      state_.mu_lo = state_.trial_friction;
-      state_.e_lo = e;
-      state_.last_moved = -1;
-    } else {
-      if (state_.last_moved == 1) state_.e_lo = target - 0.5 * (target - state_.e_lo);
-      state_.mu_hi = state_.trial_friction;
-      state_.e_hi = e;
-      state_.last_moved = 1;
-    }
-    next = secant(state_.mu_lo, state_.e_lo, state_.mu_hi, state_.e_hi, target);
+    // looser than the target: down along the slope, to the frictionless packing at the least
+    next = std::max(mu_min, mu - (e - target) / slope);
   }
   if (state_.trial + 1 >= c.max_trials) {
     std::ostringstream m;
@@ -286,7 +313,7 @@ bool Protocol::next_trial(std::vector<ProtocolEvent>& events) {
   // start again with the next friction, from the last state before the first contact: up to
   // there friction plays no part, so the trial has the bits of one run from the initial sample
   ProtocolState keep = state_;
-  sim_.restore(before_contact_ ? *before_contact_ : initial_);
+  sim_.restore(restart_.before_network ? *restart_.before_network : restart_.before_contact ? *restart_.before_contact : initial_);
   restart_step_ = sim_.step_count();
   state_ = keep;
   ++state_.trial;
@@ -294,8 +321,9 @@ bool Protocol::next_trial(std::vector<ProtocolEvent>& events) {
   state_.level = 0;
   state_.level_start_step = restart_step_;
   apply_stage_settings();
-  std::snprintf(buf, sizeof buf, "restart from step %lld (before the first contact) with preparation friction %.4f",
-                static_cast<long long>(restart_step_), next);
+  std::snprintf(buf, sizeof buf, "restart from step %lld (%s) with preparation friction %.4f",
+                static_cast<long long>(restart_step_),
+                restart_.before_network ? "a gas state before the contact network formed" : "before the first contact", next);
   events.push_back({ProtocolEvent::Kind::Restart, buf});
   return true;
 }
@@ -337,8 +365,9 @@ void Protocol::check(const CyclicShearStage& c, std::vector<ProtocolEvent>& even
   sim_.set_control(bc);
 }
 
-void Protocol::resume(const ProtocolState& s) {
+void Protocol::resume(const ProtocolState& s, RestartPoints restart) {
   state_ = s;
+  restart_ = std::move(restart);
   labels_ = current_labels();
   const Stage* st = stage();
   if (!st || !state_.started) return;

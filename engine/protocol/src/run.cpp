@@ -45,9 +45,9 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, const ResumeOptions& op
   if (options.write)
     for (const auto& e : fs::recursive_directory_iterator(dir))
       if (e.path().extension() == ".tmp") fs::remove(e.path());
-  const Checkpoint c = read_checkpoint(dir, run->sim_->particles(), run->scene_.get());
+  Checkpoint c = read_checkpoint(dir, run->sim_->particles(), run->scene_.get());
   run->sim_->restore(c.engine);
-  run->protocol_->resume(c.protocol);
+  run->protocol_->resume(c.protocol, std::move(c.restart));
   run->frames_ = c.frames_written;
   run->first_step_ = c.engine.step;
   // the rows up to the checkpoint; rows written after it are taken again
@@ -131,6 +131,7 @@ void Run::finish() {
 Checkpoint Run::checkpoint_now() const {
   Checkpoint c;
   c.engine = sim_->save();
+  c.restart = protocol_->restart_points();
   c.protocol = protocol_->state();
   c.frames_written = frames_;
   if (writer_) {

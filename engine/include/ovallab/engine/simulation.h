@@ -173,6 +173,7 @@ class Simulation {
   };
   std::vector<ContactEnergy> contact_energy_;  // the contact pass's, per chunk
   std::vector<double> chunk_damping_;          // the grain pass's, per chunk
+  std::vector<std::int32_t> chunk_deep_;       // the contact pass's first too deep contact, per chunk
   EnergyBudget energy_;
   bool energy_started_ = false;
   double max_radius_ = 0;          // largest bounding radius (m)

@@ -38,6 +38,7 @@ void write_manifest(const std::string& run_dir, const Scene& scene, const Simula
 
 struct Checkpoint {
   Simulation::Snapshot engine;
+  RestartPoints restart;  // where the next preparation trial would start from
   ProtocolState protocol;
   std::int64_t series_bytes = 0;  // length of series.csv when it was taken
   std::int64_t frames_written = 0;

@@ -27,10 +27,11 @@ struct ProtocolState {
   std::int32_t last_moved = 0;  // the bracket end moved last (-1 low, 1 high); it also fills the
                                 // padding, so raw-byte checkpoints are deterministic
   double trial_friction = 0;
-  double mu_lo = 0, e_lo = 0, mu_hi = 0, e_hi = 0;
+  double mu_lo = 0, e_lo = 0, mu_hi = 0, e_hi = 0;  // e > 0: that end of the bracket is known
+  double slope = 0;  // de/dmu learnt from two trials below the target (0: not yet)
 };
 // checkpoints write it as raw bytes: no padding allowed
-static_assert(sizeof(ProtocolState) == 6 * 4 + 8 + 2 * 8 + 2 * 4 + 5 * 8);
+static_assert(sizeof(ProtocolState) == 6 * 4 + 8 + 2 * 8 + 2 * 4 + 6 * 8);
 
 // What a step belonged to: the stage, phase and cycle it ran in (a reversal or a stage end at
 // that step switches the protocol only after it), and the strains that stage counts from.
@@ -50,6 +51,12 @@ struct ProtocolEvent {
   std::string text;
 };
 
+// The states a target-void-ratio trial restarts from (none outside such a stage)
+struct RestartPoints {
+  std::optional<Simulation::Snapshot> before_contact;  // the last state before the first contact
+  std::optional<Simulation::Snapshot> before_network;  // a late gas state of the first trial
+};
+
 class Protocol {
  public:
   // sim must be in its initial state (target void ratio trials restart from it)
@@ -62,7 +69,8 @@ class Protocol {
 
   const ProtocolState& state() const { return state_; }
   // restores a checkpointed state and re-applies its stage's friction and boundary control
-  void resume(const ProtocolState& s);
+  void resume(const ProtocolState& s, RestartPoints restart = {});
+  const RestartPoints& restart_points() const { return restart_; }
   // the step a preparation trial restarted from at the last Restart event (rows up to it stay)
   std::int64_t restart_step() const { return restart_step_; }
   const Stage* stage() const;
@@ -100,7 +108,9 @@ class Protocol {
   Simulation& sim_;
   ProtocolState state_;
   Simulation::Snapshot initial_;
-  std::optional<Simulation::Snapshot> before_contact_;  // the last state before the first contact
+  RestartPoints restart_;
+  bool gas_ = false;                                    // the servo runs at the gas cap
+  bool gas_now() const;                                 // the state is a gas (stress < 1 % of the target)
   std::int64_t restart_step_ = 0;
   StepLabels labels_;
 };

@@ -24,7 +24,14 @@ struct CompressionStage {
   double friction = 0.0;               // frictionless preparation, as in the paper
   double stress_tolerance = 0.01;      // relative error of sxx and syy at equilibrium
   double unbalanced_tolerance = 0.01;  // unbalanced-force ratio at equilibrium
+  // "each": equilibrium (stress and unbalanced force) at every pressure; "last": the earlier
+  // pressures need only their stress, equilibrium is waited for at the last one
+  std::string equilibrium = "each";
   double max_strain_increment = 2e-5;  // servo cap (per step)
+  // the cap in a gas of grains (fewer contacts than one per grain, or a stress below 1 % of
+  // the target), far from jamming (0: the same cap)
+  double gas_strain_increment = 0.0;
+  double gas_damping_coefficient = -1.0;  // the damping coefficient in a gas (< 0: the stage's)
   double servo_gain = 0.2;
   std::int64_t max_steps = 2000000;    // per pressure; reaching it is an error
   // preparation to a target void ratio at the last pressure (0: off), first stage only: the
@@ -35,6 +42,10 @@ struct CompressionStage {
   double void_ratio_tolerance = 5e-4;
   double max_preparation_friction = 0.5;
   int max_trials = 10;
+  // where a trial restarts: "first_contact", the last state before any contact (the bits of a
+  // run from the initial sample), or "network", the last gas state before the contact network
+  // forms (the last gas state, saved every 500 steps; its collisions had the first trial's friction)
+  std::string restart = "first_contact";
 };
 
 struct CyclicShearStage {

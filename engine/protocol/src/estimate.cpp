@@ -1,0 +1,92 @@
+#include "ovallab/protocol/estimate.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ovallab/engine/measures.h"
+
+namespace ovallab {
+namespace {
+
+// Measured on this project's scenes (bench/paper.sh and the quick scene, 2 cores):
+// - a compression from the sparse grid is a gas (Z < 1) down to e ~ 0.25, then jams;
+// - after jamming a trial settles for about 11 000 steps when equilibrium is waited for at the
+//   last pressure only, and about 35 000 per pressure when at each one (frictionless trials
+//   creep for 1e5+ steps);
+// - a target void ratio takes 3 trials (2 to 5 seen), the later ones from the first's gas
+//   state when restart = "network";
+// - the engine runs dense ovals at 1.15e7 particle-steps/s per thread once a thread has 2048
+//   grains or more (fewer run on one thread), the preparation at 0.6 of that (its gas rebuilds
+//   the neighbour lists often).
+constexpr double kGasEndVoidRatio = 0.25;
+constexpr double kSettleLastSteps = 11000, kSettleEachSteps = 35000;
+constexpr double kTrials = 3;
+constexpr double kRatePerThread = 1.15e7, kGrainsPerThread = 2048, kPreparationRate = 0.6;
+
+}  // namespace
+
+double RunEstimate::seconds() const {
+  return static_cast<double>(grains) * (static_cast<double>(shear_steps) / shear_rate +
+                                        static_cast<double>(preparation_steps) / preparation_rate);
+}
+double RunEstimate::seconds_low() const {
+  return static_cast<double>(grains) * (static_cast<double>(shear_steps) / shear_rate +
+                                        static_cast<double>(preparation_low) / preparation_rate);
+}
+double RunEstimate::seconds_high() const {
+  return static_cast<double>(grains) * (static_cast<double>(shear_steps) / shear_rate +
+                                        static_cast<double>(preparation_high) / preparation_rate);
+}
+
+RunEstimate estimate_run(const Scene& scene, const ParticleTable& particles, int threads) {
+  RunEstimate r;
+  r.grains = static_cast<std::int64_t>(particles.size());
+  const double used = std::clamp(static_cast<double>(particles.size()) / kGrainsPerThread, 1.0, static_cast<double>(std::max(1, threads)));
+  r.shear_rate = kRatePerThread * used;
+  r.preparation_rate = kPreparationRate * r.shear_rate;
+  r.shear_steps = estimated_steps(scene, 0);
+  // the void ratio of the initial sample
+  double e0 = 0.0;
+  {
+    const Sample s = build_sample(scene);
+    e0 = void_ratio(s.cell, s.particles);
+  }
+  double prep = 0, low = 0, high = 0;
+  for (const auto& st : scene.stages) {
+    const auto* c = st.as<CompressionStage>();
+    if (!c) continue;
+    const double e_final = c->target_void_ratio > 0 ? c->target_void_ratio : 0.12;
+    const double gas_cap = c->gas_strain_increment > c->max_strain_increment ? c->gas_strain_increment : c->max_strain_increment;
+    // natural strain per axis of an isotropic compression from e_a to e_b: ln((1+e_a)/(1+e_b)) / 2
+    const auto strain = [](double ea, double eb) { return ea > eb ? 0.5 * std::log((1 + ea) / (1 + eb)) : 0.0; };
+    const double gas = strain(e0, kGasEndVoidRatio) / gas_cap;
+    const double dense = strain(std::min(e0, kGasEndVoidRatio), e_final) / c->max_strain_increment;
+    const double settle = c->equilibrium == "last" ? kSettleLastSteps : kSettleEachSteps * static_cast<double>(c->pressures_Pa.size());
+    const double trial = dense + settle;
+    if (c->target_void_ratio > 0) {
+      const double first_gas = gas, later_gas = c->restart == "network" ? 0.0 : gas;
+      prep += first_gas + trial + (kTrials - 1) * (later_gas + trial);
+      low += first_gas + trial + 1 * (later_gas + trial);
+      high += first_gas + trial + 4 * (later_gas + trial);
+      r.trials = kTrials;
+    } else {
+      prep += gas + trial;
+      low += gas + 0.6 * trial;
+      high += gas + 2.0 * trial;
+    }
+    e0 = e_final;  // a later compression stage starts dense
+  }
+  r.preparation_steps = static_cast<std::int64_t>(std::llround(prep));
+  r.preparation_low = static_cast<std::int64_t>(std::llround(low));
+  r.preparation_high = static_cast<std::int64_t>(std::llround(high));
+  return r;
+}
+
+std::int64_t estimated_steps_left(const RunEstimate& e, std::int64_t preparation_done_steps, bool in_shear,
+                                  std::int64_t shear_steps_done) {
+  const std::int64_t shear_left = std::max<std::int64_t>(0, e.shear_steps - shear_steps_done);
+  if (in_shear) return shear_left;
+  return shear_left + std::max(e.preparation_steps / 10, e.preparation_steps - preparation_done_steps);
+}
+
+}  // namespace ovallab

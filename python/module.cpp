@@ -1,0 +1,375 @@
+// The Python module: the same engine and protocol as the CLI (ovallab::Run), no second
+// implementation. Grain state arrays are numpy views of the engine's own arrays (no copy; the
+// run is kept alive by them); arrays the engine does not store as such (world positions,
+// shapes, contacts, the series) are copies.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+#include <variant>
+
+#include "frame_builder.h"
+#include "ovallab/engine/error.h"
+#include "ovallab/protocol/estimate.h"
+#include "ovallab/protocol/run.h"
+#include "ovallab/protocol/schema.h"
+#ifdef OVALLAB_HAVE_RENDER
+#include "ovallab/render/osmesa_context.h"
+#include "ovallab/render/renderer.h"
+#endif
+
+namespace py = pybind11;
+using namespace ovallab;
+
+namespace {
+
+// a Python value (from a dict) as TOML, for the scene reader: the same keys, the same checks
+using TomlValue = std::variant<bool, std::int64_t, double, std::string, toml::table, toml::array>;
+TomlValue to_toml(const py::handle& v, const std::string& where);
+
+toml::table dict_to_table(const py::dict& d, const std::string& where) {
+  toml::table t;
+  for (const auto& [k, v] : d) {
+    const std::string key = py::str(k);
+    std::visit([&](auto&& x) { t.insert(key, std::move(x)); }, to_toml(v, where + "." + key));
+  }
+  return t;
+}
+
+TomlValue to_toml(const py::handle& v, const std::string& where) {
+  if (py::isinstance<py::bool_>(v)) return v.cast<bool>();
+  if (py::isinstance<py::int_>(v)) return v.cast<std::int64_t>();
+  if (py::isinstance<py::float_>(v)) return v.cast<double>();
+  if (py::isinstance<py::str>(v)) return v.cast<std::string>();
+  if (py::isinstance<py::dict>(v)) return dict_to_table(v.cast<py::dict>(), where);
+  if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
+    toml::array a;
+    for (const auto& e : v.cast<py::sequence>()) std::visit([&](auto&& x) { a.push_back(std::move(x)); }, to_toml(e, where));
+    return a;
+  }
+  throw Error(where + ": a " + std::string(py::str(v.get_type())) + " is not a scene value (numbers, strings, booleans, lists and dicts)");
+}
+
+py::object toml_to_py(const toml::node& n) {
+  if (auto v = n.value_exact<bool>()) return py::bool_(*v);
+  if (auto v = n.value_exact<std::int64_t>()) return py::int_(*v);
+  if (auto v = n.value_exact<double>()) return py::float_(*v);
+  if (auto v = n.value_exact<std::string>()) return py::str(*v);
+  if (const auto* a = n.as_array()) {
+    py::list l;
+    for (const auto& e : *a) l.append(toml_to_py(e));
+    return l;
+  }
+  py::dict d;
+  for (const auto& [k, v] : *n.as_table()) d[py::str(std::string(k.str()))] = toml_to_py(v);
+  return d;
+}
+
+Scene scene_from_dict(const py::dict& d) {
+  std::ostringstream text;
+  text << dict_to_table(d, "scene");
+  return parse_scene(text.str(), "<dict>");
+}
+
+py::dict scene_dict(const Scene& s) { return toml_to_py(toml::parse(scene_to_toml(s))).cast<py::dict>(); }
+
+// a view of an engine array, kept alive by its owner
+template <class T>
+py::array_t<T> view(std::vector<T>& v, py::handle owner) {
+  return py::array_t<T>({static_cast<py::ssize_t>(v.size())}, {static_cast<py::ssize_t>(sizeof(T))}, v.data(), owner);
+}
+
+template <class T>
+py::array_t<T> copy(const std::vector<T>& v) {
+  py::array_t<T> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+py::dict series_dict(const std::vector<SeriesRow>& rows) {
+  py::dict d;
+  for (const auto& c : series_table()) {
+    std::visit(
+        [&](auto m) {
+          using T = std::decay_t<decltype(std::declval<SeriesRow>().*m)>;
+          if constexpr (std::is_same_v<T, std::string>) {
+            py::list l;
+            for (const auto& r : rows) l.append(r.*m);
+            d[c.name] = l;
+          } else {
+            using A = std::conditional_t<std::is_same_v<T, double>, double, std::int64_t>;
+            py::array_t<A> a(static_cast<py::ssize_t>(rows.size()));
+            for (std::size_t k = 0; k < rows.size(); ++k) a.mutable_data()[k] = static_cast<A>(rows[k].*m);
+            d[c.name] = a;
+          }
+        },
+        c.member);
+  }
+  return d;
+}
+
+// a DataFrame when pandas is installed, else the dict of arrays
+py::object series_object(const std::vector<SeriesRow>& rows) {
+  py::dict d = series_dict(rows);
+  try {
+    return py::module_::import("pandas").attr("DataFrame")(d);
+  } catch (const py::error_already_set&) {
+    return d;
+  }
+}
+
+py::dict contacts_dict(const Simulation& sim) {
+  const PairList& pr = sim.pairs();
+  std::vector<std::int32_t> i, j;
+  std::vector<double> lx, ly, nx, ny, fn, ft, overlap;
+  std::vector<std::uint8_t> sliding;
+  for (std::size_t e = 0; e < pr.size(); ++e) {
+    if (!pr.touching[e]) continue;
+    i.push_back(pr.i[e]), j.push_back(pr.j[e]);
+    lx.push_back(pr.lx[e]), ly.push_back(pr.ly[e]), nx.push_back(pr.nx[e]), ny.push_back(pr.ny[e]);
+    fn.push_back(pr.fn[e]), ft.push_back(pr.ft[e]), overlap.push_back(pr.overlap[e]);
+    sliding.push_back(pr.sliding[e]);
+  }
+  py::dict d;
+  d["i"] = copy(i), d["j"] = copy(j), d["branch_x"] = copy(lx), d["branch_y"] = copy(ly);
+  d["nx"] = copy(nx), d["ny"] = copy(ny), d["fn"] = copy(fn), d["ft"] = copy(ft), d["overlap"] = copy(overlap);
+  d["sliding"] = copy(sliding);
+  return d;
+}
+
+py::array_t<double> matrix(const Eigen::Matrix2d& m) {
+  py::array_t<double> a({2, 2});
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 2; ++c) a.mutable_at(r, c) = m(r, c);
+  return a;
+}
+
+bool event_seen(const std::vector<ProtocolEvent>& events, const std::string& what) {
+  for (const auto& e : events) {
+    if (what == "reversal" && e.kind == ProtocolEvent::Kind::Reversal) return true;
+    if (what == "stage_end" && e.kind == ProtocolEvent::Kind::StageEnd) return true;
+    if (what == "cycle_end" && e.kind == ProtocolEvent::Kind::CycleEnd) return true;
+  }
+  return false;
+}
+
+py::array_t<std::uint8_t> render_run(const Run& run, int width, int height, const std::string& layout) {
+#ifdef OVALLAB_HAVE_RENDER
+  if (width < 16 || height < 16 || width > 8192 || height > 8192) throw Error("render: width and height must be 16 .. 8192 pixels");
+  if (layout != "scene+plots" && layout != "scene") throw Error("render: layout is \"scene+plots\" or \"scene\", not \"" + layout + "\"");
+  static std::unique_ptr<render::OsmesaContext> context;
+  static std::unique_ptr<render::Renderer> renderer;
+  static int cw = 0, ch = 0;
+  if (!context || cw != width || ch != height) {
+    renderer.reset();
+    context = std::make_unique<render::OsmesaContext>(width, height);
+    context->make_current();
+    renderer = std::make_unique<render::Renderer>(render::OsmesaContext::loader());
+    cw = width, ch = height;
+  }
+  context->make_current();
+  render::RenderSettings s;
+  s.layout = layout == "scene" ? render::Layout::Scene : render::Layout::ScenePlots;
+  renderer->draw(frame_from_run(run), s, width, height);
+  const std::vector<std::uint8_t> rgba = context->read_pixels();
+  py::array_t<std::uint8_t> img({height, width, 3});
+  auto out = img.mutable_unchecked<3>();
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      for (int c = 0; c < 3; ++c) out(y, x, c) = rgba[(static_cast<std::size_t>(y) * width + x) * 4 + c];
+  return img;
+#else
+  (void)run, (void)width, (void)height, (void)layout;
+  throw Error("this ovallab was built without the renderer (OVALLAB_RENDER=OFF): no frames");
+#endif
+}
+
+py::dict read_snapshot(const std::string& dir) {
+  // the snapshot's CSV files as dicts of float arrays, and cell.json as a dict
+  const auto csv = [](const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw Error("cannot open '" + path + "': is it a snapshot directory (snapshots/<step>)?");
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> names;
+    std::stringstream hs(line);
+    for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+    std::vector<std::vector<double>> cols(names.size());
+    int no = 1;
+    while (std::getline(in, line)) {
+      ++no;
+      std::stringstream ss(line);
+      std::size_t k = 0;
+      for (std::string c; std::getline(ss, c, ','); ++k) {
+        char* end = nullptr;
+        const double v = std::strtod(c.c_str(), &end);
+        if (k >= names.size() || *end != '\0') throw Error(path + ":" + std::to_string(no) + ": not a row of numbers");
+        cols[k].push_back(v);
+      }
+    }
+    py::dict d;
+    for (std::size_t k = 0; k < names.size(); ++k) d[py::str(names[k])] = copy(cols[k]);
+    return d;
+  };
+  py::dict d;
+  d["particles"] = csv(dir + "/particles.csv");
+  d["contacts"] = csv(dir + "/contacts.csv");
+  std::ifstream cj(dir + "/cell.json");
+  std::stringstream ss;
+  ss << cj.rdbuf();
+  d["cell"] = py::module_::import("json").attr("loads")(ss.str());
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_ovallab, m) {
+  m.doc() = "ovallab: DEM of oval grains in a periodic cell (the engine and protocol of the ovallab CLI)";
+  static py::exception<Error> error(m, "Error");
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const Error& e) {
+      error(e.what());
+    }
+  });
+  m.attr("__version__") = ovallab_version();
+  m.attr("commit") = ovallab_commit();
+
+  py::class_<Scene>(m, "Scene", "A scene: the sample, material, time step, stages and output")
+      .def(py::init([](const std::string& path, const std::vector<std::string>& overrides) {
+             return load_scene(path, overrides);
+           }),
+           py::arg("path"), py::arg("overrides") = std::vector<std::string>{},
+           "Reads a scene file; overrides are 'table.key=value' strings, as ovallab run --set")
+      .def_static("from_dict", &scene_from_dict, py::arg("scene"),
+                  "A scene from a dict with the scene file's keys: {'sample': {'columns': 8}, 'stage': [{...}]}")
+      .def("to_dict", &scene_dict, "The resolved scene, every default filled in (as ovallab info prints it)")
+      .def("to_toml", &scene_to_toml)
+      .def_readonly("name", &Scene::name)
+      .def_readonly("path", &Scene::path)
+      .def("estimate", [](const Scene& s) {
+        const Sample sample = build_sample(s);
+        const RunEstimate e = estimate_run(s, sample.particles, s.threads);
+        py::dict d;
+        d["shear_steps"] = e.shear_steps, d["preparation_steps"] = e.preparation_steps, d["seconds"] = e.seconds();
+        return d;
+      }, "The cost estimate of ovallab info (steps and seconds)");
+  m.def("keys", [] {
+    py::list l;
+    for (const auto& k : schema::keys()) {
+      py::dict d;
+      d["table"] = k.table, d["name"] = k.name, d["unit"] = k.unit, d["doc"] = k.doc, d["allowed"] = k.range_text();
+      l.append(d);
+    }
+    return l;
+  }, "Every scene key: table, name, unit, allowed range and meaning");
+
+  py::class_<Run>(m, "Run", "A run of a scene: its engine, protocol and series (the CLI's run driver)")
+      .def(py::init([](const Scene& s, const std::string& out) { return std::make_unique<Run>(s, out); }),
+           py::arg("scene"), py::arg("out") = std::string(),
+           "A new run; with out, it writes a run directory as ovallab run does")
+      .def_static("resume", [](const std::string& dir, bool write, int threads) {
+        Run::ResumeOptions o;
+        o.write = write;
+        o.threads = threads;
+        return Run::resume(dir, o);
+      }, py::arg("dir"), py::arg("write") = false, py::arg("threads") = 0,
+         "Continues the run in dir from its checkpoint (in memory unless write=True)")
+      .def("step", [](Run& r, std::int64_t n) {
+        py::gil_scoped_release release;
+        for (std::int64_t k = 0; k < n && !r.done(); ++k) r.step();
+      }, py::arg("n") = 1, "n protocol steps (fewer if the protocol ends)")
+      .def("until", [](Run& r, const std::string& what, std::int64_t max_steps) {
+        if (what != "reversal" && what != "stage_end" && what != "cycle_end" && what != "done")
+          throw Error("until(\"" + what + "\"): give \"reversal\", \"cycle_end\", \"stage_end\" or \"done\"");
+        py::gil_scoped_release release;
+        for (std::int64_t k = 0; k < max_steps && !r.done(); ++k) {
+          r.step();
+          if (event_seen(r.events(), what)) return true;
+        }
+        return r.done();
+      }, py::arg("event"), py::arg("max_steps") = std::int64_t{1} << 40,
+         "Steps until the event (reversal, cycle_end, stage_end, done); True when it came")
+      .def("save", &Run::save, py::arg("dir"), "A run directory of the current state, that ovallab run --resume continues")
+      .def("finish", &Run::finish, "The end of a run with a directory: last checkpoint, snapshot and manifest")
+      .def_property_readonly("done", &Run::done)
+      .def_property_readonly("step_count", [](const Run& r) { return r.sim().step_count(); })
+      .def_property_readonly("time", [](const Run& r) { return r.sim().time_s(); })
+      .def_property_readonly("scene", [](const Run& r) { return r.scene(); })
+      .def_property_readonly("stage", [](const Run& r) { return r.protocol().stage_label(); })
+      .def_property_readonly("phase", [](const Run& r) { return r.protocol().phase_label(); })
+      .def_property_readonly("cycle", [](const Run& r) { return r.protocol().cycle_number(); })
+      .def_property_readonly("events", [](const Run& r) {
+        py::list l;
+        for (const auto& e : r.events()) l.append(e.text);
+        return l;
+      }, "The protocol's messages of the last step")
+      // views of the engine's arrays: no copy, they follow the run as it steps
+      .def_property_readonly("sx", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().sx, self); },
+                             "fractional x positions (view)")
+      .def_property_readonly("sy", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().sy, self); })
+      .def_property_readonly("theta", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().theta, self); },
+                             "orientations of the long axis (rad, view)")
+      .def_property_readonly("vx", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().vx, self); },
+                             "fluctuating velocities at the half step (m/s, view)")
+      .def_property_readonly("vy", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().vy, self); })
+      .def_property_readonly("omega", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().omega, self); })
+      .def_property_readonly("fx", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().fx, self); },
+                             "net contact forces at the end of the last step (N, view)")
+      .def_property_readonly("fy", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().fy, self); })
+      .def_property_readonly("torque", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().torque, self); })
+      .def_property_readonly("n_contacts", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().n_contacts, self); })
+      .def("positions", [](const Run& r) {
+        const auto& st = r.sim().state();
+        py::array_t<double> a({static_cast<py::ssize_t>(st.size()), py::ssize_t{2}});
+        for (std::size_t p = 0; p < st.size(); ++p) {
+          const Eigen::Vector2d x = r.sim().cell().wrapped_position(st.sx[p], st.sy[p]);
+          a.mutable_at(p, 0) = x.x(), a.mutable_at(p, 1) = x.y();
+        }
+        return a;
+      }, "world positions wrapped into the cell (m, a copy: (N, 2))")
+      .def("shapes", [](const Run& r) {
+        const auto& sh = r.sim().particles().shape;
+        std::vector<double> a, b, re, rs;
+        for (const auto& s : sh) a.push_back(s.a), b.push_back(s.b), re.push_back(s.end_radius), rs.push_back(s.disk ? 0.0 : s.side_radius);
+        py::dict d;
+        d["a"] = copy(a), d["b"] = copy(b), d["r_end"] = copy(re), d["r_side"] = copy(rs);
+        d["mass"] = copy(r.sim().particles().mass_kg), d["inertia"] = copy(r.sim().particles().inertia_kg_m2);
+        return d;
+      }, "half-widths a, half-heights b, end and side arc radii, masses and inertias (copies)")
+      .def("contacts", [](const Run& r) { return contacts_dict(r.sim()); },
+           "the contacts: i, j, branch_x, branch_y (i to the image of j), nx, ny, fn, ft, overlap, sliding")
+      .def("series", [](const Run& r) { return series_object(r.series()); },
+           "the series so far: a pandas DataFrame when pandas is installed, else a dict of arrays")
+      .def("series_dict", [](const Run& r) { return series_dict(r.series()); })
+      .def_property_readonly("cell", [](const Run& r) { return matrix(r.sim().cell().H); }, "the cell matrix H (m)")
+      .def_property_readonly("stress", [](const Run& r) { return matrix(r.sim().stress().sigma); },
+                             "the Love-Weber stress (Pa, compression positive)")
+      .def("measure", [](const Run& r) { return series_dict({r.protocol().measure()}); }, "this instant as a series row")
+      .def("render", &render_run, py::arg("width") = 960, py::arg("height") = 540, py::arg("layout") = "scene+plots",
+           "a frame as an RGB numpy array (height, width, 3), drawn through OSMesa as the CLI's frames");
+
+  m.def("read_series", [](const std::string& path) { return series_object(read_series_file(path)); }, py::arg("path"),
+        "a series.csv written by ovallab run (a DataFrame with pandas, else a dict of arrays)");
+  m.def("read_run", [](const std::string& dir) {
+    py::dict d;
+    d["scene"] = scene_dict(load_scene(dir + "/scene.toml"));
+    d["series"] = series_object(read_series_file(dir + "/series.csv"));
+    py::list snaps;
+    if (std::filesystem::is_directory(dir + "/snapshots")) {
+      std::vector<long long> steps;
+      for (const auto& e : std::filesystem::directory_iterator(dir + "/snapshots")) steps.push_back(std::stoll(e.path().filename().string()));
+      std::sort(steps.begin(), steps.end());
+      for (long long s : steps) snaps.append(dir + "/snapshots/" + std::to_string(s));
+    }
+    d["snapshots"] = snaps;
+    return d;
+  }, py::arg("dir"), "a run directory: its resolved scene, its series and its snapshot directories");
+  m.def("read_snapshot", &read_snapshot, py::arg("dir"),
+        "a snapshot directory: particles and contacts as dicts of arrays, and cell.json");
+}
