@@ -6,6 +6,8 @@
 // CACHE_DIR keeps the prepared, sheared state (checkpoint.bin) so that repeated runs, say of
 // two builds in turn, skip the minute of preparation and time the same state. LAMMPS_DATA:
 // write that state of disks (AR 1) as a LAMMPS data file and stop, for bench/lammps.
+// OVALLAB_FAST_PATHS=0: time the general paths (four-arc contact for disks, general cell terms)
+// that EngineOptions::fast_paths replaces, to measure what each shortcut saves.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -85,13 +87,15 @@ int main(int argc, char** argv) {
               void_ratio(prep.cell(), prep.particles()));
   if (argc > 5) return write_lammps_data(argv[5], prep);
   const Simulation::Snapshot snap = prep.save();
-  std::printf("hardware threads: %u\n", std::thread::hardware_concurrency());
+  std::printf("hardware threads: %u%s\n", std::thread::hardware_concurrency(),
+              std::getenv("OVALLAB_FAST_PATHS") && std::string(std::getenv("OVALLAB_FAST_PATHS")) == "0" ? "; general paths only (OVALLAB_FAST_PATHS=0)" : "");
   std::vector<std::vector<double>> rates(2);
   std::int64_t builds[2] = {0, 0};
   for (int r = 0; r < repeats; ++r) {
     for (int threads : {1, 2}) {
       PackingSpec st = spec;
       st.threads = threads;
+      st.fast_paths = !(std::getenv("OVALLAB_FAST_PATHS") && std::string(std::getenv("OVALLAB_FAST_PATHS")) == "0");
       Simulation sim = compressing_packing(st);
       start_biaxial_shear(sim, st);
       sim.restore(snap);

@@ -60,8 +60,11 @@ int info(const std::string& path) {
               static_cast<long long>(est.preparation_steps), static_cast<long long>(est.preparation_low),
               static_cast<long long>(est.preparation_high),
               est.trials > 1 ? (", " + std::to_string(static_cast<int>(est.trials)) + " target-void-ratio trials").c_str() : "");
-  std::printf("run time        ~%.0f s (%.0f .. %.0f s) at ~%.2g particle-steps/s sheared, %.2g preparing\n", est.seconds(),
-              est.seconds_low(), est.seconds_high(), est.shear_rate, est.preparation_rate);
+  const double g = static_cast<double>(est.grains);
+  std::printf("run time        ~%.0f s (%.0f .. %.0f s): preparation ~%.0f s, shear ~%.0f s, at ~%.2g particle-steps/s "
+              "sheared, %.2g preparing\n", est.seconds(), est.seconds_low(), est.seconds_high(),
+              g * static_cast<double>(est.preparation_steps) / est.preparation_rate,
+              g * static_cast<double>(est.shear_steps) / est.shear_rate, est.shear_rate, est.preparation_rate);
   return 0;
 }
 

@@ -36,6 +36,10 @@ int main(int argc, char** argv) {
   r->add_option("--stages", run.stages, "stop with a checkpoint when this many stages are done (prepare once, shear later)");
   r->add_option("--set", run.set, "KEY=VALUE: change a scene key for this run, as table.key or stage.N.key "
                                   "(e.g. --set material.kn_N_m=5e7 --set stage.2.cycles=1); the run's scene.toml records it");
+  std::string run_preset;
+  r->add_option("--preset", run_preset, "fast, balanced or paper: measured settings over the scene's own (README, trade)")
+      ->check(CLI::IsMember({"none", "paper", "balanced", "fast"}))
+      ->each([&](const std::string& v) { run.set.insert(run.set.begin(), "preset=\"" + v + "\""); });
 
   ovallab::cli::TradeOptions trade;
   auto* t = app.add_subcommand("trade", "the speed/accuracy trade: each setting's cost and error against the scene, "

@@ -113,7 +113,6 @@ int run(const RunOptions& o) {
   std::int64_t executed = 0, preparing = 0, shear_start = -1;
   std::signal(SIGINT, on_sigint);
   const auto t0 = Clock::now();
-  const std::int64_t step0 = sim.step_count();
   progress.say("ovallab run: " + scene.name + " (" + std::to_string(sim.particles().size()) + " grains, dt " +
                std::to_string(sim.dt()) + " s = " + std::to_string(sim.dt() / sim.critical_step().dt_s) +
                " of critical, " + std::to_string(sim.threads()) + " threads) -> " + dir);
@@ -141,7 +140,10 @@ int run(const RunOptions& o) {
         if (stages_done) run->write_snapshot();
         run->write_checkpoint();
         if (recorder) recorder->wait();
-        progress.say("stopped at step " + std::to_string(step) + " with a checkpoint; continue with: ovallab run --resume " + dir);
+        char took[96];
+        std::snprintf(took, sizeof took, " (%lld steps stepped in %.1f s, trials included)", static_cast<long long>(executed),
+                      std::chrono::duration<double>(Clock::now() - t0).count());
+        progress.say("stopped at step " + std::to_string(step) + took + " with a checkpoint; continue with: ovallab run --resume " + dir);
         return g_interrupted.load() ? 130 : 0;
       }
       progress.update(protocol, sim, executed,
@@ -157,9 +159,10 @@ int run(const RunOptions& o) {
   if (recorder) recorder->wait();
   const double sec = std::chrono::duration<double>(Clock::now() - t0).count();
   char rate[160];
-  std::snprintf(rate, sizeof rate, "done: %lld steps in %.1f s, %.3g particle-steps/s",
-                static_cast<long long>(sim.step_count() - step0), sec,
-                static_cast<double>(sim.step_count() - step0) * static_cast<double>(sim.particles().size()) / sec);
+  // steps stepped, trials included (the step count restarts with each trial)
+  std::snprintf(rate, sizeof rate, "done: %lld steps stepped in %.1f s, %.3g particle-steps/s",
+                static_cast<long long>(executed), sec,
+                static_cast<double>(executed) * static_cast<double>(sim.particles().size()) / sec);
   progress.say(rate);
 
   if (o.figures && FrameRecorder::available()) {

@@ -74,6 +74,20 @@ void draw_controls(UiState& ui, Worker& worker, const Snapshot& snap) {
     if (ImGui::Button("Restart")) worker.send(cmd(K::Restart));
     ImGui::SameLine();
     if (ImGui::Button("Reload scene file")) worker.send(cmd(K::Reload));
+    // presets: measured settings over the file's own (README, the speed/accuracy trade)
+    static const char* kPresets[] = {"paper", "balanced", "fast"};
+    ImGui::SetNextItemWidth(120);
+    if (ImGui::BeginCombo("preset", "reload with...")) {
+      for (const char* name : kPresets)
+        if (ImGui::Selectable(name)) {
+          Command c = cmd(K::Reload);
+          c.path = name;
+          worker.send(c);
+        }
+      ImGui::EndCombo();
+    }
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("paper: 2e-7 strain per step; balanced and fast: fewer shear steps, errors within the seed scatter (README)");
   }
   // --- display
   if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -200,6 +214,19 @@ void draw_numbers(const Snapshot& snap, double window_fps) {
   row("sliding", "%.0f", double(r.n_sliding));
   row("inertial number", "%.2e", r.inertial_number);
   row("unbalanced", "%.2e", r.unbalanced);
+  // the energy budget: the accuracy measure that needs no reference run (README, trade)
+  ImGui::Separator();
+  ImGui::TextUnformatted("energy (J)");
+  row("  boundary work", "%.4g", r.work_J);
+  row("  elastic", "%.4g", r.elastic_J);
+  row("  kinetic", "%.4g", r.ke_J);
+  row("  friction", "%.4g", r.friction_J);
+  row("  damping", "%.4g", r.local_damping_J + r.dashpot_J + r.global_damping_J);
+  ImGui::TextUnformatted("  residual / work");
+  ImGui::SameLine(150);
+  const double res = std::fabs(r.energy_residual);
+  ImGui::TextColored(res < 1e-3 ? ImVec4(0.5f, 0.9f, 0.5f, 1) : res < 1e-2 ? ImVec4(1, 0.85f, 0.3f, 1) : ImVec4(1, 0.4f, 0.3f, 1),
+                     "%+.2e", r.energy_residual);
   ImGui::Separator();
   row("grains", "%.0f", double(p.n_particles));
   row("particle-steps/s", "%.3g", p.particle_steps_per_s);

@@ -234,10 +234,13 @@ void Worker::apply(const Command& c) {
         post("restarted " + e.loaded.name);
         break;
       case K::Reload: {
-        Scene fresh = load_scene(e.path);  // a bad file throws here and the run goes on
+        // a bad file throws here and the run goes on; a preset sets its keys over the file's
+        std::vector<std::string> preset;
+        if (!c.path.empty()) preset.push_back("preset=\"" + c.path + "\"");
+        Scene fresh = load_scene(e.path, preset);
         e.loaded = std::move(fresh);
         restart_engine(e.loaded);
-        post("reloaded " + e.path);
+        post("reloaded " + e.path + (c.path.empty() ? "" : " with preset " + c.path));
         break;
       }
       case K::SaveCheckpoint: {

@@ -29,7 +29,7 @@ struct Command {
     Step,               // count steps, then pause
     Speed,              // count steps per publish tick; 0 = as fast as possible
     Restart,            // the scene as loaded, from step 0
-    Reload,             // read the scene file again, then restart
+    Reload,             // read the scene file again, then restart; path = a preset, or empty
     SaveCheckpoint,     // path = run directory (checkpoint.bin, series.csv, manifest.json)
     OpenCheckpoint,     // path = run directory written by SaveCheckpoint or `ovallab run`
     // live parameters of the cyclic shear stage (safe: they only steer the boundary control)

@@ -12,6 +12,7 @@ add_library(ovallab_protocol STATIC
   src/estimate.cpp
   src/import.cpp
   src/output.cpp
+  src/presets.cpp
   src/protocol.cpp
   src/run.cpp
   src/scene.cpp

@@ -43,6 +43,9 @@ Simulation::Simulation(ParticleTable particles, ParticleState state, const Perio
   if (state_.size() != n) throw Error("internal: particle state and table sizes differ");
   critical_ = critical_time_step(particles_, material_);
   set_time_step(options.dt_s, options.force_unstable_dt);
+  fast_paths_ = options.fast_paths;
+  if (!fast_paths_)  // a disk as a four-arc oval whose end arc is the whole circle
+    for (auto& g : particles_.geometry) g.kind = ShapeKind::Oval;
   law_.kn = material_.kn_N_m;
   law_.kt = material_.kt_N_m;
   law_.friction = material_.friction;
@@ -251,7 +254,7 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
   const double* __restrict mass = particles_.mass_kg.data();
   const double* __restrict runaway2 = runaway2_.data();
   const double h00 = H_new_inv(0, 0), h01 = H_new_inv(0, 1), h10 = H_new_inv(1, 0), h11 = H_new_inv(1, 1);
-  const bool rectangular = h01 == 0.0 && h10 == 0.0;  // no bit changes without its zeros
+  const bool rectangular = fast_paths_ && h01 == 0.0 && h10 == 0.0;  // no bit changes without its zeros
   const auto chunk = [&](auto rectangular_cell, std::size_t c) {
     constexpr bool kRect = decltype(rectangular_cell)::value;
     double worst = 0.0, damped = 0.0;

@@ -177,7 +177,8 @@ void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& in) {
     }
   }
   // marked points, each label beside its point (left of it in the right third of the frame),
-  // moved down a row while it would overlap a label already written
+  // moved a row down or up, nearest first, while it would overlap a label already written or
+  // leave the frame
   std::vector<std::array<float, 4>> placed;  // x0, y0, x1, y1 of the labels
   for (const PlotMark& m : spec.marks) {
     const Point p{px(m.at.x), py(m.at.y)};
@@ -187,12 +188,17 @@ void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& in) {
     const float lfs = 0.8f * fs, w = canvas.text_width(m.label, lfs, true);
     const bool left = p.x > f.x + 0.66f * f.w;
     const float x0 = left ? p.x - 0.5f * fs - w : p.x + 0.5f * fs;
-    float y = p.y - 0.1f * fs;
-    for (int tries = 0; tries < 8; ++tries) {
+    const float y_first = p.y - 0.1f * fs;
+    float y = std::clamp(y_first, static_cast<float>(f.y) + lfs, static_cast<float>(f.y + f.h));
+    for (int k = 0; k < 17; ++k) {
+      const float yk = y_first + static_cast<float>((k + 1) / 2 * (k % 2 ? 1 : -1)) * 1.15f * lfs;
+      if (yk - lfs < f.y || yk > f.y + f.h) continue;
       bool clash = false;
-      for (const auto& r : placed) clash = clash || (x0 < r[2] && x0 + w > r[0] && y - lfs < r[3] && y > r[1]);
-      if (!clash) break;
-      y += 1.15f * lfs;
+      for (const auto& r : placed) clash = clash || (x0 < r[2] && x0 + w > r[0] && yk - lfs < r[3] && yk > r[1]);
+      if (!clash) {
+        y = yk;
+        break;
+      }
     }
     placed.push_back({x0, y - lfs, x0 + w, y});
     canvas.text(m.label, x0, y, lfs, ink, Align::Start, Align::End, false, true);

@@ -215,3 +215,30 @@ TEST(Scene, DirectoryOrFifoIsNotAScene) {
 
 }  // namespace
 }  // namespace ovallab
+
+namespace ovallab {
+namespace {
+
+double shear_increment(const Scene& s) { return s.stages.at(1).as<CyclicShearStage>()->strain_increment; }
+
+TEST(Scene, PresetFillsTheKeysTheFileDoesNotGive) {
+  const std::string given = "[[stage]]\ntype = \"compression\"\n[[stage]]\ntype = \"cyclic_shear\"\nstrain_increment = 3e-7\n";
+  EXPECT_EQ(shear_increment(parse_scene(std::string("preset = \"fast\"\n") + kStages, "p.toml")), 1e-6);
+  EXPECT_EQ(shear_increment(parse_scene(std::string("preset = \"balanced\"\n") + kStages, "p.toml")), 5e-7);
+  // the file's own value stays; a preset on the command line sets it over the file
+  EXPECT_EQ(shear_increment(parse_scene("preset = \"fast\"\n" + given, "p.toml")), 3e-7);
+  EXPECT_EQ(shear_increment(parse_scene(given, "p.toml", {"preset=\"fast\""})), 1e-6);
+  // and --set after the preset wins over both
+  EXPECT_EQ(shear_increment(parse_scene(given, "p.toml", {"preset=\"fast\"", "stage.2.strain_increment=4e-7"})), 4e-7);
+  // the resolved scene names the preset and reads back to the same values
+  const Scene s = parse_scene(given, "p.toml", {"preset=\"balanced\""});
+  const Scene again = parse_scene(scene_to_toml(s), "again.toml");
+  EXPECT_EQ(again.preset, "balanced");
+  EXPECT_EQ(shear_increment(again), 5e-7);
+  const std::string m = error_of(std::string("preset = \"fastest\"\n") + kStages);
+  EXPECT_NE(m.find("unknown preset 'fastest'"), std::string::npos) << m;
+  EXPECT_NE(m.find("balanced"), std::string::npos) << m;
+}
+
+}  // namespace
+}  // namespace ovallab

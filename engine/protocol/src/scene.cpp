@@ -1,4 +1,5 @@
 #include "ovallab/protocol/scene.h"
+#include "ovallab/protocol/presets.h"
 
 #include <cmath>
 #include <fstream>
@@ -124,6 +125,50 @@ void apply_override(toml::table& root, const std::string& o, const std::string& 
   }
 }
 
+// The preset named by an override (its keys over the file's values) or by the file (filling the
+// keys it does not give); a stage type in a preset's setting means every stage of that type.
+void apply_preset(toml::table& root, const std::vector<std::string>& overrides, const std::string& path) {
+  std::string name;
+  bool over = false;
+  for (const auto& o : overrides)
+    if (o.rfind("preset=", 0) == 0) {
+      toml::table t;
+      try {
+        t = toml::parse("v = " + o.substr(7));
+      } catch (const toml::parse_error&) {
+      }
+      const auto* v = t.get_as<std::string>("v");
+      if (!v) throw Error("override '" + o + "': give the preset's name in quotes, e.g. preset=\"fast\"");
+      name = v->get();
+      over = true;
+    }
+  if (!over)
+    if (const auto* v = root.get_as<std::string>("preset")) name = v->get();
+  if (name.empty() || name == "none") return;
+  const Preset* p = find_preset(name);
+  if (!p) {
+    std::string known;
+    for (const auto& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
+    throw Error(path + ": unknown preset '" + name + "'; give none or one of " + known);
+  }
+  const auto set = [&](toml::table& t, const PresetSetting& s) {
+    if (over || !t.contains(s.key)) t.insert_or_assign(s.key, *toml::parse("v = " + s.value).get("v"));
+  };
+  for (const auto& s : p->settings) {
+    if (schema::find(s.table, s.key) && s.table != "compression" && s.table != "cyclic_shear" && s.table != "stage") {
+      if (!root.contains(s.table)) root.insert(s.table, toml::table{});
+      if (auto* t = root[s.table].as_table()) set(*t, s);
+      continue;
+    }
+    if (auto* stages = root["stage"].as_array())
+      for (auto& n : *stages)
+        if (auto* t = n.as_table()) {
+          const auto* type = t->get_as<std::string>("type");
+          if (type && type->get() == s.table) set(*t, s);
+        }
+  }
+}
+
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
@@ -135,6 +180,7 @@ Scene parse_scene(const std::string& text, const std::string& path, const std::v
     m << path << ":" << e.source().begin.line << ": malformed TOML: " << e.description();
     throw Error(m.str());
   }
+  apply_preset(root, overrides, path);
   for (const auto& o : overrides) apply_override(root, o, path);
   Scene s;
   s.path = path;

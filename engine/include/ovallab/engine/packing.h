@@ -14,6 +14,7 @@ struct PackingSpec {
   double pressure_Pa = 1e5;            // the servo's isotropic target
   double max_strain_increment = 3e-5;  // the servo's cap per step
   int threads = 2;
+  bool fast_paths = true;              // EngineOptions::fast_paths
 };
 
 // The grid sample under the isotropic servo, not yet stepped.

@@ -34,6 +34,10 @@ struct EngineOptions {
   bool force_unstable_dt = false;  // run with dt above the critical step anyway
   int threads = 1;
   double skin_fraction = 0.3;      // Verlet skin as a fraction of the mean bounding radius
+  // the shortcuts the engine takes when a scene allows them: the disk-disk contact, and the
+  // rectangular cell's terms dropped in the contact pass and the drift. Off: every pair goes
+  // through the four-arc contact and every cell through the general terms (tests, bench)
+  bool fast_paths = true;
 };
 
 // Critical time step of the leapfrog: min over grains of sqrt(m / k) (translation) and
@@ -183,6 +187,7 @@ class Simulation {
   std::vector<double> disp_x_, disp_y_;  // fluctuating displacement since the last build
   Eigen::Matrix2d H_build_ = Eigen::Matrix2d::Identity();
   bool need_build_ = true;
+  bool fast_paths_ = true;  // EngineOptions::fast_paths
   bool evaluated_ = false;  // contacts, forces and stress are those of the current positions
   std::int64_t step_ = 0;
   double time_ = 0;

@@ -93,6 +93,7 @@ struct Scene {
   std::string name = "scene";
   std::uint64_t seed = 1;
   int threads = 2;
+  std::string preset = "none";  // presets.h: named settings that fill the keys not given
   GridSampleSpec sample;      // the paper's sparse grid
   std::string import_csv;     // or a packing from another code: id, x, y, theta, a, b[, r_end]
   double import_cell_x_m = 0, import_cell_y_m = 0;

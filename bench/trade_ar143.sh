@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The README's trade table: the paper's AR 1.43 sample, its first shear cycle (two reversals;
+# the three cycles cost three times as much and the first is where the variants differ most),
+# against the time step, the strain increment, the shear damping and the contact stiffness,
+# with the noise floor and 3 seeds. About 20 minutes on 2 cores.
+#   bash bench/trade_ar143.sh [OUT]    (default /tmp/trade_ar143)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-/tmp/trade_ar143}
+bin=${OVALLAB:-build/app/ovallab}
+mkdir -p "$out"
+scene=$out/ar143_1cycle.toml
+sed -e 's/^cycles = 3/cycles = 1/' -e 's/^name = "AR 1.43"/name = "AR 1.43, one cycle"/' \
+  assets/scenes/paper_ar143.toml > "$scene"
+grep -q '^cycles = 1' "$scene"
+"$bin" trade "$scene" --out "$out" --seeds 2 \
+  --vary time.dt_fraction=0.15,0.5,0.8 \
+  --vary stage.2.strain_increment=5e-7,1e-6,2e-6 \
+  --vary stage.2.damping_coefficient=0,0.2,0.5 \
+  --vary material.kn_N_m=2.5e7,5e7,2e8

@@ -1,0 +1,65 @@
+// Each shortcut the engine takes (EngineOptions::fast_paths) against the general path it
+// replaces: the rectangular cell's dropped terms give the same bits; the disk-disk contact
+// gives the four-arc contact's forces to round-off.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "helpers.h"
+#include "ovallab/engine/packing.h"
+
+namespace ovallab {
+namespace {
+
+Simulation copy_of(const Simulation& sim, bool fast_paths) {
+  EngineOptions o;
+  o.dt_s = sim.dt();
+  o.fast_paths = fast_paths;
+  Simulation s(sim.particles(), sim.state(), sim.cell(), sim.material(), o);
+  PackingSpec spec;
+  start_biaxial_shear(s, spec, 0.5, 2e-6);  // sheared: friction on, y strained, x at 100 kPa
+  return s;
+}
+
+TEST(FastPaths, RectangularCellShortcutKeepsEveryBit) {
+  const Simulation packed = test::dense_packing(8, 8, 1.43, 1e5);
+  Simulation fast = copy_of(packed, true), general = copy_of(packed, false);
+  fast.run(3000);
+  general.run(3000);
+  ASSERT_GT(fast.stress().n_contacts, 50);
+  ASSERT_GT(fast.stress().n_sliding, 0) << "friction is exercised";
+  EXPECT_EQ(fast.state().sx, general.state().sx);
+  EXPECT_EQ(fast.state().theta, general.state().theta);
+  EXPECT_EQ(fast.state().vx, general.state().vx);
+  EXPECT_EQ(fast.pairs().ft, general.pairs().ft);
+  EXPECT_EQ(fast.cell().H, general.cell().H);
+  EXPECT_EQ(fast.stress().sigma, general.stress().sigma);
+}
+
+TEST(FastPaths, DiskContactIsTheFourArcContactOfACircle) {
+  const Simulation packed = test::dense_packing(8, 8, 1.0, 1e5);
+  Simulation fast = copy_of(packed, true), general = copy_of(packed, false);
+  ASSERT_EQ(fast.particles().geometry[0].kind, ShapeKind::Disk);
+  ASSERT_EQ(general.particles().geometry[0].kind, ShapeKind::Oval) << "the general path is the four-arc contact";
+  fast.evaluate();
+  general.evaluate();
+  ASSERT_EQ(fast.stress().n_contacts, general.stress().n_contacts);
+  ASSERT_GT(fast.stress().n_contacts, 50);
+  double fmax = 0;
+  for (double f : fast.state().fx) fmax = std::max(fmax, std::fabs(f));
+  for (std::size_t p = 0; p < fast.state().size(); ++p) {
+    EXPECT_NEAR(fast.state().fx[p], general.state().fx[p], 1e-9 * fmax) << "grain " << p;
+    EXPECT_NEAR(fast.state().fy[p], general.state().fy[p], 1e-9 * fmax) << "grain " << p;
+    // torques come of the tangential forces alone (a circle's normal passes through its centre)
+    EXPECT_NEAR(fast.state().torque[p], general.state().torque[p], 1e-9 * fmax * 3e-3) << "grain " << p;
+  }
+  EXPECT_NEAR(fast.stress().sigma(0, 0), general.stress().sigma(0, 0), 1e-9 * std::fabs(fast.stress().sigma(0, 0)));
+  EXPECT_NEAR(fast.stress().sigma(1, 1), general.stress().sigma(1, 1), 1e-9 * std::fabs(fast.stress().sigma(1, 1)));
+  // and sheared on, step by step, the two stay within round-off of each other for a while
+  fast.run(500);
+  general.run(500);
+  EXPECT_NEAR(fast.stress().sigma(1, 1), general.stress().sigma(1, 1), 1e-6 * std::fabs(fast.stress().sigma(1, 1)));
+}
+
+}  // namespace
+}  // namespace ovallab
