@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The extremes matrix: the quick scene (512 ovals, one shear cycle to +-0.2 %) pushed to each
 # extreme of issue 10 with `ovallab run --set`. For each: the exit status, the run's end, the
-# energy-balance residual of the whole run, the largest |q/p|, whether any NaN or inf reached
+# largest energy-balance residual of its rows, the largest |q/p|, whether any NaN or inf reached
 # series.csv, and the message when the run stopped. Writes the README's table (markdown).
 #   bash bench/extremes.sh [OUT] > extremes.md      (about 3 minutes on 2 cores)
 set -uo pipefail
@@ -27,12 +27,12 @@ cases=(
   "friction 0 in shear|stage.2.friction=0"
   "friction 10 in shear|stage.2.friction=10"
   "no damping in shear|stage.2.damping_coefficient=0"
-  "no damping at all|material.damping=none"
+  "no damping at all|material.damping=\"none\""
   "a cell three grains wide|sample.columns=3"
 )
 col() { awk -F, -v want="$2" 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next } { print $c[want] }' "$1"; }
-echo "| case | exit | steps | energy residual | max abs(q/p) | NaN in series | message |"
-echo "|---|---|---|---|---|---|---|"
+echo "| case | exit | steps | largest abs(energy residual) | max abs(q/p) in shear | max I in shear | NaN in series | message |"
+echo "|---|---|---|---|---|---|---|---|"
 k=0
 for c in "${cases[@]}"; do
   name=${c%%|*} sets=${c#*|}
@@ -41,14 +41,17 @@ for c in "${cases[@]}"; do
   dir=$out/$k; k=$((k + 1))
   timeout 300 "$bin" run assets/scenes/quick.toml --out "$dir" --quiet --no-frames --no-figures "${args[@]}" > "$dir.log" 2>&1
   rc=$?
-  s=$dir/series.csv steps=- res=- qp=- nan=-
+  s=$dir/series.csv steps=- res=- qp=- inertial=- nan=-
   if [ -s "$s" ]; then
     steps=$(col "$s" step | tail -1)
-    res=$(col "$s" energy_residual | tail -1)
-    qp=$(col "$s" q_over_p | awk 'NR > 1 { x = $1 < 0 ? -$1 : $1; if (x > m) m = x } END { printf "%.3f", m }')
+    res=$(col "$s" energy_residual | awk '{ x = $1 < 0 ? -$1 : $1; if (x > m) m = x } END { printf "%.2g", m }')
+    shear() { awk -F, -v want="$1" 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next }
+      $c["stage"] == 1 { x = $c[want] < 0 ? -$c[want] : $c[want]; if (x > m) m = x; n++ } END { if (n) printf "%.3g", m; else printf "-" }' "$s"; }
+    qp=$(shear q_over_p)
+    inertial=$(shear inertial_number)
     grep -qiE "nan|inf" <(tail -n +2 "$s") && nan=yes || nan=no
   fi
-  msg=$( [ $rc -eq 0 ] && echo "" || grep -v '^\s*$' "$dir.log" | tail -1 | tr '|' '/' | cut -c1-400)
+  msg=$( [ $rc -eq 0 ] && echo "" || grep -m1 'error:' "$dir.log" | sed 's/^ovallab run: error: //' | tr '|' '/' | cut -c1-330)
   [ $rc -eq 124 ] && msg="still running after 300 s (stopped by the bench)"
-  echo "| $name | $rc | $steps | $res | $qp | $nan | $msg |"
+  echo "| $name | $rc | $steps | $res | $qp | $inertial | $nan | $msg |"
 done

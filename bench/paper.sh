@@ -5,6 +5,7 @@
 # and the preparation's time as a fraction of the shear's.
 #   bash bench/paper.sh [OUT_DIR [BIN]]       (default out/paper, build/app/ovallab)
 #   SCENES="quick paper_disks" bash bench/paper.sh ...   other scenes of assets/scenes
+#   PRESET=balanced bash bench/paper.sh ...               with a preset (README, the trade)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/paper}
@@ -20,7 +21,7 @@ for name in ${SCENES:-paper_ar125 paper_ar143 paper_ar167}; do
   dir=$out/$name
   rm -rf "$dir"
   t0=$(date +%s.%N)
-  "$bin" run assets/scenes/$name.toml --out "$dir" --stages 1 --no-frames --no-figures > "$dir.prep.log" 2>&1
+  "$bin" run assets/scenes/$name.toml --out "$dir" --stages 1 --no-frames --no-figures ${PRESET:+--preset "$PRESET"} > "$dir.prep.log" 2>&1
   t1=$(date +%s.%N)
   "$bin" run --resume "$dir" --no-frames > "$dir.shear.log" 2>&1
   t2=$(date +%s.%N)
@@ -40,7 +41,7 @@ for name in ${SCENES:-paper_ar125 paper_ar143 paper_ar167}; do
     END { printf "%+.3f", prev }' "$s"; }
   stepped=$(grep -o '[0-9]* steps stepped' "$dir.prep.log" | tail -1 | cut -d' ' -f1)
   # what ovallab info expected of the two parts
-  est=$("$bin" info assets/scenes/$name.toml | grep '^run time' | sed -E 's/.*preparation ~([0-9]+) s, shear ~([0-9]+) s.*/\1 \2/')
+  est=$("$bin" info "$dir/scene.toml" | grep '^run time' | sed -E 's/.*preparation ~([0-9]+) s, shear ~([0-9]+) s.*/\1 \2/')
   printf '%-12s %8s %8s %6s %8.1f %9s %8.1f %6.4f %8.3f %7.3f %-40s %-36s %9.3f %17s\n' "$name" "$prep_steps" "$stepped" "$trials" "$prep" \
     "$shear_steps" "$shear" "$before" "$z" "$zm" "$(rev q_over_p)" "$(rev Z)" "$(awk -v a="$prep" -v b="$shear" 'BEGIN { print a / b }')" "$est"
 done

@@ -35,13 +35,13 @@ def shear_rows(series):
 
 
 def from_run_dirs(dirs):
-    curves, frame = [], None
+    curves = []
     for d in dirs:
         r = ovallab.read_run(d)
         curves.append((r["scene"]["sample"]["aspect_ratio"], shear_rows(r["series"])))
     # a frame of the first run at its last checkpoint, redrawn from Python
     run = ovallab.Run.resume(dirs[0], write=False)
-    frame = (run.render(960, 540, layout="scene"), f"{dirs[0]} at step {run.step_count}")
+    frame = (run.render(600, 1000, layout="scene"), f"{run.scene.name}, step {run.step_count} (end of the run)")
     return curves, frame
 
 
@@ -52,7 +52,7 @@ def stepped_here():
         while not run.done:
             run.until("reversal")
             if frame is None and run.stage == "cyclic shear":
-                frame = (run.render(960, 540, layout="scene"),
+                frame = (run.render(600, 1000, layout="scene"),
                          f"quick scene, AR {ar}, first reversal (step {run.step_count})")
         curves.append((ar, shear_rows(run.series())))
     return curves, frame
@@ -65,7 +65,7 @@ def main():
     a = ap.parse_args()
     curves, (image, title) = from_run_dirs(a.runs) if a.runs else stepped_here()
 
-    fig, ax = plt.subplots(1, 3, figsize=(16, 4.6), gridspec_kw={"width_ratios": [1, 1, 1.15]})
+    fig, ax = plt.subplots(1, 3, figsize=(15, 5.2), gridspec_kw={"width_ratios": [1, 1, 0.62]})
     for ar, c in sorted(curves, key=lambda x: x[0]):
         ax[0].plot(100 * c["eps_1"], c["q_over_p"], lw=1, label=f"AR {ar:g}")
         ax[1].plot(100 * c["eps_1"], c["Z"], lw=1, label=f"AR {ar:g}")

@@ -32,6 +32,8 @@ struct TradeOptions {
   bool quiet = false;
 };
 int trade(const TradeOptions& o);
+// trade.png again from DIR/trade.csv
+int trade_plot(const std::string& dir);
 
 // mode: "local" (snakemake here), "slurm" (snakemake --slurm) or "none" (write the files only)
 int sweep(const std::string& sweep_path, const std::string& out, const std::string& mode);

@@ -52,6 +52,9 @@ int main(int argc, char** argv) {
   t->add_option("--seeds", trade.seeds, "other seeds run for the sample-to-sample scatter")->check(CLI::Range(0, 100));
   t->add_option("--threads", trade.threads, "engine threads (default: the scene's)")->check(CLI::Range(0, 256));
   t->add_flag("--quiet", trade.quiet, "no progress output");
+  std::string trade_plot_dir;
+  auto* tp = app.add_subcommand("trade-plot", "draw trade.png again from a trade directory's trade.csv");
+  tp->add_option("dir", trade_plot_dir, "a directory written by ovallab trade")->required();
 
   std::string sweep_file, sweep_out, sweep_mode = "local", point_dir, point_id, summary_dir;
   auto* sw = app.add_subcommand("sweep", "a grid of scene keys as one run per point, a Snakemake workflow that runs them "
@@ -149,6 +152,7 @@ int main(int argc, char** argv) {
     }
     if (*i) return ovallab::cli::info(info_scene);
     if (*t) return ovallab::cli::trade(trade);
+    if (*tp) return ovallab::cli::trade_plot(trade_plot_dir);
     if (*cm) return ovallab::cli::compare(cmp_a, cmp_b);
     if (*sw) return ovallab::cli::sweep(sweep_file, sweep_out, sweep_mode);
     if (*sp) return ovallab::cli::sweep_point(point_dir, point_id);

@@ -143,7 +143,100 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
+// trade.png: error against cost, one labelled point per run, the floor and the scatter dashed
+void draw_trade_chart(const std::vector<Entry>& entries, const Entry& fl, int seeds, double scatter_qp, double scatter_Z,
+                      const std::string& path) {
+  std::vector<render::ChartPanel> panels(2);
+  const char* what[2] = {"q/p", "Z"};
+  for (int k = 0; k < 2; ++k) {
+    auto& p = panels[static_cast<std::size_t>(k)];
+    p.title = std::string(k == 0 ? "stress ratio q/p" : "coordination number Z") +
+              ": error against cost (the reference is the scene as written)";
+    p.log_y = true;
+    p.x_label = "cost of the whole run (s)";
+    p.y_label = std::string("RMS error of ") + what[k] + "(eps_1) against the reference";
+    double x0 = 1e300, x1 = 0;
+    for (const auto& e : entries) {
+      if (e.kind == "reference") continue;  // no error against itself
+      const double err = k == 0 ? e.err.qp_rms : e.err.Z_rms;
+      const int colour = e.kind == "noise floor" ? 1 : e.kind == "seed" ? 2 : 3;
+      p.points.push_back({e.cost_s, err, e.name, colour});
+      x0 = std::min(x0, e.cost_s), x1 = std::max(x1, e.cost_s);
+    }
+    const auto level = [&](double y, const std::string& label, int colour) {
+      render::ChartLine l;
+      l.x = {x0, x1};
+      l.y = {y, y};
+      l.label = label;
+      l.colour = colour;
+      l.dashed = true;
+      p.lines.push_back(l);
+    };
+    level(k == 0 ? fl.err.qp_rms : fl.err.Z_rms, "noise floor", 1);
+    if (seeds > 0) level(k == 0 ? scatter_qp : scatter_Z, "seed scatter (" + std::to_string(seeds) + " seeds)", 2);
+  }
+  draw_chart(panels, 2, 1800, 800, path);
+}
+
 }  // namespace
+
+// trade.png again from a trade directory's trade.csv (after a new renderer, or to look again)
+int trade_plot(const std::string& dir) {
+  std::ifstream in(dir + "/trade.csv");
+  if (!in) throw Error("cannot read " + dir + "/trade.csv: give a directory written by ovallab trade");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  {
+    std::stringstream h(line);
+    for (std::string c; std::getline(h, c, ',');) names.push_back(c);
+  }
+  const auto col = [&](const char* n) {
+    for (std::size_t k = 0; k < names.size(); ++k)
+      if (names[k] == n) return k;
+    throw Error(dir + "/trade.csv has no column " + n + ": written by another version of ovallab trade");
+  };
+  const std::size_t c_run = col("run"), c_kind = col("kind"), c_cost = col("cost_s"), c_qp = col("qp_rms"), c_z = col("Z_rms");
+  std::vector<Entry> entries;
+  Entry fl;
+  int seeds = 0, row = 1;
+  double scatter_qp = 0, scatter_Z = 0;
+  while (std::getline(in, line)) {
+    ++row;
+    std::vector<std::string> f;
+    std::string cur;
+    bool quoted = false;
+    for (std::size_t k = 0; k < line.size(); ++k) {  // the run's name is quoted, with "" inside
+      const char ch = line[k];
+      if (ch == '"') {
+        if (quoted && k + 1 < line.size() && line[k + 1] == '"') cur += '"', ++k;
+        else quoted = !quoted;
+      } else if (ch == ',' && !quoted) {
+        f.push_back(cur), cur.clear();
+      } else {
+        cur += ch;
+      }
+    }
+    f.push_back(cur);
+    if (f.size() < names.size()) throw Error(dir + "/trade.csv:" + std::to_string(row) + ": a short row");
+    Entry e = entry(f[c_run], f[c_kind]);
+    try {
+      e.cost_s = std::stod(f[c_cost]);
+      e.err.qp_rms = std::stod(f[c_qp]);
+      e.err.Z_rms = std::stod(f[c_z]);
+    } catch (const std::exception&) {
+      throw Error(dir + "/trade.csv:" + std::to_string(row) + ": a cost or an error that is not a number");
+    }
+    if (e.kind == "noise floor") fl = e;
+    if (e.kind == "seed") ++seeds, scatter_qp += e.err.qp_rms, scatter_Z += e.err.Z_rms;
+    entries.push_back(e);
+  }
+  if (seeds > 0) scatter_qp /= seeds, scatter_Z /= seeds;
+  if (!FrameRecorder::available()) throw Error("this ovallab was built without the renderer (OVALLAB_RENDER=OFF)");
+  draw_trade_chart(entries, fl, seeds, scatter_qp, scatter_Z, dir + "/trade.png");
+  std::printf("wrote %s/trade.png\n", dir.c_str());
+  return 0;
+}
 
 int trade(const TradeOptions& o) {
   Scene base = load_scene(o.scene_path);
@@ -307,39 +400,7 @@ int trade(const TradeOptions& o) {
         "drawn from one sample.\n";
   write_file_atomic(dir + "/trade.md", md.str());
 
-  // trade.png: error against cost, one labelled point per run, the floor and the scatter dashed
-  if (FrameRecorder::available()) {
-    std::vector<render::ChartPanel> panels(2);
-    const char* what[2] = {"q/p", "Z"};
-    for (int k = 0; k < 2; ++k) {
-      auto& p = panels[static_cast<std::size_t>(k)];
-      p.title = std::string(k == 0 ? "stress ratio q/p" : "coordination number Z") +
-                ": error against cost (the reference is the scene as written)";
-      p.log_y = true;
-      p.x_label = "cost of the whole run (s)";
-      p.y_label = std::string("RMS error of ") + what[k] + "(eps_1) against the reference";
-      double x0 = 1e300, x1 = 0;
-      for (const auto& e : entries) {
-        if (e.kind == "reference") continue;  // no error against itself
-        const double err = k == 0 ? e.err.qp_rms : e.err.Z_rms;
-        const int colour = e.kind == "reference" ? 0 : e.kind == "noise floor" ? 1 : e.kind == "seed" ? 2 : 3;
-        p.points.push_back({e.cost_s, err, e.name, colour});
-        x0 = std::min(x0, e.cost_s), x1 = std::max(x1, e.cost_s);
-      }
-      const auto level = [&](double y, const std::string& label, int colour) {
-        render::ChartLine l;
-        l.x = {x0, x1};
-        l.y = {y, y};
-        l.label = label;
-        l.colour = colour;
-        l.dashed = true;
-        p.lines.push_back(l);
-      };
-      level(k == 0 ? fl.err.qp_rms : fl.err.Z_rms, "noise floor", 1);
-      if (o.seeds > 0) level(k == 0 ? scatter_qp : scatter_Z, "seed scatter (" + std::to_string(o.seeds) + " seeds)", 2);
-    }
-    draw_chart(panels, 2, 1800, 800, dir + "/trade.png");
-  }
+  if (FrameRecorder::available()) draw_trade_chart(entries, fl, o.seeds, scatter_qp, scatter_Z, dir + "/trade.png");
   if (!o.quiet) std::fprintf(stderr, "wrote %s/trade.csv, trade.md, trade.png; the reference's prepared packing: %s\n",
                              dir.c_str(), prepared_dir.c_str());
   std::fputs(md.str().c_str(), stdout);

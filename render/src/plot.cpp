@@ -200,6 +200,11 @@ void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& in) {
         break;
       }
     }
+    // a label moved off its row gets a thin leader to its point
+    if (std::fabs(y - y_first) > 0.5f * lfs) {
+      const Point end{left ? x0 + w : x0, y - 0.35f * lfs};
+      canvas.line(p, end, 1.0f, grey(150));
+    }
     placed.push_back({x0, y - lfs, x0 + w, y});
     canvas.text(m.label, x0, y, lfs, ink, Align::Start, Align::End, false, true);
   }

@@ -1,5 +1,6 @@
 #include "ovallab/protocol/run.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -74,12 +75,30 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, const ResumeOptions& op
   return run;
 }
 
+// |work - stored - kinetic - dissipated| / (energy put in) beyond which a run stops
+constexpr double kEnergyResidualLimit = 0.25;
+
 void Run::add_row() {
   const std::int64_t step = sim_->step_count();
   if (step == last_row_step_) return;  // one row per step
   series_.push_back(protocol_->measure());
   last_row_step_ = step;
   if (writer_) writer_->append(series_.back());
+  // the energy watch: healthy runs stay within a few percent (0.07 at the worst, in the first
+  // rows of a gas; bench/extremes.sh), an unstable step gains energy without bound and may
+  // never move a grain far enough in one step to trip the blow-up check
+  const SeriesRow& r = series_.back();
+  if (std::fabs(r.energy_residual) > kEnergyResidualLimit) {
+    std::ostringstream m;
+    m << "at step " << step << " the energy balance is off by " << r.energy_residual
+      << " of the energy put in (boundary work " << r.work_J << " J against what the springs hold, the kinetic energy "
+      << r.ke_J << " J and what friction and damping took): the leapfrog is unstable (dt = "
+      << sim_->dt() / sim_->critical_step().dt_s << " of the critical step"
+      << (scene_->force_unstable_dt ? ", forced" : "") << "), the contacts too soft, or nothing damps the grains and the "
+      << "contact law's small drift has added up (README, stability); reduce dt (dt_fraction 0.3 or less) or the strain "
+      << "rate, or give some damping. The row is in the series";
+    throw Error(m.str());
+  }
 }
 
 void Run::step() {
