@@ -216,17 +216,18 @@ void draw_numbers(const Snapshot& snap, double window_fps) {
   row("unbalanced", "%.2e", r.unbalanced);
   // the energy budget: the accuracy measure that needs no reference run (README, trade)
   ImGui::Separator();
-  ImGui::TextUnformatted("energy (J)");
-  row("  boundary work", "%.4g", r.work_J);
-  row("  elastic", "%.4g", r.elastic_J);
-  row("  kinetic", "%.4g", r.ke_J);
-  row("  friction", "%.4g", r.friction_J);
-  row("  damping", "%.4g", r.local_damping_J + r.dashpot_J + r.global_damping_J);
-  ImGui::TextUnformatted("  residual / work");
+  ImGui::TextUnformatted("energy residual");
   ImGui::SameLine(150);
   const double res = std::fabs(r.energy_residual);
   ImGui::TextColored(res < 1e-3 ? ImVec4(0.5f, 0.9f, 0.5f, 1) : res < 1e-2 ? ImVec4(1, 0.85f, 0.3f, 1) : ImVec4(1, 0.4f, 0.3f, 1),
-                     "%+.2e", r.energy_residual);
+                     "%+.2e of the work", r.energy_residual);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("(work - stored - kinetic - dissipated) / energy put in: the accuracy measure that needs no reference run");
+  row("  boundary work (J)", "%.4g", r.work_J);
+  row("  elastic (J)", "%.4g", r.elastic_J);
+  row("  kinetic (J)", "%.4g", r.ke_J);
+  row("  friction (J)", "%.4g", r.friction_J);
+  row("  damping (J)", "%.4g", r.local_damping_J + r.dashpot_J + r.global_damping_J);
   ImGui::Separator();
   row("grains", "%.0f", double(p.n_particles));
   row("particle-steps/s", "%.3g", p.particle_steps_per_s);
