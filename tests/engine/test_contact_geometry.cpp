@@ -204,3 +204,35 @@ TEST(ContactGeometry, DiskPairIsCircleOverlap) {
 
 }  // namespace
 }  // namespace ovallab
+
+namespace ovallab {
+namespace {
+
+// The extremes of the stability table: AR 4-5 and pointed ends (r = 0.05 b), against the same
+// brute force, overlaps up to a tenth of the end radius (the guard stops runs at a half)
+TEST(ContactGeometry, ExtremeShapesMatchBruteForce) {
+  Random rng(77);
+  int overlapping = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const auto shape = [&] {
+      const double a = rng.uniform(1.0, 3.0), ar = rng.uniform(4.0, 5.0), b = a / ar;
+      return OvalShape::make(a, b, rng.uniform() < 0.5 ? 0.0 : 0.05 * b);
+    };
+    Trial t{shape(), shape(), rng.uniform(0, 2 * M_PI), rng.uniform(0, 2 * M_PI), Vec::Zero()};
+    const double dir = rng.uniform(0, 2 * M_PI);
+    const Vec u(std::cos(dir), std::sin(dir));
+    double lo = 0.0, hi = t.sa.a + t.sb.a;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      t.c = mid * u;
+      (engine_contact(t).overlap > 0 ? lo : hi) = mid;
+    }
+    const double rmin = std::min(t.sa.end_radius, t.sb.end_radius);
+    t.c = (lo - std::pow(10.0, rng.uniform(-3, -1)) * rmin) * u;
+    overlapping += check_against_brute_force(t, trial) ? 1 : 0;
+  }
+  EXPECT_GE(overlapping, 250);
+}
+
+}  // namespace
+}  // namespace ovallab
