@@ -133,7 +133,12 @@ void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& in) {
         if (t < y0 || t > y1) continue;
         yt.push_back(t);
         const std::string exp = tick_label(d, 0);
-        ylabels.push_back((m == 1 ? std::string() : tick_label(m, 0) + "·") + "10^{" + exp + "}");
+        // plain decimals where they are short (0.005, 0.02), powers of ten beyond
+        const double v = m * std::pow(10.0, d);
+        char plain[32];
+        std::snprintf(plain, sizeof plain, "%g", v);
+        ylabels.push_back(v >= 1e-4 && v < 1e5 ? std::string(plain)
+                                               : (m == 1 ? std::string() : tick_label(m, 0) + "·") + "10^{" + exp + "}");
       }
   } else {
     yt = nice_ticks(y0, y1, std::min(ny, 8), &dy);
@@ -219,7 +224,7 @@ void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& in) {
   canvas.text(spec.x_label, f.x + 0.5f * f.w, f.y + f.h + 1.55f * fs, fs, ink, Align::Centre, Align::Start);
   const float widest = [&] {
     float w = 0;
-    for (double t : yt) w = std::max(w, canvas.text_width(tick_label(t, dy), tick_fs));
+    for (const auto& l : ylabels) w = std::max(w, canvas.text_width(l, tick_fs));
     return w;
   }();
   const float label_x = std::max<float>(outer.x + 0.1f * fs, f.x - 0.7f * fs - widest - 1.25f * fs);
