@@ -25,6 +25,11 @@ find_package(Threads REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(ZLIB REQUIRED)  # CRC32 of checkpoints
+if(OVALLAB_PYTHON AND (OVALLAB_ASAN OR OVALLAB_TSAN))
+  # a sanitized extension module needs its runtime preloaded into an unsanitized python3
+  message(STATUS "OVALLAB_ASAN/OVALLAB_TSAN: no Python module (a sanitized module cannot load into Debian's python3)")
+  set(OVALLAB_PYTHON OFF)
+endif()
 if(OVALLAB_PYTHON)
   # Debian's python3 (its numpy and pandas), not another one first on the PATH
   if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)

@@ -21,7 +21,7 @@ for s in "${sets[@]}"; do
   echo "== $s: cmake ${flags[$s]}"
   if cmake -S . -B "$dir" ${flags[$s]} >/dev/null && cmake --build "$dir" -j"$(nproc)" >"$dir.log" 2>&1 &&
      (cd "$dir" && TSAN_OPTIONS="halt_on_error=1" setarch "$(uname -m)" -R ctest -j"$(nproc)" --output-on-failure >>"../$dir.log" 2>&1); then
-    echo "   $s: built and passed in $((SECONDS - start)) s ($(grep -c 'Test #' "$dir.log") tests)"
+    echo "   $s: built and passed in $((SECONDS - start)) s ($(grep -o 'out of [0-9]*' "$dir.log" | tail -1 | cut -d' ' -f3) tests)"
   else
     echo "   $s: FAILED after $((SECONDS - start)) s; see $dir.log"
     status=1

@@ -191,7 +191,10 @@ TEST(Cli, SigkillLeavesWholeRowsAndAResumableRun) {
   for (int k = 0; k < 3; ++k) {  // three kills at different moments
     const fs::path run = d / ("run" + std::to_string(k));
     const pid_t pid = start(scene, run);
-    std::this_thread::sleep_for(std::chrono::milliseconds(300 + 250 * k));
+    // after the first checkpoint (a sanitizer build takes longer to reach it), then a while
+    for (int wait = 0; wait < 600 && !fs::exists(run / "checkpoint.bin"); ++wait)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100 + 250 * k));
     kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);

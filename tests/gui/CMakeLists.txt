@@ -12,7 +12,7 @@ target_link_libraries(gui_tests PRIVATE ovallab_gui_worker PkgConfig::STB GTest:
 target_compile_definitions(gui_tests PRIVATE ${GUI_TEST_DEFS} OVALLAB_GUI_EXE="$<TARGET_FILE:ovallab-gui>")
 add_dependencies(gui_tests ovallab-gui ovallab)
 gtest_discover_tests(gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180
-  ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp;TSAN_OPTIONS=halt_on_error=1:suppressions=${PROJECT_SOURCE_DIR}/tests/tsan.supp")
 
 # The same worker test under ThreadSanitizer, in an ordinary build: the worker and the engine,
 # protocol and frame libraries below it are copies of those targets built with

@@ -45,7 +45,10 @@ TEST(GuiScreenshot, QuickSceneShowsGrainsPlotsAndPanel) {
   if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
   const std::string out = (std::filesystem::path(testing::TempDir()) / "ovallab_gui_shot.png").string();
   std::filesystem::remove(out);
-  const std::string cmd = std::string("xvfb-run -a -s \"-screen 0 1600x900x24\" ") + OVALLAB_GUI_EXE + " " +
+  // under OVALLAB_ASAN: the GLX driver's allocations live in a module it unloads before exit,
+  // so LeakSanitizer reports them in an "<unknown module>" that no suppression can name; the
+  // window's process is not checked for leaks (the engine's are, in every other test)
+  const std::string cmd = std::string("ASAN_OPTIONS=detect_leaks=0 xvfb-run -a -s \"-screen 0 1600x900x24\" ") + OVALLAB_GUI_EXE + " " +
                           OVALLAB_QUICK_SCENE + " --screenshot " + out + " --after-steps 2000 --quit";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   Image im;
