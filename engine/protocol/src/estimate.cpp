@@ -21,7 +21,7 @@ namespace {
 // - the engine runs dense ovals at 6.8e6 particle-steps/s per thread once a thread has 2048
 //   grains or more (fewer run on one thread), 1.3 times that for 1024 grains or fewer (they
 //   stay in cache), disks at 1.4 times the ovals' rate; a preparation at 1.05 of the shear's.
-//   This machine's speed drifts by 30 % over minutes: the estimate is good to about that.
+//   This machine's speed drifts by up to 50 % over minutes: the estimate is good to about that.
 constexpr double kGasEndVoidRatio = 0.25;
 constexpr double kSettleLastSteps = 17000, kSettleEachSteps = 35000, kSettleTolerance = 0.05, kSettleExponent = 0.83;
 constexpr double kDiskSettleFactor = 2.8;
