@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "frames.h"
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/output.h"
 #include "ovallab/protocol/schema.h"
@@ -20,7 +21,8 @@ int main(int argc, char** argv) {
   CLI::App app{"ovallab: an interactive visual lab for DEM of ovals in a periodic cell"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("ovallab ") + ovallab::ovallab_version() + " (commit " +
-                                        ovallab::ovallab_commit() + ", " + ovallab::ovallab_build_type() + " build)");
+                                        ovallab::ovallab_commit() + ", " + ovallab::ovallab_build_type() + " build, " +
+                                        (ovallab::cli::FrameRecorder::available() ? "renderer OSMesa" : "no renderer") + ")");
 
   ovallab::cli::RunOptions run;
   auto* r = app.add_subcommand("run", "run a scene's protocol headless: series, snapshots, checkpoints, frames, figures");

@@ -24,7 +24,7 @@ ok=$(awk -F, 'NR > 1 && $4 == 1' "$d/s/summary.csv" | wc -l)
 [ "$ok" -eq 4 ] || fail "$ok of 4 points ran"
 head -1 "$d/s/summary.csv" | grep -q "e_before_shear,Z_before_shear" || fail "summary columns"
 awk -F, 'NR > 1 && $5 == ""' "$d/s/summary.csv" | grep -q . && fail "a point without e before shear"
-if "$bin" --help | grep -q render; then
+if "$bin" --version | grep -q "renderer OSMesa"; then  # a build without the renderer draws no figures
   for f in sample_aspect_ratio seed; do [ -s "$d/s/figures/$f.png" ] || fail "no figure for $f"; done
 fi
 # interrupt one point: its run stopped at a checkpoint, its status gone
