@@ -89,6 +89,19 @@ ContactGeometry engine_contact(const Trial& t) {
                       std::cos(t.tb), std::sin(t.tb), t.c.x(), t.c.y());
 }
 
+// B along direction dir from A, where the two first touch (found by bisection on the contact
+// function), then moved in by `overlap` (negative: a gap)
+void place_at_overlap(Trial& t, double dir, double overlap) {
+  const Vec u(std::cos(dir), std::sin(dir));
+  double lo = 0.0, hi = t.sa.a + t.sb.a;
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    t.c = mid * u;
+    (engine_contact(t).overlap > 0 ? lo : hi) = mid;
+  }
+  t.c = (lo - overlap) * u;
+}
+
 // random shapes and orientations, B placed along a random direction at a chosen overlap
 // (negative: a gap), located by bisection on the contact function
 Trial random_trial(Random& rng, double ar_lo, double ar_hi, bool allow_gap) {
@@ -100,18 +113,11 @@ Trial random_trial(Random& rng, double ar_lo, double ar_hi, bool allow_gap) {
     return OvalShape::make(a, b, r);
   };
   Trial t{shape(), shape(), rng.uniform(0, 2 * M_PI), rng.uniform(0, 2 * M_PI), Vec::Zero()};
-  const double dir = rng.uniform(0, 2 * M_PI);
-  const Vec u(std::cos(dir), std::sin(dir));
-  double lo = 0.0, hi = t.sa.a + t.sb.a;
-  for (int it = 0; it < 60; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    t.c = mid * u;
-    (engine_contact(t).overlap > 0 ? lo : hi) = mid;
-  }
   const double bmin = std::min(t.sa.b, t.sb.b);
+  const double dir = rng.uniform(0, 2 * M_PI);
   const double want = allow_gap && rng.uniform() < 0.2 ? -rng.uniform(1e-3, 0.05) * bmin
                                                        : std::pow(10.0, rng.uniform(-4, -1)) * bmin;
-  t.c = (lo - want) * u;
+  place_at_overlap(t, dir, want);
   return t;
 }
 
@@ -219,16 +225,9 @@ TEST(ContactGeometry, ExtremeShapesMatchBruteForce) {
       return OvalShape::make(a, b, rng.uniform() < 0.5 ? 0.0 : 0.05 * b);
     };
     Trial t{shape(), shape(), rng.uniform(0, 2 * M_PI), rng.uniform(0, 2 * M_PI), Vec::Zero()};
-    const double dir = rng.uniform(0, 2 * M_PI);
-    const Vec u(std::cos(dir), std::sin(dir));
-    double lo = 0.0, hi = t.sa.a + t.sb.a;
-    for (int it = 0; it < 60; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      t.c = mid * u;
-      (engine_contact(t).overlap > 0 ? lo : hi) = mid;
-    }
     const double rmin = std::min(t.sa.end_radius, t.sb.end_radius);
-    t.c = (lo - std::pow(10.0, rng.uniform(-3, -1)) * rmin) * u;
+    const double dir = rng.uniform(0, 2 * M_PI);
+    place_at_overlap(t, dir, std::pow(10.0, rng.uniform(-3, -1)) * rmin);
     overlapping += check_against_brute_force(t, trial) ? 1 : 0;
   }
   EXPECT_GE(overlapping, 250);
