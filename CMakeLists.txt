@@ -61,3 +61,12 @@ if(OVALLAB_TESTS)
   add_subdirectory(tests)
 endif()
 add_subdirectory(bench)
+
+# `lab`: what a user runs (the quick start builds only this): the CLI, the GUI and the Python
+# module where they are configured; the tests and benches are built by tools/test.sh
+add_custom_target(lab)
+foreach(t ovallab ovallab-gui _ovallab)
+  if(TARGET ${t})
+    add_dependencies(lab ${t})
+  endif()
+endforeach()

@@ -2,7 +2,7 @@
 # The extremes matrix: the quick scene (512 ovals, one shear cycle to +-0.2 %) pushed to each
 # extreme of issue 10 with `ovallab run --set`. For each: the exit status, the run's end, the
 # largest energy-balance residual of its rows, the largest |q/p|, whether any NaN or inf reached
-# series.csv, and the message when the run stopped. Writes the README's table (markdown).
+# series.csv, and the message when the run stopped. Writes the table of docs/trade.md (markdown).
 #   bash bench/extremes.sh [OUT] > extremes.md      (about 3 minutes on 2 cores)
 set -uo pipefail
 cd "$(dirname "$0")/.."

@@ -5,7 +5,7 @@
 # and the preparation's time as a fraction of the shear's.
 #   bash bench/paper.sh [OUT_DIR [BIN]]       (default out/paper, build/app/ovallab)
 #   SCENES="quick paper_disks" bash bench/paper.sh ...   other scenes of assets/scenes
-#   PRESET=balanced bash bench/paper.sh ...               with a preset (README, the trade)
+#   PRESET=balanced bash bench/paper.sh ...               with a preset (docs/trade.md)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/paper}

@@ -4,7 +4,7 @@
 // at each f separates the integrator's error (it shrinks as dt^2) from the contact law's. Two contact laws: frictionless (normal springs only) and mu = 10 (tangential springs
 // that never slide, which also set the rotation going for disks).
 //
-//   stability_bench [STEPS]     (default 20000 steps per point; prints the README's table)
+//   stability_bench [STEPS]     (default 20000 steps per point; prints the table of docs/trade.md)
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>

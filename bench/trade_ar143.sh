@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's trade table: the paper's AR 1.43 sample, its first shear cycle (two reversals;
+# The trade table of docs/trade.md: the paper's AR 1.43 sample, its first shear cycle (two reversals;
 # the three cycles cost three times as much and the first is where the variants differ most),
 # against the time step, the strain increment, the shear damping and the contact stiffness,
 # with the noise floor and 3 seeds. About 20 minutes on 2 cores.

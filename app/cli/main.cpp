@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   r->add_option("--set", run.set, "KEY=VALUE: change a scene key for this run, as table.key or stage.N.key "
                                   "(e.g. --set material.kn_N_m=5e7 --set stage.2.cycles=1); the run's scene.toml records it");
   std::string run_preset;
-  r->add_option("--preset", run_preset, "fast, balanced or paper: measured settings over the scene's own (README, trade)")
+  r->add_option("--preset", run_preset, "fast, balanced or paper: measured settings over the scene's own (docs/trade.md)")
       ->check(CLI::IsMember({"none", "paper", "balanced", "fast"}))
       ->each([&](const std::string& v) { run.set.insert(run.set.begin(), "preset=\"" + v + "\""); });
 

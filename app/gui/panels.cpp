@@ -74,7 +74,7 @@ void draw_controls(UiState& ui, Worker& worker, const Snapshot& snap) {
     if (ImGui::Button("Restart")) worker.send(cmd(K::Restart));
     ImGui::SameLine();
     if (ImGui::Button("Reload scene file")) worker.send(cmd(K::Reload));
-    // presets: measured settings over the file's own (README, the speed/accuracy trade)
+    // presets: measured settings over the file's own (docs/trade.md)
     static const char* kPresets[] = {"paper", "balanced", "fast"};
     ImGui::SetNextItemWidth(120);
     if (ImGui::BeginCombo("preset", "reload with...")) {
@@ -87,7 +87,7 @@ void draw_controls(UiState& ui, Worker& worker, const Snapshot& snap) {
       ImGui::EndCombo();
     }
     if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("paper: 2e-7 strain per step; balanced and fast: fewer shear steps, errors within the seed scatter (README)");
+      ImGui::SetTooltip("paper: 2e-7 strain per step; balanced and fast: fewer shear steps, errors within the seed scatter (docs/trade.md)");
   }
   // --- display
   if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -214,7 +214,7 @@ void draw_numbers(const Snapshot& snap, double window_fps) {
   row("sliding", "%.0f", double(r.n_sliding));
   row("inertial number", "%.2e", r.inertial_number);
   row("unbalanced", "%.2e", r.unbalanced);
-  // the energy budget: the accuracy measure that needs no reference run (README, trade)
+  // the energy budget: the accuracy measure that needs no reference run (docs/trade.md)
   ImGui::Separator();
   ImGui::TextUnformatted("energy residual");
   ImGui::SameLine(150);

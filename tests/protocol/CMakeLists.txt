@@ -3,6 +3,6 @@ add_executable(protocol_tests test_scene.cpp test_protocol.cpp test_output.cpp t
 target_link_libraries(protocol_tests PRIVATE ovallab_protocol GTest::gtest_main ovallab_options)
 target_compile_definitions(protocol_tests PRIVATE
   OVALLAB_ASSETS="${PROJECT_SOURCE_DIR}/assets"
-  OVALLAB_README="${PROJECT_SOURCE_DIR}/README.md"
+  OVALLAB_SCENE_DOC="${PROJECT_SOURCE_DIR}/docs/scenes.md"
   OVALLAB_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(protocol_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

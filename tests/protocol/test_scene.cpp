@@ -122,9 +122,10 @@ TEST(Scene, GeneratedSampleHasNoOverlaps) {
   EXPECT_EQ(sim.particles().size(), 512u);
 }
 
-// the README's scene table is made from the schema, so the two cannot drift apart
-TEST(Schema, ReadmeTableIsTheSchema) {
-  std::ifstream in(OVALLAB_README);
+// the scene-key table of docs/scenes.md is made from the schema, so the two cannot drift apart
+TEST(Schema, SceneDocTableIsTheSchema) {
+  std::ifstream in(OVALLAB_SCENE_DOC);
+  ASSERT_TRUE(in) << OVALLAB_SCENE_DOC << " is missing";
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string readme = ss.str();
@@ -134,7 +135,7 @@ TEST(Schema, ReadmeTableIsTheSchema) {
   ASSERT_NE(end, std::string::npos);
   const auto first = readme.find('\n', begin) + 1;
   EXPECT_EQ(readme.substr(first, end - first), schema::markdown_table())
-      << "the README's scene table is stale: run bash tools/readme-scene-table.sh";
+      << "the scene table of docs/scenes.md is stale: run bash tools/scene-table.sh";
 }
 
 // every key reads back what scene_to_toml writes, and a wrong value is refused naming the key

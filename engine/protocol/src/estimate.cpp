@@ -9,7 +9,7 @@ namespace ovallab {
 namespace {
 
 // Measured on this project's scenes (bench/paper.sh with SCENES for quick and paper_disks, 2
-// cores, 2026-12-16; the README's table):
+// cores, 2026-12-16; the table of docs/paper.md):
 // - a compression from the sparse grid is a gas (Z < 1) down to e ~ 0.25, then jams;
 // - after jamming a trial settles for about 17 000 steps to a 5 % unbalanced force when
 //   equilibrium is waited for at the last pressure only (ovals; the three paper samples' trials

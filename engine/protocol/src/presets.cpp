@@ -3,7 +3,7 @@
 namespace ovallab {
 
 const std::vector<Preset>& presets() {
-  // measured in bench/trade_ar143.sh (README, the speed/accuracy trade). The time step is no
+  // measured in bench/trade_ar143.sh (docs/trade.md). The time step is no
   // lever here: the shear is strain per step, so a larger dt only raises the strain rate
   // (errors within the seed scatter up to 0.8 of critical, at the same cost)
   static const std::vector<Preset> p = {

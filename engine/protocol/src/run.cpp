@@ -95,7 +95,7 @@ void Run::add_row() {
       << r.ke_J << " J and what friction and damping took): the leapfrog is unstable (dt = "
       << sim_->dt() / sim_->critical_step().dt_s << " of the critical step"
       << (scene_->force_unstable_dt ? ", forced" : "") << "), the contacts too soft, or nothing damps the grains and the "
-      << "contact law's small drift has added up (README, stability); reduce dt (dt_fraction 0.3 or less) or the strain "
+      << "contact law's small drift has added up (docs/trade.md, stability); reduce dt (dt_fraction 0.3 or less) or the strain "
       << "rate, or give some damping. The row is in the series";
     throw Error(m.str());
   }

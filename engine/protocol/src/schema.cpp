@@ -106,7 +106,7 @@ std::vector<Key> make_keys() {
       integer("", "seed", &S::seed, 0, std::int64_t{1} << 62, "the sample's sizes and orientations"),
       integer("", "threads", &S::threads, 1, 256, "engine threads (the same bits for any count)"),
       text("", "preset", &S::preset, {"none", "paper", "balanced", "fast"},
-           "settings measured against the paper's (README, trade): fill the keys the file does not give"),
+           "settings measured against the paper's (docs/trade.md): fill the keys the file does not give"),
 
       integer("sample", "columns", &G::columns, 1, 4096, "grains along x on the sparse grid"),
       integer("sample", "rows", &G::rows, 1, 4096, "grains along y"),

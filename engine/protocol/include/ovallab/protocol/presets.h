@@ -1,5 +1,5 @@
 // Presets: named sets of scene keys that trade accuracy for speed, measured with ovallab trade
-// on the paper's AR 1.43 sample (README, "The speed/accuracy trade"). A scene picks one with
+// on the paper's AR 1.43 sample (docs/trade.md). A scene picks one with
 // the top-level key `preset`, which fills the keys the file does not give; `--preset` on the
 // command line (an override `preset="..."`) sets them over the file's own values.
 #pragma once

@@ -1,6 +1,6 @@
 // The scene schema: every key of a scene file once, with its table, type, range, unit, default
 // and meaning. The TOML reader, scene_to_toml, `ovallab info`, the GUI's live edits, the
-// overrides of `ovallab trade` and the README's scene table are all made from it (as Jolt's
+// overrides of `ovallab trade` and the scene table of docs/scenes.md are all made from it (as Jolt's
 // settings structs feed its parser, docs and UI). Defaults are those of the structs in
 // scene.h, so they live in one place too.
 #pragma once
@@ -55,7 +55,7 @@ const std::vector<std::string>& stage_kinds();
 // to the same bits)
 std::string toml_literal(const Value& v);
 
-// the README's scene table (Markdown), one row per key
+// the scene table of docs/scenes.md (Markdown), one row per key
 std::string markdown_table();
 
 }  // namespace ovallab::schema
