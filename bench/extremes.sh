@@ -28,7 +28,8 @@ cases=(
   "friction 10 in shear|stage.2.friction=10"
   "no damping in shear|stage.2.damping_coefficient=0"
   "no damping at all|material.damping=\"none\""
-  "a cell three grains wide|sample.columns=3"
+  "a cell four grains wide|sample.columns=4"
+  "a cell three grains wide (refused: it shrinks below two diameters)|sample.columns=3"
 )
 col() { awk -F, -v want="$2" 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next } { print $c[want] }' "$1"; }
 echo "| case | exit | steps | largest abs(energy residual) | max abs(q/p) in shear | max I in shear | NaN in series | message |"

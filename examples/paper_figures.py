@@ -41,7 +41,7 @@ def from_run_dirs(dirs):
         curves.append((r["scene"]["sample"]["aspect_ratio"], shear_rows(r["series"])))
     # a frame of the first run at its last checkpoint, redrawn from Python
     run = ovallab.Run.resume(dirs[0], write=False)
-    frame = (run.render(600, 1000, layout="scene"), f"{run.scene.name}, step {run.step_count} (end of the run)")
+    frame = (run.render(600, 1000, layout="scene"), f"{run.scene.title}, step {run.step_count} (end of the run)")
     return curves, frame
 
 

@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -77,10 +78,47 @@ Scene scene_from_dict(const py::dict& d) {
 
 py::dict scene_dict(const Scene& s) { return toml_to_py(toml::parse(scene_to_toml(s))).cast<py::dict>(); }
 
-// a view of an engine array, kept alive by its owner
+// a read-only view of an engine array, kept alive by its owner: reading it changes nothing
+// (the engine's own state is written only by steps and by Run.set_state)
 template <class T>
-py::array_t<T> view(std::vector<T>& v, py::handle owner) {
-  return py::array_t<T>({static_cast<py::ssize_t>(v.size())}, {static_cast<py::ssize_t>(sizeof(T))}, v.data(), owner);
+py::array_t<T> view(const std::vector<T>& v, py::handle owner) {
+  py::array_t<T> a({static_cast<py::ssize_t>(v.size())}, {static_cast<py::ssize_t>(sizeof(T))}, v.data(), owner);
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+
+// the grain arrays a view or an edit names, of the state's fields
+template <class State> auto* state_array(State& st, const std::string& name) {
+  if (name == "sx") return &st.sx;
+  if (name == "sy") return &st.sy;
+  if (name == "theta") return &st.theta;
+  if (name == "vx") return &st.vx;
+  if (name == "vy") return &st.vy;
+  if (name == "omega") return &st.omega;
+  return static_cast<decltype(&st.sx)>(nullptr);
+}
+
+// Run.set_state(sx=..., vx=...): the named arrays copied into the engine's state in one edit
+void set_state(Run& r, const py::kwargs& arrays) {
+  std::vector<std::pair<std::string, std::vector<double>>> edits;
+  const std::size_t n = r.sim().particles().size();
+  for (const auto& [k, v] : arrays) {
+    const std::string name = py::str(k);
+    if (!state_array(r.sim().state(), name))
+      throw Error("set_state: '" + name + "' is not an editable array; give sx, sy, theta, vx, vy or omega");
+    const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(v);
+    if (!a || a.ndim() != 1 || static_cast<std::size_t>(a.size()) != n)
+      throw Error("set_state: '" + name + "' must be a 1-D array of " + std::to_string(n) + " numbers, one per grain");
+    std::vector<double> values(a.data(), a.data() + n);
+    for (std::size_t p = 0; p < n; ++p)
+      if (!std::isfinite(values[p]))
+        throw Error("set_state: '" + name + "'[" + std::to_string(p) + "] is not finite; give finite values");
+    edits.emplace_back(name, std::move(values));
+  }
+  if (edits.empty()) return;
+  r.sim().edit_state([&](ParticleState& st) {
+    for (auto& [name, values] : edits) *state_array(st, name) = std::move(values);
+  });
 }
 
 template <class T>
@@ -125,19 +163,20 @@ py::object series_object(const std::vector<SeriesRow>& rows) {
 py::dict contacts_dict(const Simulation& sim) {
   const PairList& pr = sim.pairs();
   std::vector<std::int32_t> i, j;
-  std::vector<double> lx, ly, nx, ny, fn, ft, overlap;
+  std::vector<double> lx, ly, nx, ny, fn, ft, overlap, cx, cy;
   std::vector<std::uint8_t> sliding;
   for (std::size_t e = 0; e < pr.size(); ++e) {
     if (!pr.touching[e]) continue;
     i.push_back(pr.i[e]), j.push_back(pr.j[e]);
     lx.push_back(pr.lx[e]), ly.push_back(pr.ly[e]), nx.push_back(pr.nx[e]), ny.push_back(pr.ny[e]);
     fn.push_back(pr.fn[e]), ft.push_back(pr.ft[e]), overlap.push_back(pr.overlap[e]);
+    cx.push_back(pr.cx[e]), cy.push_back(pr.cy[e]);
     sliding.push_back(pr.sliding[e]);
   }
   py::dict d;
   d["i"] = copy(i), d["j"] = copy(j), d["branch_x"] = copy(lx), d["branch_y"] = copy(ly);
   d["nx"] = copy(nx), d["ny"] = copy(ny), d["fn"] = copy(fn), d["ft"] = copy(ft), d["overlap"] = copy(overlap);
-  d["sliding"] = copy(sliding);
+  d["sliding"] = copy(sliding), d["cx"] = copy(cx), d["cy"] = copy(cy);
   return d;
 }
 
@@ -239,6 +278,11 @@ PYBIND11_MODULE(_ovallab, m) {
   });
   m.attr("__version__") = ovallab_version();
   m.attr("commit") = ovallab_commit();
+#ifdef OVALLAB_HAVE_RENDER
+  m.attr("has_renderer") = true;
+#else
+  m.attr("has_renderer") = false;
+#endif
 
   py::class_<Scene>(m, "Scene", "A scene: the sample, material, time step, stages and output")
       .def(py::init([](const std::string& path, const std::vector<std::string>& overrides) {
@@ -251,6 +295,8 @@ PYBIND11_MODULE(_ovallab, m) {
       .def("to_dict", &scene_dict, "The resolved scene, every default filled in (as ovallab info prints it)")
       .def("to_toml", &scene_to_toml)
       .def_readonly("name", &Scene::name)
+      .def_readonly("overridden", &Scene::overridden, "the keys changed from the scene file, 'key=value; ...'")
+      .def_property_readonly("title", &scene_title, "the name and the overridden keys, as frames and figures show it")
       .def_readonly("path", &Scene::path)
       .def("estimate", [](const Scene& s) {
         const Sample sample = build_sample(s);
@@ -309,21 +355,30 @@ PYBIND11_MODULE(_ovallab, m) {
         for (const auto& e : r.events()) l.append(e.text);
         return l;
       }, "The protocol's messages of the last step")
-      // views of the engine's arrays: no copy, they follow the run as it steps
-      .def_property_readonly("sx", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().sx, self); },
-                             "fractional x positions (view)")
-      .def_property_readonly("sy", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().sy, self); })
-      .def_property_readonly("theta", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().theta, self); },
+      // read-only views of the engine's arrays: no copy, they follow the run as it steps, and
+      // reading them leaves the run as it is (the CLI's bits)
+      .def_property_readonly("sx", [](py::object self) { return view(self.cast<const Run&>().sim().state().sx, self); },
+                             "fractional x positions (a read-only view; edit with set_state)")
+      .def_property_readonly("sy", [](py::object self) { return view(self.cast<const Run&>().sim().state().sy, self); })
+      .def_property_readonly("theta", [](py::object self) { return view(self.cast<const Run&>().sim().state().theta, self); },
                              "orientations of the long axis (rad, view)")
-      .def_property_readonly("vx", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().vx, self); },
+      .def_property_readonly("vx", [](py::object self) { return view(self.cast<const Run&>().sim().state().vx, self); },
                              "fluctuating velocities at the half step (m/s, view)")
-      .def_property_readonly("vy", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().vy, self); })
-      .def_property_readonly("omega", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().omega, self); })
-      .def_property_readonly("fx", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().fx, self); },
+      .def_property_readonly("vy", [](py::object self) { return view(self.cast<const Run&>().sim().state().vy, self); })
+      .def_property_readonly("omega", [](py::object self) { return view(self.cast<const Run&>().sim().state().omega, self); })
+      .def_property_readonly("fx", [](py::object self) { return view(self.cast<const Run&>().sim().state().fx, self); },
                              "net contact forces at the end of the last step (N, view)")
-      .def_property_readonly("fy", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().fy, self); })
-      .def_property_readonly("torque", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().torque, self); })
-      .def_property_readonly("n_contacts", [](py::object self) { return view(self.cast<Run&>().sim().mutable_state().n_contacts, self); })
+      .def_property_readonly("fy", [](py::object self) { return view(self.cast<const Run&>().sim().state().fy, self); })
+      .def_property_readonly("torque", [](py::object self) { return view(self.cast<const Run&>().sim().state().torque, self); })
+      .def_property_readonly("n_contacts", [](py::object self) { return view(self.cast<const Run&>().sim().state().n_contacts, self); })
+      .def("set_state", &set_state,
+           "Edits the grains' state between steps: set_state(sx=..., sy=..., theta=..., vx=..., vy=..., omega=...),\n"
+           "each a 1-D array with one value per grain (sx, sy: fractional cell coordinates; vx, vy: the\n"
+           "fluctuating velocity about the cell's affine field, m/s; theta in rad, omega in rad/s). All the\n"
+           "arrays given are one edit: the neighbour list is rebuilt and contacts, forces and stress are\n"
+           "evaluated at once at the edited state, which advances the tangential springs by the current\n"
+           "velocities as a step would; the energy budget does not count what the edit adds. A run with an\n"
+           "edit is another run than the CLI's (its checkpoint resumes it bit-exactly all the same).")
       .def("positions", [](const Run& r) {
         const auto& st = r.sim().state();
         py::array_t<double> a({static_cast<py::ssize_t>(st.size()), py::ssize_t{2}});
@@ -343,7 +398,8 @@ PYBIND11_MODULE(_ovallab, m) {
         return d;
       }, "half-widths a, half-heights b, end and side arc radii, masses and inertias (copies)")
       .def("contacts", [](const Run& r) { return contacts_dict(r.sim()); },
-           "the contacts: i, j, branch_x, branch_y (i to the image of j), nx, ny, fn, ft, overlap, sliding")
+           "the contacts: i, j, branch_x, branch_y (i to the image of j), nx, ny, fn, ft, overlap, sliding, "
+           "cx, cy (the contact point from the centre of i)")
       .def("series", [](const Run& r) { return series_object(r.series()); },
            "the series so far: a pandas DataFrame when pandas is installed, else a dict of arrays")
       .def("series_dict", [](const Run& r) { return series_dict(r.series()); })

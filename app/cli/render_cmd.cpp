@@ -15,7 +15,7 @@ namespace {
 
 std::string run_name(const std::string& run_dir) {
   try {
-    return load_scene(run_dir + "/scene.toml").name;
+    return scene_title(load_scene(run_dir + "/scene.toml"));
   } catch (const Error&) {
     return std::filesystem::path(run_dir).filename().string();
   }

@@ -113,7 +113,7 @@ int run(const RunOptions& o) {
   std::int64_t executed = 0, preparing = 0, shear_start = -1;
   std::signal(SIGINT, on_sigint);
   const auto t0 = Clock::now();
-  progress.say("ovallab run: " + scene.name + " (" + std::to_string(sim.particles().size()) + " grains, dt " +
+  progress.say("ovallab run: " + scene_title(scene) + " (" + std::to_string(sim.particles().size()) + " grains, dt " +
                std::to_string(sim.dt()) + " s = " + std::to_string(sim.dt() / sim.critical_step().dt_s) +
                " of critical, " + std::to_string(sim.threads()) + " threads) -> " + dir);
   try {
@@ -170,9 +170,9 @@ int run(const RunOptions& o) {
     std::vector<render::SeriesPoint> shear;
     for (const auto& r : run->series())
       if (scene.stages[static_cast<std::size_t>(r.stage)].is<CyclicShearStage>()) shear.push_back(series_point(r));
-    for (const auto& f : draw_figures({scene.name}, {shear}, "each", dir + "/figures", 1600, 1200))
+    for (const auto& f : draw_figures({scene_title(scene)}, {shear}, "each", dir + "/figures", 1600, 1200))
       progress.say("  figure: " + f);
-    draw_energy_figure(run->series(), scene.name, dir + "/figures/energy.png");
+    draw_energy_figure(run->series(), scene_title(scene), dir + "/figures/energy.png");
     progress.say("  figure: " + dir + "/figures/energy.png");
   }
   if (want_frames) {

@@ -48,7 +48,7 @@ std::vector<render::SeriesPoint> series_points(const std::vector<SeriesRow>& row
 render::Frame frame_from_run(const Run& run) {
   return frame_from_simulation(run.sim(), run.protocol(),
                                stage_points(series_points(run.series()), run.protocol().state().stage),
-                               run.scene().name);
+                               scene_title(run.scene()));
 }
 
 render::Frame frame_from_simulation(const Simulation& sim, const Protocol& protocol,

@@ -174,9 +174,15 @@ int main(int argc, char** argv) {
     // OVALLAB_GUI_PROFILE=1: wait for the GL after each part, and report where the frame time goes
     const bool profile = std::getenv("OVALLAB_GUI_PROFILE") != nullptr;
     double ui_ms_total = 0, swap_ms_total = 0;
+    std::string window_title;
     while (rc == 0 && !glfwWindowShouldClose(window)) {
       std::shared_ptr<const gui::Snapshot> snap = worker ? worker->latest() : nullptr;
       const bool fresh = snap && snap->serial != drawn_serial;
+      // the title says which run this is: the scene's name and what was changed from its file
+      if (snap && snap->panel.scene_name != window_title) {
+        window_title = snap->panel.scene_name;
+        glfwSetWindowTitle(window, ("ovallab: " + window_title).c_str());
+      }
       const bool active = Clock::now() - g_last_input < std::chrono::milliseconds(400);
       // A new snapshot is drawn at most refresh_hz times a second unless the user is busy with the
       // window (then up to 60): on a software GL every frame costs the engine a share of the cores.

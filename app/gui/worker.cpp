@@ -184,9 +184,11 @@ void Worker::set_shear_parameter(Command::Kind kind, double value) {
     return;
   }
   int changed = 0;
-  for (auto& st : e.run->live_scene().stages) {
-    auto* c = st.as<CyclicShearStage>();
+  Scene& live = e.run->live_scene();
+  for (std::size_t n = 0; n < live.stages.size(); ++n) {
+    auto* c = live.stages[n].as<CyclicShearStage>();
     if (!c) continue;
+    record_override(live, "stage." + std::to_string(n + 1) + "." + key + "=" + schema::toml_literal(value));
     if (kind == Command::Kind::SetLateralStress) c->lateral_stress_Pa = value;
     else if (kind == Command::Kind::SetStrainIncrement) c->strain_increment = value;
     else {
@@ -282,6 +284,11 @@ void Worker::apply(const Command& c) {
           break;
         }
         e.run->sim().set_time_step(c.value);
+        // the run's scene holds the dt it runs with, so a checkpoint saved now resumes at it
+        // (the series' dt_s column shows from which step)
+        e.run->live_scene().dt_s = c.value;
+        e.run->live_scene().dt_fraction = 0.0;
+        record_override(e.run->live_scene(), "time.dt_s=" + schema::toml_literal(c.value));
         post(fmt("dt = %.3g s", c.value) + fmt(" (%.2f of the critical step)", c.value / crit));
         break;
       }
@@ -301,7 +308,7 @@ void Worker::publish() {
   snap->frame = std::make_shared<render::Frame>(frame_from_run(run));
 
   PanelNumbers& p = snap->panel;
-  p.scene_name = run.scene().name;
+  p.scene_name = scene_title(run.scene());
   p.scene_path = e.path;
   p.stage = protocol.stage_label();
   p.phase = protocol.phase_label();

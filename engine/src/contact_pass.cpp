@@ -62,6 +62,7 @@ void Simulation::contact_pass() {
   // the biaxial protocol keeps the cell rectangular: its terms in h01, h10, l01, l10 are
   // zeros, and dropping them changes no bit
   const bool rectangular = fast_paths_ && h01 == 0.0 && h10 == 0.0 && l01 == 0.0 && l10 == 0.0;
+  ++(rectangular ? path_counts_.rectangular_passes : path_counts_.general_passes);
   // pairs are independent; each chunk of pairs adds its contacts' stress in pair order
   const auto chunk = [&](auto rectangular_cell, std::size_t c) {
     constexpr bool kRect = decltype(rectangular_cell)::value;

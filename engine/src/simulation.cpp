@@ -56,12 +56,14 @@ Simulation::Simulation(ParticleTable particles, ParticleState state, const Perio
   double mean_radius = 0.0;
   for (const auto& g : particles_.geometry) mean_radius += g.bounding_radius;
   mean_radius /= static_cast<double>(n);
-  skin_ = usable_skin(particles_, cell_, options.skin_fraction * mean_radius);
+  wanted_skin_ = options.skin_fraction * mean_radius;
+  skin_ = usable_skin(particles_, cell_, wanted_skin_);
   hot_.resize(n);
   state_.cos_theta.resize(n);
   state_.sin_theta.resize(n);
   for (std::size_t p = 0; p < n; ++p) sincos(state_.theta[p], &state_.sin_theta[p], &state_.cos_theta[p]);
   max_radius_ = particles_.max_bounding_radius();
+  H0_width_ = std::min(cell_.width_x(), cell_.width_y());
   runaway2_.resize(n);
   // a grain that moves a tenth of its half-height in one step has blown up
   for (std::size_t p = 0; p < n; ++p) runaway2_[p] = 0.01 * particles_.shape[p].b * particles_.shape[p].b;
@@ -81,7 +83,8 @@ void Simulation::set_time_step(double dt_s, bool force_unstable) {
       << " s (translation " << critical_.translation_s << " s, rotation "
       << critical_.rotation_s << " s, set by grain " << critical_.grain
       << "); the leapfrog would blow up. Use dt <= " << 0.2 * critical_.dt_s
-      << " s (a fifth of critical), or force it if you know what you are doing";
+      << " s (a fifth of critical: [time] dt_s, or dt_fraction = 0.2), or force it ([time] force_unstable = true) "
+         "if you know what you are doing";
     throw Error(m.str());
   }
   dt_ = dt_s;
@@ -105,6 +108,16 @@ void Simulation::set_damping(DampingMode mode, double coefficient) {
 
 void Simulation::rebuild_if_needed() {
   if (!need_build_) return;
+  // the skin that keeps one image per pair in the cell as it is now: a compression can shrink
+  // the cell until a grain would touch two images of one neighbour, which the list cannot hold
+  try {
+    skin_ = usable_skin(particles_, cell_, wanted_skin_);
+  } catch (const Error& e) {
+    std::ostringstream m;
+    m << "at step " << step_ << " " << e.what() << " (the cell has shrunk to that size; at the start it was "
+      << H0_width_ << " m)";
+    throw Error(m.str());
+  }
   build_pairs(particles_, state_, cell_, skin_, pairs_, neighbour_stats_);  // wraps positions
   hot_stale_ = true;
   std::fill(disp_x_.begin(), disp_x_.end(), 0.0);
@@ -255,6 +268,7 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
   const double* __restrict runaway2 = runaway2_.data();
   const double h00 = H_new_inv(0, 0), h01 = H_new_inv(0, 1), h10 = H_new_inv(1, 0), h11 = H_new_inv(1, 1);
   const bool rectangular = fast_paths_ && h01 == 0.0 && h10 == 0.0;  // no bit changes without its zeros
+  ++(rectangular ? path_counts_.rectangular_passes : path_counts_.general_passes);
   const auto chunk = [&](auto rectangular_cell, std::size_t c) {
     constexpr bool kRect = decltype(rectangular_cell)::value;
     double worst = 0.0, damped = 0.0;
@@ -432,6 +446,10 @@ void Simulation::restore(const Snapshot& s) {
   energy_ = s.energy;
   energy_started_ = s.evaluated;
   hot_stale_ = true;
+  // the skin of the last build, as the uninterrupted run had it
+  PeriodicCell built = cell_;
+  built.set(H_build_);
+  skin_ = usable_skin(particles_, built, wanted_skin_);
 }
 
 }  // namespace ovallab

@@ -6,14 +6,16 @@ stepped here has the bits of `ovallab run` on the same scene::
     import ovallab
     run = ovallab.Run(ovallab.Scene("assets/scenes/quick.toml"))
     run.until("reversal")            # or run.step(1000)
-    run.sx, run.theta                # numpy views of the engine's arrays (no copy)
+    run.sx, run.theta                # read-only numpy views of the engine's arrays (no copy)
+    run.set_state(vx=v)              # an explicit edit of the state (see its docstring)
     run.contacts()["fn"]             # the contacts' normal forces (N)
     run.series()                     # the series so far (a DataFrame with pandas)
     image = run.render(960, 540)     # an RGB frame, drawn through OSMesa
 
 Errors raise ovallab.Error with the command line's messages.
 """
-from ._ovallab import (Error, Run, Scene, __version__, commit, keys, read_run, read_series,
-                       read_snapshot)
+from ._ovallab import (Error, Run, Scene, __version__, commit, has_renderer, keys, read_run,
+                       read_series, read_snapshot)
 
-__all__ = ["Error", "Run", "Scene", "keys", "read_run", "read_series", "read_snapshot", "__version__", "commit"]
+__all__ = ["Error", "Run", "Scene", "keys", "read_run", "read_series", "read_snapshot", "__version__", "commit",
+           "has_renderer"]

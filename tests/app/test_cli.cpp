@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include "../common/scratch.h"
 
 namespace {
 
@@ -48,9 +49,7 @@ std::string bin() { return OVALLAB_BIN; }
 std::string tiny() { return std::string(OVALLAB_TESTDATA) + "/tiny.toml"; }
 
 fs::path fresh(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("ovallab_cli_" + name);
-  fs::remove_all(d);
-  return d;
+  return ovallab::test::scratch("cli_" + name);
 }
 
 // a whole reference run, made once
@@ -95,7 +94,14 @@ TEST(Cli, SigintLeavesAResumableCheckpoint) {
     execl(OVALLAB_BIN, "ovallab", "run", scene.c_str(), "--out", out.c_str(), "--no-figures", "--quiet", nullptr);
     _exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  // signal once the run is stepping (its first row is written after the handler is set):
+  // a fixed 700 ms could come before the handler on a machine busy with its first run
+  const auto rows = [&] {
+    const std::string s = slurp(run / "series.csv");
+    return std::count(s.begin(), s.end(), '\n');
+  };
+  for (int k = 0; k < 12000 && rows() < 2; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_GE(rows(), 2) << "the run wrote no row in 120 s";
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -384,6 +390,28 @@ TEST(Cli, ManifestRecordsTheRunAndOddNamesRun) {
   for (const char* key : {"\"commit\"", "\"compiler\"", "\"host\"", "\"started\"", "\"command_line\"", "\"wall_time_s\""})
     EXPECT_NE(m.find(key), std::string::npos) << key << " in " << m;
   EXPECT_NE(m.find("run --resume"), std::string::npos);
+}
+
+// a run with --set says so in its scene.toml, manifest, progress and frames' title, and keeps
+// saying so when resumed (a sweep point or an overridden AR once showed the file's name only)
+TEST(Cli, OverriddenKeysAreRecordedAndShown) {
+  const fs::path d = fresh("overridden");
+  const std::string out = (d / "run").string();
+  const Output o = capture(bin() + " run " + tiny() + " --out " + out +
+                           " --no-figures --stop-after 300 --set sample.aspect_ratio=1.25 --set seed=7 --set threads=1");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("tiny [sample.aspect_ratio=1.25; seed=7]"), std::string::npos) << o.text;
+  EXPECT_NE(slurp(d / "run/scene.toml").find("overridden = \"sample.aspect_ratio=1.25; seed=7; threads=1\""),
+            std::string::npos);
+  ASSERT_EQ(sh(bin() + " run --resume " + out + " --quiet --no-figures --stop-after 600"), 0);
+  const std::string m = slurp(d / "run/manifest.json");
+  EXPECT_NE(m.find("\"sample.aspect_ratio=1.25\""), std::string::npos) << m;
+  EXPECT_NE(m.find("\"seed=7\""), std::string::npos) << m;
+  // a run of the run's own scene.toml with one more key: the old ones stay, the same key is replaced
+  const Output again = capture(bin() + " run " + out + "/scene.toml --out " + (d / "again").string() +
+                               " --no-figures --stop-after 100 --set seed=8");
+  ASSERT_EQ(again.code, 0) << again.text;
+  EXPECT_NE(again.text.find("tiny [sample.aspect_ratio=1.25; seed=8]"), std::string::npos) << again.text;
 }
 
 }  // namespace

@@ -121,13 +121,32 @@ Trial random_trial(Random& rng, double ar_lo, double ar_hi, bool allow_gap) {
   return t;
 }
 
+// how far the polygon of oval_polygon(s, 3000) lies inside the oval at most: its vertices are
+// on the arcs, so an edge's sagitta R (1 - cos(dt / 2)) <= R dt^2 / 8
+double polygon_sagitta(const OvalShape& s) {
+  double worst = 0;
+  const auto arcs = s.arcs();
+  const double al = s.alpha;
+  for (int k = 0; k < (s.disk ? 1 : 4); ++k) {
+    const double span = s.disk ? 2 * M_PI : (k % 2 == 0 ? 2 * al : M_PI - 2 * al);
+    const double dt = span / std::max(8, static_cast<int>(3000 * span));
+    worst = std::max(worst, arcs[k].radius * dt * dt / 8);
+  }
+  return worst;
+}
+
 // checks one trial against the brute force; returns whether it overlapped
 bool check_against_brute_force(const Trial& t, int id) {
   const Depth truth = brute_depth(minkowski_difference(t.sa, t.ta, t.sb, t.tb), t.c);
   const ContactGeometry g = engine_contact(t);
   if (truth.depth > 0) {
-    const double scale = std::max(t.sa.a, t.sb.a);
-    EXPECT_NEAR(g.overlap, truth.depth, 2e-6 * scale) << "trial " << id;
+    // the polygons lie inside the ovals, so their Minkowski difference lies inside the true one
+    // by at most the two sagittas: the true depth is between the polygons' depth and that plus
+    // both sagittas (~1e-7 of the size, where an absolute 2e-6 a once allowed 18 % on the
+    // smallest overlaps)
+    const double slack = polygon_sagitta(t.sa) + polygon_sagitta(t.sb) + 1e-12 * std::max(t.sa.a, t.sb.a);
+    EXPECT_GE(g.overlap, truth.depth - 1e-12 * std::max(t.sa.a, t.sb.a)) << "trial " << id;
+    EXPECT_LE(g.overlap, truth.depth + slack) << "trial " << id << " (slack " << slack << ")";
     const double cosang = std::clamp(g.nx * truth.normal.x() + g.ny * truth.normal.y(), -1.0, 1.0);
     EXPECT_LT(std::acos(cosang), 3e-3) << "trial " << id;
     return true;

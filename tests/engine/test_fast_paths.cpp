@@ -28,12 +28,38 @@ TEST(FastPaths, RectangularCellShortcutKeepsEveryBit) {
   general.run(3000);
   ASSERT_GT(fast.stress().n_contacts, 50);
   ASSERT_GT(fast.stress().n_sliding, 0) << "friction is exercised";
-  EXPECT_EQ(fast.state().sx, general.state().sx);
-  EXPECT_EQ(fast.state().theta, general.state().theta);
-  EXPECT_EQ(fast.state().vx, general.state().vx);
-  EXPECT_EQ(fast.pairs().ft, general.pairs().ft);
+  // each took its own branch in both passes, every step (an evaluation is a contact pass)
+  EXPECT_EQ(fast.path_counts().general_passes, 0);
+  EXPECT_GT(fast.path_counts().rectangular_passes, 2 * 3000);
+  EXPECT_EQ(general.path_counts().rectangular_passes, 0);
+  EXPECT_EQ(general.path_counts().general_passes, fast.path_counts().rectangular_passes);
+  // every array of the state, the pairs and the cell: the same bits
+  const ParticleState &a = fast.state(), &b = general.state();
+  EXPECT_EQ(a.sx, b.sx);
+  EXPECT_EQ(a.sy, b.sy);
+  EXPECT_EQ(a.theta, b.theta);
+  EXPECT_EQ(a.cos_theta, b.cos_theta);
+  EXPECT_EQ(a.sin_theta, b.sin_theta);
+  EXPECT_EQ(a.vx, b.vx);
+  EXPECT_EQ(a.vy, b.vy);
+  EXPECT_EQ(a.omega, b.omega);
+  EXPECT_EQ(a.fx, b.fx);
+  EXPECT_EQ(a.fy, b.fy);
+  EXPECT_EQ(a.torque, b.torque);
+  EXPECT_EQ(a.n_contacts, b.n_contacts);
+  const PairList &p = fast.pairs(), &q = general.pairs();
+  EXPECT_EQ(p.i, q.i);
+  EXPECT_EQ(p.j, q.j);
+  EXPECT_EQ(p.ft, q.ft);
+  EXPECT_EQ(p.fn, q.fn);
+  EXPECT_EQ(p.overlap, q.overlap);
+  EXPECT_EQ(p.nx, q.nx);
+  EXPECT_EQ(p.ny, q.ny);
+  EXPECT_EQ(p.sliding, q.sliding);
   EXPECT_EQ(fast.cell().H, general.cell().H);
+  EXPECT_EQ(fast.strains().eps_xx, general.strains().eps_xx);
   EXPECT_EQ(fast.stress().sigma, general.stress().sigma);
+  EXPECT_EQ(fast.energy().residual_J(), general.energy().residual_J());
 }
 
 TEST(FastPaths, DiskContactIsTheFourArcContactOfACircle) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include "../common/scratch.h"
 
 namespace {
 
@@ -43,8 +44,7 @@ RegionStats stats(const Image& im, int x0, int y0, int x1, int y1) {
 
 TEST(GuiScreenshot, QuickSceneShowsGrainsPlotsAndPanel) {
   if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
-  const std::string out = (std::filesystem::path(testing::TempDir()) / "ovallab_gui_shot.png").string();
-  std::filesystem::remove(out);
+  const std::string out = ovallab::test::scratch("gui_shot.png").string();
   // under OVALLAB_ASAN: the GLX driver's allocations live in a module it unloads before exit,
   // so LeakSanitizer reports them in an "<unknown module>" that no suppression can name; the
   // window's process is not checked for leaks (the engine's are, in every other test)

@@ -12,7 +12,10 @@
 #include <string>
 #include <thread>
 
+#include <unistd.h>
+
 #include "worker.h"
+#include "../common/scratch.h"
 
 using namespace ovallab::gui;
 using namespace std::chrono_literals;
@@ -48,11 +51,9 @@ bool has_message(const Snapshot& s, const std::string& start) {
   return false;
 }
 
-std::string temp_dir(const std::string& name) {
-  const fs::path p = fs::path(testing::TempDir()) / ("ovallab_gui_" + name);
-  fs::remove_all(p);
-  return p.string();
-}
+// one directory per process: ctest runs gui_tests and gui_worker_tsan_test at the same time,
+// and each deleted the other's fixed directories before it wrote its own
+std::string temp_dir(const std::string& name) { return ovallab::test::scratch("gui_" + name).string(); }
 
 }  // namespace
 
@@ -201,6 +202,29 @@ TEST(GuiWorker, GuiCheckpointIsResumedByTheCli) {
   ASSERT_EQ(cli(std::string("run ") + OVALLAB_QUICK_SCENE + " --out " + ref + " --stop-after 1600"), 0);
   EXPECT_EQ(slurp(gui + "/series.csv"), slurp(ref + "/series.csv"));
   EXPECT_EQ(slurp(gui + "/checkpoint.bin"), slurp(ref + "/checkpoint.bin"));
+}
+
+// a time step edited in the window is the run's: its checkpoint resumes at the edited dt, and
+// the CLI goes on to the same bits as the window (it once resumed at the scene file's dt)
+TEST(GuiWorker, EditedTimeStepReachesTheCheckpoint) {
+  const std::string gui = temp_dir("dt_edit"), later = temp_dir("dt_edit_later");
+  Worker w(OVALLAB_QUICK_SCENE);
+  w.send(cmd(Command::Kind::Step, 0, 300));
+  wait_for(w, [](const Snapshot& s) { return s.panel.row.step == 300 && !s.panel.running; });
+  w.send(cmd(Command::Kind::SetTimeStep, 2e-6));
+  w.send(cmd(Command::Kind::Step, 0, 300));
+  auto s = wait_for(w, [](const Snapshot& s) { return s.panel.row.step == 600 && !s.panel.running; });
+  ASSERT_DOUBLE_EQ(s->panel.dt_s, 2e-6) << "the edit was refused";
+  w.send(cmd(Command::Kind::SaveCheckpoint, 0, 0, gui));
+  w.send(cmd(Command::Kind::Step, 0, 400));
+  s = wait_for(w, [](const Snapshot& s) { return s.panel.row.step == 1000 && !s.panel.running; });
+  w.send(cmd(Command::Kind::SaveCheckpoint, 0, 0, later));
+  w.stop();
+  ASSERT_TRUE(fs::exists(later + "/checkpoint.bin"));
+  EXPECT_NE(slurp(gui + "/scene.toml").find("dt_s = 2e-06"), std::string::npos) << slurp(gui + "/scene.toml");
+  ASSERT_EQ(cli("run --resume " + gui + " --stop-after 1000"), 0);
+  EXPECT_EQ(slurp(gui + "/series.csv"), slurp(later + "/series.csv"));
+  EXPECT_EQ(slurp(gui + "/checkpoint.bin"), slurp(later + "/checkpoint.bin"));
 }
 
 // and a headless run opens in the window and goes on from its checkpoint, to the same bits

@@ -79,10 +79,13 @@ TEST(Extremes, ContactsTooSoftStopWithTheGuardsMessage) {
 }
 
 TEST(Extremes, ForcedUnstableStepStopsOnTheEnergyWatchNeverWithNaN) {
+  // the energy watch, not the blow-up check, stops it: an unstable step gains energy for
+  // thousands of steps before any grain jumps a tenth of its size in one (without the watch
+  // this run goes on and blows up later)
   const Outcome o = run_tiny({"time.dt_fraction=1.5", "time.force_unstable=true"});
   EXPECT_FALSE(o.finished);
-  const bool named = o.error.find("energy balance is off") != std::string::npos || o.error.find("blew up") != std::string::npos;
-  EXPECT_TRUE(named) << o.error;
+  EXPECT_NE(o.error.find("energy balance is off"), std::string::npos) << o.error;
+  EXPECT_EQ(o.error.find("blew up"), std::string::npos) << o.error;
   EXPECT_NE(o.error.find("reduce dt"), std::string::npos) << o.error;
   EXPECT_TRUE(o.all_finite) << "a row with a NaN was written";
 }
@@ -94,13 +97,28 @@ TEST(Extremes, StepAboveCriticalIsRefusedUnlessForced) {
   EXPECT_EQ(o.rows, 0u);
 }
 
-TEST(Extremes, ACellThreeGrainsWideRunsOrSaysWhy) {
-  const Outcome o = run_tiny({"sample.columns=3", "sample.rows=6"});
-  if (o.finished) {
+TEST(Extremes, ACellFourGrainsWideRunsToTheEnd) {
+  // four grains across after the compression: still more than two bounding diameters, so one
+  // image per pair holds and the whole protocol runs, shear included
+  const Outcome o = run_tiny({"sample.columns=4", "sample.rows=8"});
+  EXPECT_TRUE(o.finished) << o.error;
+  EXPECT_TRUE(o.all_finite);
+  EXPECT_LT(o.worst_residual, 0.1);
+  EXPECT_GT(o.largest_inertial_number, 0.0) << "no shear rows";
+}
+
+TEST(Extremes, ACellThatShrinksBelowTwoDiametersStopsSayingSo) {
+  // two or three grains across: wide enough at the start, but the compression shrinks the cell
+  // until a grain could touch two images of one neighbour. It once ran on with one image per
+  // pair and contacts missed (three across finished with exit 0; two ran into the deep-overlap
+  // guard)
+  for (const char* columns : {"sample.columns=2", "sample.columns=3"}) {
+    const Outcome o = run_tiny({columns, "sample.rows=6"});
+    EXPECT_FALSE(o.finished) << columns;
+    EXPECT_NE(o.error.find("less than two grain diameters"), std::string::npos) << o.error;
+    EXPECT_NE(o.error.find("has shrunk"), std::string::npos) << o.error;
+    EXPECT_NE(o.error.find("more grains"), std::string::npos) << o.error;
     EXPECT_TRUE(o.all_finite);
-    EXPECT_LT(o.worst_residual, 0.1);
-  } else {
-    EXPECT_NE(o.error.find("wider"), std::string::npos) << o.error;
   }
 }
 

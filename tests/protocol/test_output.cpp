@@ -17,6 +17,7 @@
 #include "ovallab/engine/contact.h"
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/run.h"
+#include "../common/scratch.h"
 
 namespace ovallab {
 namespace {
@@ -50,7 +51,7 @@ const fs::path& tiny_run() {
   static const fs::path dir = [] {
     // OVALLAB_CHECK_RUN_DIR: check the snapshots of a run made elsewhere (another build)
     if (const char* other = std::getenv("OVALLAB_CHECK_RUN_DIR")) return fs::path(other);
-    const fs::path d = fs::temp_directory_path() / ("ovallab_output_tiny_" + std::to_string(::getpid()));
+    const fs::path d = ovallab::test::scratch("output_tiny");
     fs::remove_all(d);
     ovallab::Run run(load_scene(OVALLAB_TESTDATA "/tiny.toml"), d.string());
     while (!run.done()) run.step();
@@ -162,9 +163,19 @@ TEST(Energy, BudgetOfAWholeRunCloses) {
   const SeriesRow& end = rows.back();
   // once the work is a tenth of the run's (before, a few first collisions: the ratio of small
   // numbers breathes by omega dt / 2, see Energy.UndampedCollisionConservesEnergy)
+  // the residual recomputed from the budget's own columns, W - U - K - D over W (the sample
+  // starts sparse and at rest: nothing stored or moving at first), not read from the engine's
+  // energy_residual column, which must agree with it to the columns' printed digits
   double worst = 0;
-  for (const auto& r : rows)
-    if (r.work_J > 0.1 * end.work_J) worst = std::max(worst, std::fabs(r.energy_residual));
+  for (const auto& r : rows) {
+    if (!(r.work_J > 0)) continue;
+    const double dissipated = r.friction_J + r.local_damping_J + r.dashpot_J + r.global_damping_J;
+    const double residual = (r.work_J - r.elastic_J - r.ke_J - dissipated) / r.work_J;
+    // ke_J and energy_residual are printed to 6 digits (half a unit: 5e-6 of the value), the rest to 10
+    EXPECT_NEAR(residual, r.energy_residual, 5e-6 * (std::fabs(r.energy_residual) + r.ke_J / r.work_J) + 1e-9)
+        << "step " << r.step;
+    if (r.work_J > 0.1 * end.work_J) worst = std::max(worst, std::fabs(residual));
+  }
   EXPECT_GT(end.work_J, 0.0);
   EXPECT_GT(end.local_damping_J, 0.5 * end.work_J);  // the preparation's collapse is damped out
   EXPECT_GT(end.friction_J, 0.0);                    // the shear slides
@@ -176,7 +187,7 @@ TEST(Energy, BudgetOfAWholeRunCloses) {
 // Damaged checkpoints: single-byte flips and truncations are refused with a message (or, if
 // one should pass, resume to the same bits); none crashes.
 TEST(Checkpoint, DamagedOnesAreRefusedNeverRun) {
-  const fs::path good = fs::temp_directory_path() / "ovallab_fuzz_good";
+  const fs::path good = ovallab::test::scratch("fuzz_good");
   fs::remove_all(good);
   Scene scene = load_scene(OVALLAB_TESTDATA "/tiny.toml");
   {
@@ -190,7 +201,7 @@ TEST(Checkpoint, DamagedOnesAreRefusedNeverRun) {
     for (int k = 0; k < 50; ++k) r->step();
     return r->protocol().measure();
   }();
-  const fs::path bad = fs::temp_directory_path() / "ovallab_fuzz_bad";
+  const fs::path bad = ovallab::test::scratch("fuzz_bad");
   fs::remove_all(bad);
   fs::create_directories(bad);
   fs::copy_file(good / "scene.toml", bad / "scene.toml");
@@ -222,7 +233,7 @@ TEST(Checkpoint, DamagedOnesAreRefusedNeverRun) {
 
 // a checkpoint does not resume a scene whose sample or stages were edited
 TEST(Checkpoint, RefusedForAnEditedScene) {
-  const fs::path d = fs::temp_directory_path() / "ovallab_edited";
+  const fs::path d = ovallab::test::scratch("edited");
   fs::remove_all(d);
   fs::copy(tiny_run(), d, fs::copy_options::recursive);  // a finished run: at the end of stage 2
   const std::string scene = slurp(d / "scene.toml");
@@ -274,7 +285,7 @@ TEST(Fuzz, SceneParserRefusesOrAccepts) {
 
 // and of an imported packing: each imports or is refused naming the file and line
 TEST(Fuzz, ImportedPackingRefusesOrAccepts) {
-  const fs::path dir = fs::temp_directory_path() / "ovallab_fuzz_csv";
+  const fs::path dir = ovallab::test::scratch("fuzz_csv");
   fs::create_directories(dir);
   std::string base = "id,x,y,theta,a,b,r_end\n";
   for (int k = 0; k < 8; ++k)
@@ -307,7 +318,7 @@ TEST(Fuzz, ImportedPackingRefusesOrAccepts) {
 }
 
 Sample import_text(const std::string& csv, std::string* error) {
-  const fs::path dir = fs::temp_directory_path() / "ovallab_import_rows";
+  const fs::path dir = ovallab::test::scratch("import_rows");
   fs::create_directories(dir);
   std::ofstream(dir / "p.csv") << csv;
   const Scene s = parse_scene("[sample]\nimport_csv = \"p.csv\"\ncell_x_m = 0.2\ncell_y_m = 0.1\n[[stage]]\ntype = \"compression\"\n",

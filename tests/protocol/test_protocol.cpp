@@ -9,6 +9,7 @@
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/protocol.h"
 #include "ovallab/protocol/run.h"
+#include "../common/scratch.h"
 
 namespace ovallab {
 namespace {
@@ -211,7 +212,7 @@ TEST(Protocol, ResumedPreparationRestartsItsTrialsFromTheSameState) {
     auto& c0 = std::get<CompressionStage>(scene.stages[0].params);
     c0.restart = restart;
     c0.gas_strain_increment = 1e-4;  // as in the paper's scenes: a gas phase to save states in
-    const auto base = std::filesystem::temp_directory_path() / ("ovallab_prep_resume_" + std::string(restart));
+    const auto base = ovallab::test::scratch("prep_resume_" + std::string(restart));
     std::filesystem::remove_all(base);
     std::filesystem::create_directories(base);
     std::uint64_t whole = 0;

@@ -9,6 +9,7 @@
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/scene.h"
 #include "ovallab/protocol/schema.h"
+#include "../common/scratch.h"
 
 namespace ovallab {
 namespace {
@@ -67,7 +68,7 @@ TEST(Scene, MalformedTomlAndMissingFile) {
 }
 
 TEST(Scene, MalformedCsvNamesTheLine) {
-  const auto dir = std::filesystem::temp_directory_path() / "ovallab_csv_test";
+  const auto dir = ovallab::test::scratch("csv_test");
   std::filesystem::create_directories(dir);
   {
     std::ofstream(dir / "pack.csv") << "id,x,y,theta,a,b\n0,0.01,0.01,0,0.002,0.0015\n1,0.03,zero,0,0.002,0.0015\n";
@@ -86,7 +87,7 @@ TEST(Scene, MalformedCsvNamesTheLine) {
 }
 
 TEST(Scene, ImportedPackingKeepsPositionsAndShapes) {
-  const auto dir = std::filesystem::temp_directory_path() / "ovallab_csv_ok";
+  const auto dir = ovallab::test::scratch("csv_ok");
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "pack.csv") << "id,x,y,theta,a,b,r_end\n0,0.01,0.02,0.5,0.002,0.0015,0.001\n1,0.05,0.06,1.0,0.002,0.002\n";
   const std::string text = "[sample]\nimport_csv = \"pack.csv\"\ncell_x_m = 0.1\ncell_y_m = 0.2\n" + std::string(kStages);
@@ -185,6 +186,25 @@ TEST(Schema, OverridesSetKeysAndNameBadOnes) {
   EXPECT_NE(err({"kn_N_m"}).find("has no '='"), std::string::npos);
 }
 
+// what an override changed is recorded in the scene, survives its scene.toml, and names it
+TEST(Schema, OverridesAreRecordedAndTitleTheScene) {
+  const Scene s = load_scene(OVALLAB_ASSETS "/scenes/quick.toml",
+                             {"sample.aspect_ratio=1.25", "threads=1", "output.series_every=50", "seed=4"});
+  EXPECT_EQ(s.overridden, "sample.aspect_ratio=1.25; threads=1; output.series_every=50; seed=4");
+  // the title leaves out what changes no result: threads and the output
+  EXPECT_EQ(scene_title(s), "quick [sample.aspect_ratio=1.25; seed=4]");
+  EXPECT_EQ(overridden_keys(s).size(), 4u);
+  // its resolved scene keeps the record; another override of the same key replaces the value
+  const Scene again = parse_scene(scene_to_toml(s), "run/scene.toml", {"seed=5", "material.kn_N_m=5e7"});
+  EXPECT_EQ(again.overridden, "sample.aspect_ratio=1.25; threads=1; output.series_every=50; seed=5; material.kn_N_m=5e7");
+  EXPECT_EQ(scene_title(again), "quick [sample.aspect_ratio=1.25; seed=5; material.kn_N_m=5e7]");
+  // a scene as written is titled by its name alone
+  EXPECT_EQ(scene_title(load_scene(OVALLAB_ASSETS "/scenes/quick.toml")), "quick");
+  Scene live = s;
+  record_override(live, "time.dt_s=2e-06");
+  EXPECT_EQ(scene_title(live), "quick [sample.aspect_ratio=1.25; seed=4; time.dt_s=2e-06]");
+}
+
 TEST(Scene, BothTimeStepsAreRefused) {
   const std::string m = error_of(std::string("[time]\ndt_s = 1e-6\ndt_fraction = 0.1\n") + kStages);
   EXPECT_NE(m.find("both dt_s and dt_fraction"), std::string::npos) << m;
@@ -203,7 +223,7 @@ TEST(Scene, DirectoryOrFifoIsNotAScene) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("is not a scene file but a directory"), std::string::npos) << e.what();
   }
-  const std::string fifo = testing::TempDir() + "/ovallab_fifo.toml";
+  const std::string fifo = ovallab::test::scratch("fifo.toml").string();
   std::filesystem::remove(fifo);
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
   try {

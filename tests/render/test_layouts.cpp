@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "render_test_util.h"
+#include "../common/scratch.h"
 
 using namespace ovallab::render;
 using namespace ovallab::render::test;
@@ -150,7 +151,7 @@ TEST(Figures, ThreeRunsShowThreeLegendColours) {
 }
 
 TEST(Png, WritesAReadablePngAtomically) {
-  const std::string path = ::testing::TempDir() + "ovallab_render_test.png";
+  const std::string path = ovallab::test::scratch("render_test.png").string();
   const Frame f = small_frame();
   render_frame_png(f, RenderSettings{}, 320, 240, path);
   FILE* fp = std::fopen(path.c_str(), "rb");

@@ -107,6 +107,8 @@ void write_manifest(const std::string& run_dir, const Scene& scene, const Simula
   j["command_line"] = g_command_line;
   j["scene_file"] = scene.path;
   j["seed"] = scene.seed;
+  // the keys this run changed from its scene file (--set, a sweep point, a GUI edit)
+  j["overridden"] = overridden_keys(scene);
   j["grains"] = sim.particles().size();
   j["dt_s"] = sim.dt();
   j["critical_dt_s"] = sim.critical_step().dt_s;

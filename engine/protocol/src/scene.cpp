@@ -222,10 +222,55 @@ Scene parse_scene(const std::string& text, const std::string& path, const std::v
   s.sample.seed = s.seed;
   s.sample.density_kg_m3 = s.material.density_kg_m3;
   s.sample.thickness_m = s.material.thickness_m;
+  // what the overrides changed, after what the file already records (a run's own scene.toml)
+  for (const auto& o : overrides) record_override(s, o);
   // ffmpeg's yuv420p needs even sizes
   s.output.frame_width += s.output.frame_width % 2;
   s.output.frame_height += s.output.frame_height % 2;
   return s;
+}
+
+namespace {
+
+std::vector<std::string> split_overrides(const std::string& text) {
+  std::vector<std::string> out;  // "; " separates them
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t end = text.find("; ", at);
+    if (end == std::string::npos) end = text.size();
+    if (end > at) out.push_back(text.substr(at, end - at));
+    at = end + 2;
+  }
+  return out;
+}
+
+std::string key_of(const std::string& key_value) { return key_value.substr(0, key_value.find('=')); }
+
+}  // namespace
+
+void record_override(Scene& scene, const std::string& key_value) {
+  std::vector<std::string> all = split_overrides(scene.overridden);
+  const std::string key = key_of(key_value);
+  if (key == "overridden") return;
+  bool replaced = false;
+  for (auto& o : all)
+    if (key_of(o) == key) o = key_value, replaced = true;
+  if (!replaced) all.push_back(key_value);
+  std::string text;
+  for (const auto& o : all) text += (text.empty() ? "" : "; ") + o;
+  scene.overridden = text;
+}
+
+std::vector<std::string> overridden_keys(const Scene& scene) { return split_overrides(scene.overridden); }
+
+std::string scene_title(const Scene& scene) {
+  std::string shown;
+  for (const auto& o : split_overrides(scene.overridden)) {
+    const std::string key = key_of(o);
+    if (key == "threads" || key == "name" || key.rfind("output.", 0) == 0) continue;
+    shown += (shown.empty() ? "" : "; ") + o;
+  }
+  return shown.empty() ? scene.name : scene.name + " [" + shown + "]";
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
@@ -308,7 +353,7 @@ Simulation build_simulation(const Scene& scene) {
   try {
     return Simulation(std::move(s.particles), std::move(s.state), s.cell, scene.material, o);
   } catch (const Error& e) {
-    throw Error(scene.path + ": " + e.what() + " (set [time] dt_s or dt_fraction)");
+    throw Error(scene.path + ": " + e.what());
   }
 }
 

@@ -107,6 +107,8 @@ std::vector<Key> make_keys() {
       integer("", "threads", &S::threads, 1, 256, "engine threads (the same bits for any count)"),
       text("", "preset", &S::preset, {"none", "paper", "balanced", "fast"},
            "settings measured against the paper's (docs/trade.md): fill the keys the file does not give"),
+      text("", "overridden", &S::overridden, {},
+           "keys this run changed from its scene file (--set, a sweep point, the GUI), shown in frames and figures"),
 
       integer("sample", "columns", &G::columns, 1, 4096, "grains along x on the sparse grid"),
       integer("sample", "rows", &G::rows, 1, 4096, "grains along y"),

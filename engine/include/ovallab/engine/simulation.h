@@ -11,6 +11,7 @@
 #include "ovallab/engine/control.h"
 #include "ovallab/engine/damping.h"
 #include "ovallab/engine/energy.h"
+#include "ovallab/engine/error.h"
 #include "ovallab/engine/measures.h"
 #include "ovallab/engine/neighbours.h"
 #include "ovallab/engine/pairs.h"
@@ -78,12 +79,25 @@ class Simulation {
 
   const ParticleTable& particles() const { return particles_; }
   const ParticleState& state() const { return state_; }
-  // for edits by hand between steps: call it before each batch of edits, since the engine
-  // re-reads the state it returns at the next evaluation
+  // for edits by hand between steps (tests, the trade's noise floor): call it before each
+  // batch of edits, since the engine re-reads the state it returns at the next evaluation.
+  // Reading the state goes through state(): a call here is an edit, even if nothing changes
   ParticleState& mutable_state() {
     hot_stale_ = true;
     evaluated_ = false;
     return state_;
+  }
+  // An edit of positions, orientations or velocities by a user (Python's Run.set_state):
+  // `edit` changes the state; then cos and sin follow theta, the neighbour list is rebuilt
+  // (a grain may have moved anywhere) and contacts, forces and stress are evaluated at once,
+  // which advances the tangential springs by the current velocities as a step would.
+  template <class Edit> void edit_state(Edit&& edit) {
+    ParticleState& st = mutable_state();
+    edit(st);
+    if (st.size() != particles_.size()) throw Error("internal: an edit changed the number of grains");
+    for (std::size_t p = 0; p < st.size(); ++p) sincos(st.theta[p], &st.sin_theta[p], &st.cos_theta[p]);
+    need_build_ = true;
+    evaluate();
   }
   const PeriodicCell& cell() const { return cell_; }
   const PairList& pairs() const { return pairs_; }
@@ -99,6 +113,12 @@ class Simulation {
   std::int64_t step_count() const { return step_; }
   double time_s() const { return time_; }
   int threads() const { return pool_->size(); }
+  // which branch the contact and grain passes took (diagnostics: the tests of the fast paths
+  // assert that the general one really ran); not part of the state
+  struct PathCounts {
+    std::int64_t rectangular_passes = 0, general_passes = 0;
+  };
+  const PathCounts& path_counts() const { return path_counts_; }
   ThreadPool::Stats pool_stats() const { return pool_->stats(); }
 
   // While no two grains touch, the affine field moves them all at once and no grain feels it:
@@ -156,7 +176,9 @@ class Simulation {
   CellStrains strains_;
   ContactStress stress_;
   double dt_ = 1e-6;
-  double skin_ = 0;
+  double skin_ = 0;          // of the last neighbour build: the wanted skin, or less in a narrow cell
+  double wanted_skin_ = 0;   // EngineOptions::skin_fraction of the mean bounding radius
+  double H0_width_ = 0;      // the cell's smaller width when the engine was built (m)
   DampingTerms damping_;
   // what the pair loop reads of a grain, gathered once per step into one cache line
   struct GrainHot {
@@ -188,6 +210,7 @@ class Simulation {
   Eigen::Matrix2d H_build_ = Eigen::Matrix2d::Identity();
   bool need_build_ = true;
   bool fast_paths_ = true;  // EngineOptions::fast_paths
+  PathCounts path_counts_;
   bool evaluated_ = false;  // contacts, forces and stress are those of the current positions
   std::int64_t step_ = 0;
   double time_ = 0;

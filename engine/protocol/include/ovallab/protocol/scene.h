@@ -94,6 +94,10 @@ struct Scene {
   std::uint64_t seed = 1;
   int threads = 2;
   std::string preset = "none";  // presets.h: named settings that fill the keys not given
+  // the keys this run changed from its scene file ("sample.aspect_ratio=1.25; seed=2"): by
+  // --set, a sweep point, a trade variant or a live edit in the GUI. Kept in the run's
+  // scene.toml, so a resumed run or a sweep point's scene still says what it is
+  std::string overridden;
   GridSampleSpec sample;      // the paper's sparse grid
   std::string import_csv;     // or a packing from another code: id, x, y, theta, a, b[, r_end]
   double import_cell_x_m = 0, import_cell_y_m = 0;
@@ -115,6 +119,15 @@ Scene parse_scene(const std::string& text, const std::string& path,
                   const std::vector<std::string>& overrides = {});
 // The resolved scene with every default filled in, as TOML.
 std::string scene_to_toml(const Scene& scene);
+
+// Adds "key=value" to scene.overridden, replacing an earlier value of the same key.
+void record_override(Scene& scene, const std::string& key_value);
+// scene.overridden as its "key=value" entries
+std::vector<std::string> overridden_keys(const Scene& scene);
+// The scene as frames, figures, the GUI's title and the progress name it: its name, then the
+// overridden keys that change the physics (not threads, the output or the name), e.g.
+// "quick [sample.aspect_ratio=1.25; seed=2]"
+std::string scene_title(const Scene& scene);
 
 // Steps of the cyclic stages with an amplitude rule: a first loading 0 -> +A, then 2A per
 // half cycle, A (4 cycles - 1) / increment. Stages that end at equilibrium or at a q/p limit
