@@ -62,6 +62,11 @@ if(OVALLAB_TESTS)
 endif()
 add_subdirectory(bench)
 
+# cmake --install: the binaries in PREFIX/bin, the Python package where python3 finds it, the
+# scenes in PREFIX/share/ovallab/scenes (the GUI lists them)
+include(GNUInstallDirs)
+install(DIRECTORY assets/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/ovallab)
+
 # `lab`: what a user runs (the quick start builds only this): the CLI, the GUI and the Python
 # module where they are configured; the tests and benches are built by tools/test.sh
 add_custom_target(lab)

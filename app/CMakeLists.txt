@@ -16,3 +16,6 @@ endif()
 if(OVALLAB_GUI AND OVALLAB_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)
   add_subdirectory(gui)
 endif()
+
+include(GNUInstallDirs)
+install(TARGETS ovallab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -10,3 +10,14 @@ endif()
 set_target_properties(_ovallab PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${OVALLAB_PY_DIR}/ovallab)
 # the package's Python side beside the module, so that PYTHONPATH=build/python finds both
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/ovallab/__init__.py ${OVALLAB_PY_DIR}/ovallab/__init__.py COPYONLY)
+
+# installed where Debian's python3 finds packages: PREFIX/lib/python3/dist-packages for /usr,
+# PREFIX/lib/python3.X/dist-packages otherwise (Debian's /usr/local scheme, on sys.path)
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(py_default lib/python3/dist-packages)
+else()
+  set(py_default lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
+endif()
+set(OVALLAB_PYTHON_INSTALL_DIR ${py_default} CACHE STRING "where cmake --install puts the ovallab package (relative to the prefix)")
+install(TARGETS _ovallab LIBRARY DESTINATION ${OVALLAB_PYTHON_INSTALL_DIR}/ovallab)
+install(FILES ovallab/__init__.py DESTINATION ${OVALLAB_PYTHON_INSTALL_DIR}/ovallab)

@@ -16,3 +16,4 @@ target_link_libraries(ovallab-gui PRIVATE ovallab_gui_worker ovallab_render oval
 target_compile_definitions(ovallab-gui PRIVATE OVALLAB_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 # beside the CLI: build/app/ovallab-gui
 set_target_properties(ovallab-gui PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/app)
+install(TARGETS ovallab-gui RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

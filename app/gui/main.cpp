@@ -47,9 +47,12 @@ int usage(const char* why) {
   return 2;
 }
 
-// the scenes directory: beside the sources (build tree), else relative to the working directory
+// the scenes directory: installed beside the binary (PREFIX/share/ovallab), beside the sources
+// (build tree), else relative to the working directory
 fs::path assets_dir() {
-  for (const fs::path& p : {fs::path(OVALLAB_ASSETS_DIR), fs::path("assets"), fs::path("../assets")})
+  std::error_code ec;
+  const fs::path installed = fs::read_symlink("/proc/self/exe", ec).parent_path().parent_path() / "share/ovallab";
+  for (const fs::path& p : {installed, fs::path(OVALLAB_ASSETS_DIR), fs::path("assets"), fs::path("../assets")})
     if (fs::is_directory(p / "scenes")) return p;
   return fs::path(OVALLAB_ASSETS_DIR);
 }

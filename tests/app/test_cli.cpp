@@ -52,6 +52,18 @@ fs::path fresh(const std::string& name) {
   return ovallab::test::scratch("cli_" + name);
 }
 
+// waits until a running run has written its first series row: by then it holds its
+// directory's lock and its SIGINT handler (a fixed sleep can come before either on a machine
+// busy with its first run, the flaky first `ctest -j2`)
+bool wait_for_rows(const fs::path& series, int rows = 1) {
+  for (int k = 0; k < 12000; ++k) {
+    const std::string s = slurp(series);
+    if (std::count(s.begin(), s.end(), '\n') >= rows + 1) return true;  // the header, then the rows
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
 // a whole reference run, made once
 const fs::path& reference_run() {
   static const fs::path d = [] {
@@ -96,12 +108,7 @@ TEST(Cli, SigintLeavesAResumableCheckpoint) {
   }
   // signal once the run is stepping (its first row is written after the handler is set):
   // a fixed 700 ms could come before the handler on a machine busy with its first run
-  const auto rows = [&] {
-    const std::string s = slurp(run / "series.csv");
-    return std::count(s.begin(), s.end(), '\n');
-  };
-  for (int k = 0; k < 12000 && rows() < 2; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_GE(rows(), 2) << "the run wrote no row in 120 s";
+  ASSERT_TRUE(wait_for_rows(run / "series.csv")) << "the run wrote no row in 120 s";
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -268,7 +275,7 @@ TEST(Cli, SecondRunIntoALockedDirectoryIsRefused) {
   const fs::path d = fresh("locked");
   const std::string scene = long_scene(d);
   const pid_t first = start(scene, d / "run");
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(wait_for_rows(d / "run/series.csv")) << "the first run wrote no row in 120 s";
   std::string other = slurp(scene);
   other.replace(other.find("seed = 3"), 8, "seed = 4");
   std::ofstream(d / "other.toml") << other;
