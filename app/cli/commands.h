@@ -42,7 +42,15 @@ int summarize(const std::string& dir);
 int info(const std::string& scene_path);
 // the cyclic shear of run B against run A, curve against curve (see compare.h)
 int compare(const std::string& run_a, const std::string& run_b);
-int bench(const std::string& scene_path, int steps, int repeats);
+struct BenchOptions {
+  std::string scene_path;
+  std::vector<std::string> set;  // KEY=VALUE overrides of the scene
+  int steps = 2000, repeats = 5;
+  std::vector<int> tiles;        // K x K copies of the sheared state (empty: the scene itself)
+  std::vector<int> threads{1, 2};
+  std::string cache_dir;         // keeps the prepared state between runs
+};
+int bench(const BenchOptions& o);
 int render_snapshots(const std::string& run_dir, const FrameSettings& settings, bool movie);
 int figure(const std::vector<std::string>& run_dirs, const std::vector<std::string>& labels,
            const std::string& out, const std::string& kind, int width, int height);

@@ -68,49 +68,4 @@ int info(const std::string& path) {
   return 0;
 }
 
-int bench(const std::string& path, int steps, int repeats) {
-  Scene scene = load_scene(path);
-  Simulation sim = build_simulation(scene);
-  Protocol protocol(scene, sim);
-  std::vector<ProtocolEvent> events;
-  // prepare: run the protocol until shearing has begun
-  std::fprintf(stderr, "preparing the sheared state of %s ...\n", scene.name.c_str());
-  while (!protocol.done()) {
-    events.clear();
-    protocol.step(events);
-    const Stage* s = protocol.stage();
-    if (s && s->is<CyclicShearStage>() && protocol.state().started && sim.step_count() % 1000 == 0) break;
-  }
-  if (protocol.done()) throw Error("the scene has no cyclic_shear stage to benchmark");
-  protocol.step(events);
-  sim.run(1000);  // into the shear
-  const Simulation::Snapshot snap = sim.save();
-  const ProtocolState pstate = protocol.state();
-  std::printf("scene %s: %zu grains, Z = %.2f, %zu candidate pairs; machine: %u hardware threads\n", scene.name.c_str(),
-              sim.particles().size(), coordination(sim.state(), sim.stress().n_contacts).Z, sim.pairs().size(),
-              std::thread::hardware_concurrency());
-  for (int threads : {1, 2}) {
-    std::vector<double> rates;
-    for (int r = 0; r < repeats; ++r) {
-      Scene s2 = scene;
-      s2.threads = threads;
-      Simulation run = build_simulation(s2);
-      Protocol p2(s2, run);
-      run.restore(snap);
-      p2.resume(pstate);
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int k = 0; k < steps && !p2.done(); ++k) {
-        events.clear();
-        p2.step(events);
-      }
-      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      rates.push_back(static_cast<double>(steps) * static_cast<double>(run.particles().size()) / sec);
-    }
-    std::sort(rates.begin(), rates.end());
-    std::printf("threads %d: median %.3g particle-steps/s (min %.3g, max %.3g; %d runs of %d steps)\n", threads,
-                rates[rates.size() / 2], rates.front(), rates.back(), repeats, steps);
-  }
-  return 0;
-}
-
 }  // namespace ovallab::cli

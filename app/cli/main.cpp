@@ -82,12 +82,16 @@ int main(int argc, char** argv) {
 
   auto* k = app.add_subcommand("keys", "every scene key with its unit, default, range and meaning (Markdown)");
 
-  std::string bench_scene;
-  int bench_steps = 2000, bench_repeats = 5;
-  auto* b = app.add_subcommand("bench", "particle-steps per second on the scene's sheared state");
-  b->add_option("scene", bench_scene, "scene file")->required();
-  b->add_option("--steps", bench_steps, "steps per timed run")->check(CLI::Range(1, 100000000));
-  b->add_option("--repeats", bench_repeats, "timed runs (the median is reported)")->check(CLI::Range(1, 1000));
+  ovallab::cli::BenchOptions bench;
+  auto* b = app.add_subcommand("bench", "particle-steps per second on the scene's sheared state (and K x K copies of it)");
+  b->add_option("scene", bench.scene_path, "scene file")->required();
+  b->add_option("--steps", bench.steps, "steps per timed run")->check(CLI::Range(1, 100000000));
+  b->add_option("--repeats", bench.repeats, "timed runs (the median is reported)")->check(CLI::Range(1, 1000));
+  b->add_option("--tile", bench.tiles, "K: also time K x K copies of the sheared state (repeatable: --tile 2 --tile 8)")
+      ->check(CLI::Range(1, 1024));
+  b->add_option("--threads", bench.threads, "thread counts to time (default 1 and 2)")->check(CLI::Range(1, 256));
+  b->add_option("--set", bench.set, "KEY=VALUE: change a scene key, as ovallab run --set");
+  b->add_option("--cache", bench.cache_dir, "keep the prepared state in this directory and read it next time");
 
   std::string render_dir;
   ovallab::cli::FrameSettings rs;
@@ -163,7 +167,7 @@ int main(int argc, char** argv) {
       std::fputs(ovallab::schema::markdown_table().c_str(), stdout);
       return 0;
     }
-    if (*b) return ovallab::cli::bench(bench_scene, bench_steps, bench_repeats);
+    if (*b) return ovallab::cli::bench(bench);
     if (*re) {
       if (range.size() == 2) {
         rs.fixed_range = true;

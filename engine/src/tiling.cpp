@@ -1,0 +1,115 @@
+// K x K copies of a periodic state: the scaling bench's large packings, made in seconds from a
+// prepared one instead of hours of preparation. A periodic packing tiles without a seam: grain
+// p of tile (tx, ty) sits at (tx + s_p) / K in the large cell, every pair of the tile is a pair
+// of each copy (its j in the tile the image shift points to), and each keeps the tile's contact
+// history, so the large state goes on as the tile does.
+#include <map>
+#include <tuple>
+
+#include "ovallab/engine/error.h"
+#include "ovallab/engine/simulation.h"
+
+namespace ovallab {
+
+Simulation Simulation::tiled(const Simulation& tile, int k, const EngineOptions& options) {
+  if (k < 1 || k > 1024) throw Error("tiling: give 1 .. 1024 copies along each side");
+  const std::size_t n = tile.particles_.size(), kk = static_cast<std::size_t>(k) * static_cast<std::size_t>(k);
+  if (n * kk > (std::size_t{1} << 31) - 1) throw Error("tiling: more grains than a pair index can hold (2^31)");
+  ParticleTable particles;
+  for (auto* v : {&particles.mass_kg, &particles.inv_mass, &particles.inertia_kg_m2, &particles.inv_inertia}) v->reserve(n * kk);
+  ParticleState state;
+  state.resize(n * kk);
+  const ParticleState& s = tile.state_;
+  // tile-major order: a tile's grains keep their order, so a grain's neighbours stay near it in
+  // memory except across the tiles' edges
+  for (std::size_t t = 0; t < kk; ++t) {
+    const double tx = static_cast<double>(t % static_cast<std::size_t>(k)), ty = static_cast<double>(t / static_cast<std::size_t>(k));
+    particles.shape.insert(particles.shape.end(), tile.particles_.shape.begin(), tile.particles_.shape.end());
+    particles.geometry.insert(particles.geometry.end(), tile.particles_.geometry.begin(), tile.particles_.geometry.end());
+    particles.mass_kg.insert(particles.mass_kg.end(), tile.particles_.mass_kg.begin(), tile.particles_.mass_kg.end());
+    particles.inv_mass.insert(particles.inv_mass.end(), tile.particles_.inv_mass.begin(), tile.particles_.inv_mass.end());
+    particles.inertia_kg_m2.insert(particles.inertia_kg_m2.end(), tile.particles_.inertia_kg_m2.begin(),
+                                   tile.particles_.inertia_kg_m2.end());
+    particles.inv_inertia.insert(particles.inv_inertia.end(), tile.particles_.inv_inertia.begin(), tile.particles_.inv_inertia.end());
+    for (std::size_t p = 0; p < n; ++p) {
+      const std::size_t g = t * n + p;
+      state.sx[g] = (tx + wrap_unit(s.sx[p])) / k;
+      state.sy[g] = (ty + wrap_unit(s.sy[p])) / k;
+      state.theta[g] = s.theta[p];
+      state.vx[g] = s.vx[p];
+      state.vy[g] = s.vy[p];
+      state.omega[g] = s.omega[p];
+    }
+  }
+  PeriodicCell cell = tile.cell_;
+  cell.set(tile.cell_.H * static_cast<double>(k));
+  EngineOptions o = options;
+  o.dt_s = tile.dt_;
+  o.force_unstable_dt = true;  // the tile's dt was checked against the same grains
+  Simulation big(std::move(particles), std::move(state), cell, tile.material_, o);
+  big.control_ = tile.control_;
+  big.fast_paths_ = tile.fast_paths_;
+  big.cell_.L = tile.cell_.L;
+  big.strains_ = tile.strains_;
+
+  // the tile's contact history by (i, j, image shift of j in wrapped coordinates); a tile's
+  // grains are wrapped above, so its pairs' shifts are taken relative to wrapped positions too
+  using PairKey = std::tuple<std::int32_t, std::int32_t, std::int32_t, std::int32_t>;
+  std::map<PairKey, PairHistory> history;
+  const PairList& pr = tile.pairs_;
+  for (std::size_t e = 0; e < pr.size(); ++e) {
+    if (!pr.touching[e]) continue;
+    const auto i = static_cast<std::size_t>(pr.i[e]), j = static_cast<std::size_t>(pr.j[e]);
+    const auto kx = static_cast<std::int32_t>(pr.kx[e] + image_index(s.sx[j]) - image_index(s.sx[i]));
+    const auto ky = static_cast<std::int32_t>(pr.ky[e] + image_index(s.sy[j]) - image_index(s.sy[i]));
+    history[{pr.i[e], pr.j[e], kx, ky}] = pr.history(e);
+  }
+  big.rebuild_if_needed();
+  PairList& bp = big.pairs_;
+  const auto ki = static_cast<std::int32_t>(k);
+  for (std::size_t e = 0; e < bp.size(); ++e) {
+    // the two grains in their tiles, and the shift of j's copy in tiles
+    const std::int32_t gi = bp.i[e], gj = bp.j[e];
+    const std::int32_t ti = gi / static_cast<std::int32_t>(n), tj = gj / static_cast<std::int32_t>(n);
+    const std::int32_t pi = gi % static_cast<std::int32_t>(n), pj = gj % static_cast<std::int32_t>(n);
+    // tile steps from i's tile to j's copy: (tile of j) + K (image shift) - (tile of i)
+    const std::int32_t dx = (tj % ki) + ki * bp.kx[e] - (ti % ki), dy = (tj / ki) + ki * bp.ky[e] - (ti / ki);
+    if (pi < pj) {
+      if (auto it = history.find({pi, pj, dx, dy}); it != history.end()) bp.set_history(e, it->second);
+    } else if (auto it = history.find({pj, pi, -dx, -dy}); it != history.end()) {
+      // the tile's pair seen from its other grain: the same tangential force (both the normal
+      // and the tangent turn round), the arcs swapped
+      PairHistory h = it->second;
+      if (h.arcs != kNoArcs) h.arcs = static_cast<std::uint8_t>((h.arcs & 3) << 2 | h.arcs >> 2);
+      bp.set_history(e, h);
+    }
+  }
+  big.evaluated_ = false;
+  big.energy_started_ = false;
+  return big;
+}
+
+}  // namespace ovallab
+
+namespace ovallab {
+namespace {
+template <class T> std::size_t bytes_of(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
+}  // namespace
+
+std::size_t Simulation::memory_bytes() const {
+  std::size_t b = bytes_of(particles_.shape) + bytes_of(particles_.geometry) + bytes_of(particles_.mass_kg) +
+                  bytes_of(particles_.inv_mass) + bytes_of(particles_.inertia_kg_m2) + bytes_of(particles_.inv_inertia);
+  const ParticleState& s = state_;
+  for (const auto* v : {&s.sx, &s.sy, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.torque})
+    b += bytes_of(*v);
+  b += bytes_of(s.n_contacts);
+  PairList::for_each_index_array(pairs_, [&](const auto& v) { b += bytes_of(v); });
+  PairList::for_each_history_array(pairs_, [&](const auto& v, auto) { b += bytes_of(v); });
+  PairList::for_each_result_array(pairs_, [&](const auto& v) { b += bytes_of(v); });
+  b += bytes_of(hot_) + bytes_of(pair_force_) + bytes_of(stress_chunks_) + bytes_of(contact_energy_) +
+       bytes_of(chunk_damping_) + bytes_of(chunk_deep_) + bytes_of(runaway2_) + bytes_of(chunk_max_disp_) +
+       bytes_of(chunk_bad_) + bytes_of(disp_x_) + bytes_of(disp_y_);
+  return b;
+}
+
+}  // namespace ovallab
