@@ -3,6 +3,7 @@ add_library(ovallab_engine STATIC
   src/cell.cpp
   src/contact_pass.cpp
   src/control.cpp
+  src/fabric.cpp
   src/measures.cpp
   src/neighbours.cpp
   src/oval.cpp

@@ -1,7 +1,7 @@
 # The Python module (pybind11): import ovallab from build/python. The engine's static libraries
 # are built position-independent for it (the top-level CMakeLists sets that).
 set(OVALLAB_PY_DIR ${PROJECT_BINARY_DIR}/python)
-pybind11_add_module(_ovallab module.cpp)
+pybind11_add_module(_ovallab module.cpp fabric.cpp)
 target_link_libraries(_ovallab PRIVATE ovallab_frames ovallab_options)
 if(OVALLAB_RENDER)
   target_link_libraries(_ovallab PRIVATE ovallab_render)

@@ -266,6 +266,8 @@ py::dict read_snapshot(const std::string& dir) {
 
 }  // namespace
 
+void bind_fabric(py::module_& m);  // fabric.cpp
+
 PYBIND11_MODULE(_ovallab, m) {
   m.doc() = "ovallab: DEM of oval grains in a periodic cell (the engine and protocol of the ovallab CLI)";
   static py::exception<Error> error(m, "Error");
@@ -428,4 +430,5 @@ PYBIND11_MODULE(_ovallab, m) {
   }, py::arg("dir"), "a run directory: its resolved scene, its series and its snapshot directories");
   m.def("read_snapshot", &read_snapshot, py::arg("dir"),
         "a snapshot directory: particles and contacts as dicts of arrays, and cell.json");
+  bind_fabric(m);  // after Run: it adds Run.fabric(), .fabric_contacts() and .rose()
 }

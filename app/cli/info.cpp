@@ -2,16 +2,78 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <thread>
 
 #include "commands.h"
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/estimate.h"
+#include "ovallab/protocol/fabric_io.h"
 #include "ovallab/protocol/protocol.h"
 
 namespace ovallab::cli {
 
+namespace {
+
+void print_anisotropy(const char* name, const Anisotropy& a) {
+  std::printf("  %-4s %7.4f  at %6.1f deg  (along y %+7.4f)\n", name, a.a, a.theta_deg, a.along_y());
+}
+
+void print_network(const char* name, const NetworkFabric& n) {
+  std::printf("%s: %lld contacts, mean f_n %.4g N, phi = [%.4f %.4f; %.4f %.4f]\n", name, static_cast<long long>(n.contacts),
+              n.mean_fn, n.phi(0, 0), n.phi(0, 1), n.phi(1, 0), n.phi(1, 1));
+  print_anisotropy("a_c", n.c);
+  print_anisotropy("a_n", n.n);
+  print_anisotropy("a_t", n.t);
+  print_anisotropy("a_l", n.l);
+  std::printf("  (a_c + a_n + a_t + a_l)_yy / 2 = %+.4f\n", n.qp_fabric());
+}
+
+// the last state of a run directory: its last series row and the fabric of its last snapshot
+int info_run(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const Scene scene = load_scene(dir + "/scene.toml");
+  const auto rows = read_series_file(dir + "/series.csv");
+  long long last = -1;
+  if (fs::is_directory(dir + "/snapshots"))
+    for (const auto& e : fs::directory_iterator(dir + "/snapshots")) {
+      const std::string n = e.path().filename().string();
+      if (e.is_directory() && !n.empty() && n.find_first_not_of("0123456789") == std::string::npos)
+        last = std::max(last, std::stoll(n));
+    }
+  std::printf("# run %s: %s, %zu grains\n", dir.c_str(), scene.name.c_str(), build_sample(scene).particles.size());
+  if (!rows.empty()) {
+    const SeriesRow& r = rows.back();
+    std::printf("last row        step %lld, stage %d, cycle %d %s\n", static_cast<long long>(r.step), r.stage + 1, r.cycle,
+                r.phase.c_str());
+    std::printf("state           e = %.5f, Z = %.3f, Z_mech = %.3f, p = %.2f kPa, q/p = %+.4f, eps_1 = %+.4f %%, eps_v = %+.4f %%\n",
+                r.void_ratio, r.Z, r.Z_mech, r.p_Pa / 1e3, r.q_over_p, 100 * r.eps_1, 100 * r.eps_v);
+  }
+  if (last < 0) {
+    std::printf("no snapshot yet: no fabric\n");
+    return 0;
+  }
+  const std::string snap = dir + "/snapshots/" + std::to_string(last);
+  const SnapshotFabricInput in = read_snapshot_fabric_input(snap);
+  const Fabric f = fabric_of(in.contacts, in.grains);
+  std::printf("\n# fabric of the last snapshot, %s (fabric.h; %s)\n", snap.c_str(), kFabricNote);
+  print_network("all contacts", f.all);
+  print_network("strong (f_n > mean)", f.strong);
+  print_network("weak", f.weak);
+  std::printf("long axes: %lld grains, phi_p = [%.4f %.4f; %.4f %.4f]\n", static_cast<long long>(f.oriented_grains),
+              f.phi_p(0, 0), f.phi_p(0, 1), f.phi_p(1, 0), f.phi_p(1, 1));
+  print_anisotropy("a_p", f.p);
+  return 0;
+}
+
+}  // namespace
+
 int info(const std::string& path) {
+  if (std::filesystem::is_directory(path)) {
+    if (!std::filesystem::exists(path + "/scene.toml"))
+      throw Error("'" + path + "' is a directory but not a run directory (no scene.toml): give a scene file or a run directory");
+    return info_run(path);
+  }
   const Scene scene = load_scene(path);
   std::printf("# resolved scene (every default filled in)\n%s\n", scene_to_toml(scene).c_str());
   const Sample sample = build_sample(scene);

@@ -77,8 +77,9 @@ int main(int argc, char** argv) {
   cm->add_option("run_b", cmp_b, "the run directory compared with it")->required();
 
   std::string info_scene;
-  auto* i = app.add_subcommand("info", "the resolved scene, critical step, what it models, estimated cost");
-  i->add_option("scene", info_scene, "scene file")->required();
+  auto* i = app.add_subcommand("info", "a scene: the resolved scene, critical step, what it models, estimated cost; "
+                                       "a run directory: its last state and the fabric of its last snapshot");
+  i->add_option("scene", info_scene, "scene file, or run directory")->required();
 
   auto* k = app.add_subcommand("keys", "every scene key with its unit, default, range and meaning (Markdown)");
 

@@ -10,6 +10,7 @@ add_library(ovallab_protocol STATIC
   src/checkpoint.cpp
   src/compare.cpp
   src/estimate.cpp
+  src/fabric_io.cpp
   src/import.cpp
   src/output.cpp
   src/presets.cpp
@@ -18,6 +19,7 @@ add_library(ovallab_protocol STATIC
   src/scene.cpp
   src/schema.cpp
   src/series.cpp
+  src/shear_measures.cpp
   src/snapshot.cpp
 )
 add_dependencies(ovallab_protocol ovallab_version_header)

@@ -10,12 +10,13 @@ stepped here has the bits of `ovallab run` on the same scene::
     run.set_state(vx=v)              # an explicit edit of the state (see its docstring)
     run.contacts()["fn"]             # the contacts' normal forces (N)
     run.series()                     # the series so far (a DataFrame with pandas)
+    run.fabric()["all"]["a_c"]       # the fabric (a_c, a_n, a_t, a_l, a_p; strong and weak)
     image = run.render(960, 540)     # an RGB frame, drawn through OSMesa
 
 Errors raise ovallab.Error with the command line's messages.
 """
-from ._ovallab import (Error, Run, Scene, __version__, commit, has_renderer, keys, read_run,
-                       read_series, read_snapshot)
+from ._ovallab import (Error, Run, Scene, __version__, commit, fabric_of, has_renderer, keys, read_run,
+                       read_series, read_snapshot, snapshot_fabric, snapshot_fabric_contacts, snapshot_rose)
 
-__all__ = ["Error", "Run", "Scene", "keys", "read_run", "read_series", "read_snapshot", "__version__", "commit",
-           "has_renderer"]
+__all__ = ["Error", "Run", "Scene", "keys", "read_run", "read_series", "read_snapshot", "fabric_of",
+           "snapshot_fabric", "snapshot_fabric_contacts", "snapshot_rose", "__version__", "commit", "has_renderer"]

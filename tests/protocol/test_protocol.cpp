@@ -139,6 +139,19 @@ TEST(Protocol, UnreachableTargetVoidRatioGivesTheReachableRange) {
   }
 }
 
+TEST(Protocol, UnreachableTargetTakesTheClosestPackingWhenAsked) {
+  // disks at the ovals' void ratio: the frictionless packing is the closest there is
+  int restarts = 0;
+  const double e0 = prepare(target_scene(0.0), &restarts);
+  Scene s = target_scene(e0 - 0.02);
+  std::get<CompressionStage>(s.stages[0].params).unreachable = "closest";
+  restarts = 0;
+  const double e = prepare(s, &restarts);
+  EXPECT_GE(restarts, 1);              // the first trial has friction, then the frictionless one
+  EXPECT_NEAR(e, e0, 3e-3);            // the frictionless packing (trials scatter by a few 1e-3)
+  EXPECT_GT(e, e0 - 0.02 + 5e-3);      // and not the target
+}
+
 }  // namespace
 }  // namespace ovallab
 

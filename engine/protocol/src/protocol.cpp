@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ovallab/engine/error.h"
+#include "ovallab/engine/fabric.h"
 
 namespace ovallab {
 namespace {
@@ -102,6 +103,8 @@ SeriesRow Protocol::measure() const {
   r.dashpot_J = energy.dashpot_J;
   r.global_damping_J = energy.global_damping_J;
   r.energy_residual = energy.residual_fraction();
+  // measured here, when a row is taken, never in the step: the fabric feeds nothing back
+  set_fabric_columns(r, fabric_of(sim_.pairs(), sim_.particles(), sim_.state()));
   return r;
 }
 
@@ -265,6 +268,12 @@ bool Protocol::next_trial(std::vector<ProtocolEvent>& events) {
   // the bracket: lo (e below the target) and hi (e above), each known once e_lo / e_hi > 0
   const double mu = state_.trial_friction, mu_min = c.friction;
   if (e > target) {
+    if (mu <= mu_min && c.unreachable == "closest") {
+      std::snprintf(buf, sizeof buf, "target void ratio %.5f out of reach: the packing with the least friction %.4f, e = %.5f, "
+                    "is the closest (unreachable = \"closest\")", target, mu, e);
+      events.push_back({ProtocolEvent::Kind::LevelReached, buf});
+      return false;
+    }
     if (mu <= mu_min) {
       std::ostringstream m;
       m << "target void ratio " << target << " is out of reach: the packing prepared with friction " << mu
@@ -278,6 +287,12 @@ bool Protocol::next_trial(std::vector<ProtocolEvent>& events) {
     state_.e_hi = e;
     state_.last_moved = 1;
   } else {
+    if (mu >= c.max_preparation_friction && c.unreachable == "closest") {
+      std::snprintf(buf, sizeof buf, "target void ratio %.5f out of reach: the packing with the most friction %.4f, e = %.5f, "
+                    "is the closest (unreachable = \"closest\")", target, mu, e);
+      events.push_back({ProtocolEvent::Kind::LevelReached, buf});
+      return false;
+    }
     if (mu >= c.max_preparation_friction) {
       std::ostringstream m;
       m << "target void ratio " << target << " is out of reach: preparation friction " << mu_min << " .. "

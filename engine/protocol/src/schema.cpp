@@ -161,6 +161,8 @@ std::vector<Key> make_keys() {
       integer("compression", "max_trials", &C::max_trials, 2, 100, "preparation trials at the most"),
       text("compression", "restart", &C::restart, {"first_contact", "network"},
            "a trial restarts before the first contact (exact) or before the contact network forms"),
+      text("compression", "unreachable", &C::unreachable, {"stop", "closest"},
+           "a target out of reach stops the run, or takes the closest packing (say, frictionless)"),
 
       number("cyclic_shear", "friction", &Y::friction, 0.0, 10.0, "", "Coulomb friction while shearing"),
       number("cyclic_shear", "strain_increment", &Y::strain_increment, 1e-10, 1e-3, "", "axial (y) strain per step"),

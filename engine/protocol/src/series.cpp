@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ovallab/engine/error.h"
+#include "ovallab/engine/fabric.h"
 
 namespace ovallab {
 
@@ -43,8 +44,52 @@ const std::vector<SeriesColumn>& series_table() {
       {"dashpot_J", "%.10g", &R::dashpot_J},
       {"global_damping_J", "%.10g", &R::global_damping_J},
       {"energy_residual", "%.6g", &R::energy_residual},
+      // the fabric, appended: the columns before it keep their place
+      {"a_c", "%.6g", &R::a_c},
+      {"theta_c_deg", "%.5g", &R::theta_c_deg},
+      {"a_n", "%.6g", &R::a_n},
+      {"theta_n_deg", "%.5g", &R::theta_n_deg},
+      {"a_t", "%.6g", &R::a_t},
+      {"theta_t_deg", "%.5g", &R::theta_t_deg},
+      {"a_l", "%.6g", &R::a_l},
+      {"theta_l_deg", "%.5g", &R::theta_l_deg},
+      {"a_p", "%.6g", &R::a_p},
+      {"theta_p_deg", "%.5g", &R::theta_p_deg},
+      {"strong_fraction", "%.6g", &R::strong_fraction},
+      {"a_c_strong", "%.6g", &R::a_c_strong},
+      {"theta_c_strong_deg", "%.5g", &R::theta_c_strong_deg},
+      {"a_n_strong", "%.6g", &R::a_n_strong},
+      {"theta_n_strong_deg", "%.5g", &R::theta_n_strong_deg},
+      {"a_t_strong", "%.6g", &R::a_t_strong},
+      {"theta_t_strong_deg", "%.5g", &R::theta_t_strong_deg},
+      {"a_l_strong", "%.6g", &R::a_l_strong},
+      {"theta_l_strong_deg", "%.5g", &R::theta_l_strong_deg},
+      {"a_c_weak", "%.6g", &R::a_c_weak},
+      {"theta_c_weak_deg", "%.5g", &R::theta_c_weak_deg},
+      {"a_n_weak", "%.6g", &R::a_n_weak},
+      {"theta_n_weak_deg", "%.5g", &R::theta_n_weak_deg},
+      {"a_t_weak", "%.6g", &R::a_t_weak},
+      {"theta_t_weak_deg", "%.5g", &R::theta_t_weak_deg},
+      {"a_l_weak", "%.6g", &R::a_l_weak},
+      {"theta_l_weak_deg", "%.5g", &R::theta_l_weak_deg},
   };
   return t;
+}
+
+void set_fabric_columns(SeriesRow& r, const Fabric& f) {
+  const auto network = [](const NetworkFabric& n, double& ac, double& tc, double& an, double& tn, double& at, double& tt,
+                          double& al, double& tl) {
+    ac = n.c.a, tc = n.c.theta_deg, an = n.n.a, tn = n.n.theta_deg;
+    at = n.t.a, tt = n.t.theta_deg, al = n.l.a, tl = n.l.theta_deg;
+  };
+  network(f.all, r.a_c, r.theta_c_deg, r.a_n, r.theta_n_deg, r.a_t, r.theta_t_deg, r.a_l, r.theta_l_deg);
+  network(f.strong, r.a_c_strong, r.theta_c_strong_deg, r.a_n_strong, r.theta_n_strong_deg, r.a_t_strong,
+          r.theta_t_strong_deg, r.a_l_strong, r.theta_l_strong_deg);
+  network(f.weak, r.a_c_weak, r.theta_c_weak_deg, r.a_n_weak, r.theta_n_weak_deg, r.a_t_weak, r.theta_t_weak_deg,
+          r.a_l_weak, r.theta_l_weak_deg);
+  r.a_p = f.p.a;
+  r.theta_p_deg = f.p.theta_deg;
+  r.strong_fraction = f.all.contacts > 0 ? static_cast<double>(f.strong.contacts) / static_cast<double>(f.all.contacts) : 0.0;
 }
 
 std::vector<std::string> series_columns() {

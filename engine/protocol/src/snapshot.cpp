@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "ovallab/protocol/fabric_io.h"
 #include "ovallab/protocol/output.h"
 
 namespace ovallab {
@@ -148,6 +149,11 @@ void write_snapshot(const std::string& run_dir, const Simulation& sim, const Pro
   js.precision(17);
   js << cell.dump(2) << "\n";
   write_file_atomic(dir + "/cell.json", js.str());
+
+  // the fabric of the same contacts and grains, with its roses
+  const std::vector<FabricContact> fc = fabric_contacts(pr);
+  const std::vector<FabricGrain> fg = fabric_grains(pt, st);
+  write_file_atomic(dir + "/fabric.json", fabric_json(fabric_of(fc, fg), rose_of(fc, fg), sim.step_count()));
 
   if (vtk) write_vtk(dir, sim, x);
 }

@@ -46,6 +46,9 @@ struct CompressionStage {
   // run from the initial sample), or "network", the last gas state before the contact network
   // forms (the last gas state, saved every 500 steps; its collisions had the first trial's friction)
   std::string restart = "first_contact";
+  // a target out of reach: "stop" the run with the reachable range, or take the "closest"
+  // packing (the frictionless one when even it is looser: disks at the ovals' void ratio)
+  std::string unreachable = "stop";
 };
 
 struct CyclicShearStage {

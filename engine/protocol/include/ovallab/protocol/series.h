@@ -24,7 +24,21 @@ struct SeriesRow {
   // damping mode, and the residual as a fraction of the energy put in
   double work_J = 0, elastic_J = 0, friction_J = 0, local_damping_J = 0, dashpot_J = 0, global_damping_J = 0;
   double energy_residual = 0;
+  // the fabric (fabric.h): each anisotropy's magnitude and major direction (deg from x, in
+  // [0, 180)); contact normals c, normal forces n, tangential forces t, branch vectors l and
+  // the grains' long axes p; the same over the strong network (f_n above the mean) and the weak
+  double a_c = 0, theta_c_deg = 0, a_n = 0, theta_n_deg = 0, a_t = 0, theta_t_deg = 0, a_l = 0, theta_l_deg = 0;
+  double a_p = 0, theta_p_deg = 0;
+  double strong_fraction = 0;  // of the contacts
+  double a_c_strong = 0, theta_c_strong_deg = 0, a_n_strong = 0, theta_n_strong_deg = 0;
+  double a_t_strong = 0, theta_t_strong_deg = 0, a_l_strong = 0, theta_l_strong_deg = 0;
+  double a_c_weak = 0, theta_c_weak_deg = 0, a_n_weak = 0, theta_n_weak_deg = 0;
+  double a_t_weak = 0, theta_t_weak_deg = 0, a_l_weak = 0, theta_l_weak_deg = 0;
 };
+
+struct Fabric;
+// the fabric columns of a row
+void set_fabric_columns(SeriesRow& row, const Fabric& fabric);
 
 struct SeriesColumn {
   const char* name;
