@@ -9,6 +9,7 @@
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/fabric_io.h"
 #include "ovallab/protocol/run.h"
+#include "ovallab/protocol/shear_measures.h"
 
 namespace py = pybind11;
 using namespace ovallab;
@@ -88,6 +89,20 @@ std::vector<double> as_vector(const py::array_t<double, py::array::c_style | py:
   return std::vector<double>(a.data(), a.data() + a.shape(0));
 }
 
+// the paper's measures of a run's rows, as the sweep summary's columns (None where missing)
+py::dict measures_dict(const Scene& scene, const std::vector<SeriesRow>& rows, int reversals) {
+  int shear = -1;
+  for (std::size_t k = 0; k < scene.stages.size() && shear < 0; ++k)
+    if (scene.stages[k].is<CyclicShearStage>()) shear = static_cast<int>(k);
+  const ShearMeasures m = shear_measures(rows, shear);
+  const auto names = shear_measure_columns(reversals);
+  const auto values = shear_measure_values(m, reversals);
+  py::dict d;
+  for (std::size_t k = 0; k < names.size(); ++k)
+    d[py::str(names[k])] = values[k].empty() ? py::object(py::none()) : py::object(py::float_(std::stod(values[k])));
+  return d;
+}
+
 }  // namespace
 
 void bind_fabric(py::module_& m) {
@@ -106,6 +121,13 @@ void bind_fabric(py::module_& m) {
          const auto [c, g] = state(r);
          return rose_dict(c, g, bins);
        }, py::arg("bins") = 36, "rose histograms over [0, 180) deg, each with a mean of 1: count, mean_fn, orientation");
+  run.def("shear_measures", [](const Run& r, int reversals) { return measures_dict(r.scene(), r.series(), reversals); },
+          py::arg("reversals") = 6, "the paper's measures of the series so far, as the sweep summary's columns");
+  m.def("shear_measures", [](const std::string& dir, int reversals) {
+    return measures_dict(load_scene(dir + "/scene.toml"), read_series_file(dir + "/series.csv"), reversals);
+  }, py::arg("dir"), py::arg("reversals") = 6,
+     "the paper's measures of a run directory (the sweep summary's columns): start_* and r<k>_* states (e, Z, Z_mech, "
+     "q/p, eps_v, a_c, a_n, a_t, a_l, a_p, ...), r<k>_Z_loss, r<k>_Z_mech_loss, loop_area_cycle_<k>");
   m.def("snapshot_fabric", [](const std::string& dir) {
     const SnapshotFabricInput in = read_snapshot_fabric_input(dir);
     return fabric_dict(in.contacts, in.grains);

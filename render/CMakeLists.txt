@@ -30,6 +30,7 @@ add_library(ovallab_render
   src/plot.cpp
   src/png.cpp
   src/renderer.cpp
+  src/rose.cpp
   src/scene_layers.cpp
   src/shaders.cpp
   ${OVALLAB_FONT_CPP})

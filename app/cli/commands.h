@@ -54,5 +54,9 @@ int bench(const BenchOptions& o);
 int render_snapshots(const std::string& run_dir, const FrameSettings& settings, bool movie);
 int figure(const std::vector<std::string>& run_dirs, const std::vector<std::string>& labels,
            const std::string& out, const std::string& kind, int width, int height);
+// rose diagrams of runs' snapshots: one row per run, the moments `at` ("start", reversal
+// numbers; empty: the start and every reversal), two roses each (normals, long axes)
+int rose_figure(const std::vector<std::string>& run_dirs, const std::vector<std::string>& labels,
+                const std::vector<std::string>& at, const std::string& out, int width, int height);
 
 }  // namespace ovallab::cli

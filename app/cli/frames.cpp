@@ -148,6 +148,11 @@ void draw_chart(const std::vector<render::ChartPanel>& panels, int columns, int 
   render::render_chart_png(panels, columns, width, height, path);
 }
 
+void draw_roses(const std::vector<render::RoseView>& roses, int columns, const std::string& title, int width, int height,
+                const std::string& path) {
+  render::render_roses_png(roses, columns, title, width, height, path);
+}
+
 void draw_energy_figure(const std::vector<SeriesRow>& rows, const std::string& title, const std::string& path) {
   render::ChartPanel energy, residual;
   const SeriesRow last = rows.empty() ? SeriesRow{} : rows.back();
@@ -229,6 +234,9 @@ void draw_chart(const std::vector<render::ChartPanel>&, int, int, int, const std
   throw Error("this ovallab was built without the renderer (OVALLAB_RENDER=OFF): no figures");
 }
 void draw_energy_figure(const std::vector<SeriesRow>&, const std::string&, const std::string&) {
+  throw Error("this ovallab was built without the renderer (OVALLAB_RENDER=OFF): no figures");
+}
+void draw_roses(const std::vector<render::RoseView>&, int, const std::string&, int, int, const std::string&) {
   throw Error("this ovallab was built without the renderer (OVALLAB_RENDER=OFF): no figures");
 }
 std::vector<std::string> draw_figures(const std::vector<std::string>&, const std::vector<std::vector<render::SeriesPoint>>&,

@@ -48,6 +48,10 @@ class FrameRecorder {
 void draw_chart(const std::vector<render::ChartPanel>& panels, int columns, int width, int height,
                 const std::string& path);
 
+// rose diagrams as a PNG, `columns` roses a row, under a title
+void draw_roses(const std::vector<render::RoseView>& roses, int columns, const std::string& title, int width, int height,
+                const std::string& path);
+
 // The energy budget of a run against time: boundary work, stored, kinetic, dissipated by friction
 // and by damping, and what they leave unaccounted (the residual), into path (PNG)
 void draw_energy_figure(const std::vector<SeriesRow>& rows, const std::string& title, const std::string& path);

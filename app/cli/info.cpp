@@ -56,7 +56,8 @@ int info_run(const std::string& dir) {
   const std::string snap = dir + "/snapshots/" + std::to_string(last);
   const SnapshotFabricInput in = read_snapshot_fabric_input(snap);
   const Fabric f = fabric_of(in.contacts, in.grains);
-  std::printf("\n# fabric of the last snapshot, %s (fabric.h; %s)\n", snap.c_str(), kFabricNote);
+  std::printf("\n# fabric of the last snapshot, %s\n# (a_c = 2 (phi_1 - phi_2); a single chain: phi = diag(1, 0), a_c = 2; "
+              "directions from x; docs/fabric.md)\n", snap.c_str());
   print_network("all contacts", f.all);
   print_network("strong (f_n > mean)", f.strong);
   print_network("weak", f.weak);

@@ -128,8 +128,12 @@ int main(int argc, char** argv) {
                        : "figures are written as PNG: give a file name ending in .png";
           },
           "FILE.png"));
-  f->add_option("--kind", fig_kind, "all, 2 (q/p-eps1), 3 (q/p-gamma), 4 (q/p-epsv), 5 (Z-eps1)")
-      ->check(CLI::IsMember({"all", "2", "3", "4", "5"}));
+  f->add_option("--kind", fig_kind, "all, 2 (q/p-eps1), 3 (q/p-gamma), 4 (q/p-epsv), 5 (Z-eps1), rose (rose diagrams "
+                                    "of the snapshots), fabric (q/p against (a_c + a_n + a_t + a_l)_yy / 2)")
+      ->check(CLI::IsMember({"all", "2", "3", "4", "5", "rose", "fabric"}));
+  std::vector<std::string> fig_at;
+  f->add_option("--at", fig_at, "--kind rose: the moments, start and reversal numbers (default: start and every reversal)")
+      ->delimiter(',');
   f->add_option("--label", fig_labels, "legend label per run (default: the scene name)");
   f->add_option("--width", fw)->check(CLI::Range(16, 8192));
   f->add_option("--height", fh)->check(CLI::Range(16, 8192));
@@ -177,6 +181,7 @@ int main(int argc, char** argv) {
       }
       return ovallab::cli::render_snapshots(render_dir, rs, render_movie);
     }
+    if (*f && fig_kind == "rose") return ovallab::cli::rose_figure(fig_dirs, fig_labels, fig_at, fig_out, fw, fh);
     if (*f) return ovallab::cli::figure(fig_dirs, fig_labels, fig_out, fig_kind, fw, fh);
   } catch (const ovallab::Error& e) {
     std::fprintf(stderr, "ovallab %s: error: %s\n", command(app).c_str(), e.what());

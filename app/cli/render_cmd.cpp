@@ -8,7 +8,9 @@
 #include "frames.h"
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/compare.h"
+#include "ovallab/protocol/fabric_io.h"
 #include "ovallab/protocol/scene.h"
+#include "ovallab/protocol/shear_measures.h"
 
 namespace ovallab::cli {
 namespace {
@@ -109,8 +111,137 @@ int compare(const std::string& a, const std::string& b) {
   return 0;
 }
 
+namespace {
+
+// the index of a run's cyclic shear stage (-1: none)
+int shear_stage_of(const Scene& s) {
+  for (std::size_t k = 0; k < s.stages.size(); ++k)
+    if (s.stages[k].is<CyclicShearStage>()) return static_cast<int>(k);
+  return -1;
+}
+
+std::vector<long long> snapshot_steps(const std::string& run_dir) {
+  namespace fs = std::filesystem;
+  std::vector<long long> steps;
+  if (fs::is_directory(run_dir + "/snapshots"))
+    for (const auto& d : fs::directory_iterator(run_dir + "/snapshots")) {
+      const std::string n = d.path().filename().string();
+      if (d.is_directory() && !n.empty() && n.find_first_not_of("0123456789") == std::string::npos)
+        steps.push_back(std::stoll(n));
+    }
+  std::sort(steps.begin(), steps.end());
+  return steps;
+}
+
+}  // namespace
+
+int rose_figure(const std::vector<std::string>& run_dirs, const std::vector<std::string>& labels,
+                const std::vector<std::string>& at, const std::string& out, int width, int height) {
+  std::vector<render::RoseView> roses;
+  std::size_t per_run = 0;
+  for (std::size_t r = 0; r < run_dirs.size(); ++r) {
+    const std::string& dir = run_dirs[r];
+    const std::string name = r < labels.size() ? labels[r] : run_name(dir);
+    const Scene scene = load_scene(dir + "/scene.toml");
+    const auto rows = read_series_file(dir + "/series.csv");
+    const int shear = shear_stage_of(scene);
+    const auto steps = snapshot_steps(dir);
+    if (steps.empty()) throw Error("run '" + dir + "' has no snapshots yet: no roses to draw");
+    // the snapshot of each moment asked for: the prepared state, or the end of half cycle k
+    std::vector<std::pair<std::string, long long>> when;
+    const auto reversals = shear >= 0 ? reversal_rows(rows, shear) : std::vector<SeriesRow>{};
+    std::vector<std::string> asked = at;
+    if (asked.empty()) {
+      asked.push_back("start");
+      for (std::size_t k = 0; k < reversals.size(); ++k) asked.push_back(std::to_string(k + 1));
+    }
+    for (const auto& a : asked) {
+      if (a == "start") {
+        long long step = -1;
+        for (const auto& row : rows)
+          if (row.stage < shear) step = row.step;
+        if (step < 0) throw Error("run '" + dir + "' has no prepared state before a cyclic shear (--at start)");
+        when.emplace_back("before shear", step);
+        continue;
+      }
+      char* end = nullptr;
+      const long k = std::strtol(a.c_str(), &end, 10);
+      if (a.empty() || *end != '\0' || k < 1)
+        throw Error("--at '" + a + "': give start or a reversal number 1, 2, ... (the end of half cycle k)");
+      if (k > static_cast<long>(reversals.size()))
+        throw Error("--at " + a + ": run '" + dir + "' has " + std::to_string(reversals.size()) + " reversals");
+      const SeriesRow& rev = reversals[static_cast<std::size_t>(k - 1)];
+      when.emplace_back("reversal " + a + " (cycle " + std::to_string(rev.cycle) + " " + rev.phase + ")", rev.step);
+    }
+    // a row of contact normals, then a row of long axes, one column per moment
+    std::vector<render::RoseView> axes;
+    for (const auto& [what, step] : when) {
+      if (!std::binary_search(steps.begin(), steps.end(), step))
+        throw Error("run '" + dir + "' has no snapshot at step " + std::to_string(step) + " (" + what + ")");
+      const SnapshotFabricInput in = read_snapshot_fabric_input(dir + "/snapshots/" + std::to_string(step));
+      auto views = rose_views(rose_of(in.contacts, in.grains));
+      for (auto& v : views) v.title = (run_dirs.size() > 1 ? name + ", " : std::string()) + what + ": " + v.title;
+      roses.push_back(views[0]);
+      axes.push_back(views[1]);
+    }
+    if (per_run && per_run != when.size())
+      throw Error("--kind rose: every run needs the same moments (--at), '" + dir + "' has " + std::to_string(when.size()));
+    per_run = when.size();
+    roses.insert(roses.end(), axes.begin(), axes.end());
+  }
+  const std::string title = (run_dirs.size() == 1 ? (labels.empty() ? run_name(run_dirs[0]) : labels[0]) + ": rose diagrams"
+                                                  : std::string("Rose diagrams")) +
+                            " (each with a mean of 1: the grey unit circle is isotropic; dashed: the second-order fit)";
+  draw_roses(roses, static_cast<int>(per_run), title, width, height, out);
+  return 0;
+}
+
+int fabric_figure(const std::vector<std::string>& run_dirs, const std::vector<std::string>& labels, const std::string& out,
+                  int width, int height) {
+  render::ChartPanel loops, relation;
+  loops.title = "q/p and the fabric's (a_c + a_n + a_t + a_l)_yy / 2";
+  loops.x_label = "axial strain ε_1 (%)";
+  loops.y_label = "stress ratio q/p";
+  relation.title = "stress-force-fabric relation over the shear";
+  relation.x_label = "q/p";
+  relation.y_label = "(a_c + a_n + a_t + a_l)_yy / 2";
+  for (std::size_t r = 0; r < run_dirs.size(); ++r) {
+    const std::string& dir = run_dirs[r];
+    const Scene scene = load_scene(dir + "/scene.toml");
+    const int shear = shear_stage_of(scene);
+    render::ChartLine qp, fab, rel;
+    qp.label = r < labels.size() ? labels[r] : run_name(dir);
+    qp.colour = rel.colour = static_cast<int>(2 * r);
+    fab.colour = static_cast<int>(2 * r + 1);
+    fab.label = qp.label + ": fabric";
+    qp.label += ": q/p";
+    for (const auto& row : read_series_file(dir + "/series.csv")) {
+      if (row.stage != shear) continue;
+      const double f = shear_measure_qp_fabric(row);
+      qp.x.push_back(100 * row.eps_1), qp.y.push_back(row.q_over_p);
+      fab.x.push_back(100 * row.eps_1), fab.y.push_back(f);
+      rel.x.push_back(row.q_over_p), rel.y.push_back(f);
+    }
+    if (qp.x.empty()) throw Error("run '" + dir + "' has no cyclic-shear rows yet: nothing to plot");
+    rel.label = fab.label.substr(0, fab.label.size() - 8);
+    loops.lines.push_back(qp);
+    loops.lines.push_back(fab);
+    relation.lines.push_back(rel);
+  }
+  render::ChartLine one;
+  one.label = "equality";
+  one.dashed = true;
+  one.colour = 5;
+  one.x = {-1, 1};
+  one.y = {-1, 1};
+  relation.lines.push_back(one);
+  draw_chart({loops, relation}, 2, width, height, out);
+  return 0;
+}
+
 int figure(const std::vector<std::string>& run_dirs, const std::vector<std::string>& labels, const std::string& out,
            const std::string& kind, int width, int height) {
+  if (kind == "fabric") return fabric_figure(run_dirs, labels, out, width, height);
   std::vector<std::string> names;
   std::vector<std::vector<render::SeriesPoint>> series;
   for (std::size_t k = 0; k < run_dirs.size(); ++k) {

@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "commands.h"
+#include "ovallab/protocol/compare.h"
 #include "frames.h"
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/estimate.h"
@@ -174,6 +175,14 @@ int run(const RunOptions& o) {
       progress.say("  figure: " + f);
     draw_energy_figure(run->series(), scene_title(scene), dir + "/figures/energy.png");
     progress.say("  figure: " + dir + "/figures/energy.png");
+    // the fabric: roses at the start of the shear and at each reversal, and the stress-force-
+    // fabric relation over the shear
+    if (!shear.empty()) {
+      const int n = static_cast<int>(reversal_rows(run->series(), run->series().back().stage).size()) + 1;
+      rose_figure({dir}, {scene.name}, {}, dir + "/figures/roses.png", std::min(3200, 480 * n), 1040);
+      figure({dir}, {scene.name}, dir + "/figures/fabric.png", "fabric", 1600, 700);
+      progress.say("  figure: " + dir + "/figures/roses.png, " + dir + "/figures/fabric.png");
+    }
   }
   if (want_frames) {
     progress.say("  frames: " + dir + "/frames/frame_%05d.png (" + std::to_string(run->frames_written()) + ")");

@@ -25,6 +25,7 @@
 #include "ovallab/protocol/compare.h"
 #include "ovallab/protocol/estimate.h"
 #include "ovallab/protocol/run.h"
+#include "ovallab/protocol/shear_measures.h"
 
 namespace ovallab::cli {
 namespace {
@@ -298,7 +299,12 @@ int summarize(const std::string& dir) {
   const int reversals = 6;  // the columns of the first reversals (a shorter run leaves them empty)
   for (int r = 1; r <= reversals; ++r) sum << ",qp_reversal_" << r << ",Z_reversal_" << r;
   for (int c = 1; c <= reversals / 2; ++c) sum << ",loop_area_" << c;
-  sum << ",energy_residual,wall_s\n";
+  sum << ",energy_residual,wall_s";
+  // the paper's measures (shear_measures.h): the state at the start and at each reversal, the
+  // losses of Z and Z_mech per half cycle, the closed loop areas
+  const auto measure_columns = shear_measure_columns(reversals);
+  for (const auto& c : measure_columns) sum << ',' << c;
+  sum << '\n';
   fail << "id,message\n";
   std::map<std::string, std::map<std::string, std::string>> first_of;  // key -> value -> first ok point
   for (const auto& r : rows) {
@@ -330,8 +336,10 @@ int summarize(const std::string& dir) {
       }
       fail << id << ",\"" << m << "\"\n";
       sum << ",,,";
-      for (int k = 0; k < 3 * reversals; ++k) sum << ',';
-      sum << ",," << st.value("wall_s", 0.0) << '\n';
+      for (int k = 0; k < 2 * reversals + reversals / 2; ++k) sum << ',';  // the qp, Z and loop-area columns
+      sum << ",," << st.value("wall_s", 0.0);
+      for (std::size_t k = 0; k < measure_columns.size(); ++k) sum << ',';
+      sum << '\n';
       continue;
     }
     const Scene scene = load_scene(run + "/scene.toml");
@@ -364,7 +372,9 @@ int summarize(const std::string& dir) {
       }
       sum << ',' << (any ? std::to_string(area) : "");
     }
-    sum << ',' << (series.empty() ? 0.0 : series.back().energy_residual) << ',' << st.value("wall_s", 0.0) << '\n';
+    sum << ',' << (series.empty() ? 0.0 : series.back().energy_residual) << ',' << st.value("wall_s", 0.0);
+    for (const auto& v : shear_measure_values(shear_measures(series, shear), reversals)) sum << ',' << v;
+    sum << '\n';
     for (std::size_t k = 0; k < keys.size(); ++k) first_of[keys[k]].emplace(r[k + 1], id);
   }
   write_file_atomic(dir + "/summary.csv", sum.str());

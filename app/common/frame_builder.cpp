@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "ovallab/engine/error.h"
+#include "ovallab/protocol/fabric_io.h"
 
 namespace ovallab {
 
@@ -43,6 +44,37 @@ std::vector<render::SeriesPoint> series_points(const std::vector<SeriesRow>& row
   out.reserve(rows.size());
   for (const auto& r : rows) out.push_back(series_point(r));
   return out;
+}
+
+std::vector<render::RoseView> rose_views(const Rose& r) {
+  char note[128];
+  render::RoseView normals;
+  normals.title = "contact normals";
+  normals.filled = r.count;
+  normals.outline = r.mean_fn;
+  normals.filled_label = "count";
+  normals.outline_label = "mean f_n";
+  normals.fit_a = r.c.a;
+  normals.fit_theta_deg = r.c.theta_deg;
+  std::snprintf(note, sizeof note, "a_c = %.3f at %.0f deg, a_n = %.3f at %.0f deg", r.c.a, r.c.theta_deg, r.n.a,
+                r.n.theta_deg);
+  normals.note = note;
+  render::RoseView axes;
+  axes.title = "long axes";
+  axes.filled = r.orientation;
+  axes.filled_label = "grains";
+  axes.fit_a = r.p.a;
+  axes.fit_theta_deg = r.p.theta_deg;
+  bool any = false;
+  for (double v : r.orientation) any = any || v > 0;
+  if (any) {
+    std::snprintf(note, sizeof note, "a_p = %.3f at %.0f deg", r.p.a, r.p.theta_deg);
+    axes.note = note;
+  } else {
+    axes.filled.clear();
+    axes.note = "disks: no long axis";
+  }
+  return {normals, axes};
 }
 
 render::Frame frame_from_run(const Run& run) {
@@ -100,6 +132,8 @@ render::Frame frame_from_simulation(const Simulation& sim, const Protocol& proto
     f.contacts.push_back(c);
   }
   f.series = series;
+  const auto& fp = sim.pairs();
+  f.roses = rose_views(rose_of(fabric_contacts(fp), fabric_grains(pt, st)));
   f.step = sim.step_count();
   f.time_s = sim.time_s();
   // labelled as its snapshot and series row are: with the phase the last step belonged to
@@ -249,6 +283,8 @@ render::Frame frame_from_snapshot(const std::string& dir, const std::vector<rend
     f.contacts.push_back(v);
   }
   f.series = series;
+  const SnapshotFabricInput fabric = read_snapshot_fabric_input(dir);
+  f.roses = rose_views(rose_of(fabric.contacts, fabric.grains));
   return f;
 }
 

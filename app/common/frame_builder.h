@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "ovallab/engine/fabric.h"
 #include "ovallab/protocol/run.h"
 #include "ovallab/render/frame.h"
 
@@ -17,6 +18,10 @@ std::vector<render::SeriesPoint> series_points(const std::vector<SeriesRow>& row
 // large strains of compression do not squash the shear loops; rows of a grain gas (p below
 // 1 % of the stage's largest) are left out
 std::vector<render::SeriesPoint> stage_points(const std::vector<render::SeriesPoint>& all, int stage);
+
+// The two roses of a fabric: contact normals (by count, and the mean normal force per
+// direction) with the fit of a_c, and the grains' long axes with the fit of a_p.
+std::vector<render::RoseView> rose_views(const Rose& rose);
 
 // A frame of the current state (grains wrapped into the cell, chains as branch vectors).
 render::Frame frame_from_simulation(const Simulation& sim, const Protocol& protocol,

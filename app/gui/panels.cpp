@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ovallab/protocol/shear_measures.h"
+
 namespace ovallab::gui {
 
 namespace {
@@ -131,6 +133,10 @@ void draw_controls(UiState& ui, Worker& worker, const Snapshot& snap) {
       s.layout = plots ? render::Layout::ScenePlots : render::Layout::Scene;
       ch = true;
     }
+    ImGui::SameLine();
+    ch |= ImGui::Checkbox("roses", &s.roses);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("rose diagrams of the contact normals (count, mean f_n) and the long axes beside the loops");
     ui.settings_changed |= ch;
     ImGui::TextDisabled("wheel: zoom, drag: pan, double-click: reset, click: pick");
   }
@@ -228,6 +234,24 @@ void draw_numbers(const Snapshot& snap, double window_fps) {
   row("  kinetic (J)", "%.4g", r.ke_J);
   row("  friction (J)", "%.4g", r.friction_J);
   row("  damping (J)", "%.4g", r.local_damping_J + r.dashpot_J + r.global_damping_J);
+  // the fabric (fabric.h): magnitude and major direction of each anisotropy, live
+  ImGui::Separator();
+  const auto aniso = [](const char* label, double a, double theta) {
+    ImGui::TextUnformatted(label);
+    ImGui::SameLine(150);
+    ImGui::Text("%.3f at %5.1f deg", a, theta);
+  };
+  aniso("a_c normals", r.a_c, r.theta_c_deg);
+  aniso("a_n normal force", r.a_n, r.theta_n_deg);
+  aniso("a_t tangential", r.a_t, r.theta_t_deg);
+  aniso("a_l branches", r.a_l, r.theta_l_deg);
+  aniso("a_p long axes", r.a_p, r.theta_p_deg);
+  aniso("a_c strong", r.a_c_strong, r.theta_c_strong_deg);
+  aniso("a_c weak", r.a_c_weak, r.theta_c_weak_deg);
+  row("strong contacts", "%.3f", r.strong_fraction);
+  row("fabric q/p", "%+.4f", shear_measure_qp_fabric(r));
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("(a_c + a_n + a_t + a_l)_yy / 2: the stress ratio the fabric accounts for, to first order");
   ImGui::Separator();
   row("grains", "%.0f", double(p.n_particles));
   row("particle-steps/s", "%.3g", p.particle_steps_per_s);

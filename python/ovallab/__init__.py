@@ -16,7 +16,9 @@ stepped here has the bits of `ovallab run` on the same scene::
 Errors raise ovallab.Error with the command line's messages.
 """
 from ._ovallab import (Error, Run, Scene, __version__, commit, fabric_of, has_renderer, keys, read_run,
-                       read_series, read_snapshot, snapshot_fabric, snapshot_fabric_contacts, snapshot_rose)
+                       read_series, read_snapshot, shear_measures, snapshot_fabric, snapshot_fabric_contacts,
+                       snapshot_rose)
 
 __all__ = ["Error", "Run", "Scene", "keys", "read_run", "read_series", "read_snapshot", "fabric_of",
-           "snapshot_fabric", "snapshot_fabric_contacts", "snapshot_rose", "__version__", "commit", "has_renderer"]
+           "snapshot_fabric", "snapshot_fabric_contacts", "snapshot_rose", "shear_measures", "__version__", "commit",
+           "has_renderer"]

@@ -1,4 +1,5 @@
 #include "layout.h"
+#include "rose.h"
 
 #include <algorithm>
 #include <cmath>
@@ -51,13 +52,17 @@ LayoutBoxes layout_boxes(const Frame& frame, const RenderSettings& settings, int
                     static_cast<int>(std::lround(fs * 1.1f)), std::max(1, bar_h)};
   }
   if (settings.layout == Layout::ScenePlots) {
-    // 2x2 grid on the right: q/p-eps1, q/p-gamma / q/p-epsv, Z-eps1
+    // 2x2 grid on the right: q/p-eps1, q/p-gamma / q/p-epsv, Z-eps1; with roses, a third
+    // column holds them beside the loops
     const int gx = panel_w, gw = width - panel_w - margin, gy = header_h + margin / 2, gh = avail_h - margin;
+    const int roses = settings.roses ? static_cast<int>(std::min<std::size_t>(2, frame.roses.size())) : 0;
+    const int cols = roses > 0 ? 3 : 2;
     for (int k = 0; k < 4; ++k) {
-      const PixelRect outer{gx + (k % 2) * gw / 2, gy + (k / 2) * gh / 2, gw / 2, gh / 2};
+      const PixelRect outer{gx + (k % 2) * gw / cols, gy + (k / 2) * gh / 2, gw / cols, gh / 2};
       b.plot_panels.push_back(outer);
       b.plots.push_back(detail::plot_frame(outer, fs * 0.9f));
     }
+    for (int k = 0; k < roses; ++k) b.roses.push_back({gx + 2 * gw / 3, gy + k * gh / 2, gw / 3, gh / 2});
   }
   return b;
 }
@@ -183,6 +188,8 @@ void draw_frame_overlay(Canvas& canvas, const Frame& frame, const RenderSettings
   draw_header(canvas, frame, boxes, fs);
   if (settings.colour_bar) draw_colour_bar(canvas, frame, settings, boxes.colour_bar, fs);
   if (settings.layout == Layout::ScenePlots) draw_live_plots(canvas, frame, boxes, fs);
+  for (std::size_t k = 0; k < boxes.roses.size() && k < frame.roses.size(); ++k)
+    draw_rose(canvas, boxes.roses[k], frame.roses[k], fs * 0.9f);
 }
 
 }  // namespace ovallab::render::detail

@@ -81,4 +81,13 @@ void render_figure_png(const std::vector<RunSeries>& runs, FigureKind kind, int 
   write_png(path, width, height, h.context->read_pixels());
 }
 
+void render_roses_png(const std::vector<RoseView>& roses, int columns, const std::string& title, int width, int height,
+                      const std::string& path) {
+  Headless& h = headless();
+  std::lock_guard<std::mutex> lock(h.mutex);
+  Renderer& r = h.at_size(width, height);
+  r.draw_roses(roses, columns, title, width, height);
+  write_png(path, width, height, h.context->read_pixels());
+}
+
 }  // namespace ovallab::render

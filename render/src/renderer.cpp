@@ -7,6 +7,7 @@
 #include "font.h"
 #include "gl_functions.h"
 #include "layout.h"
+#include "rose.h"
 #include "scene_layers.h"
 
 namespace ovallab::render {
@@ -80,6 +81,16 @@ void Renderer::draw_chart(const std::vector<ChartPanel>& panels, int columns, in
   detail::draw_chart_canvas(m.canvas, panels, columns, width, height);
   m.canvas.flush(m.gl, width, height);
   m.gl.check("chart");
+}
+
+void Renderer::draw_roses(const std::vector<RoseView>& roses, int columns, const std::string& title, int width,
+                          int height) {
+  Impl& m = *impl_;
+  m.begin(width, height, {1.0f, 1.0f, 1.0f});
+  m.canvas.clear();
+  detail::draw_rose_grid(m.canvas, roses, columns, title, width, height);
+  m.canvas.flush(m.gl, width, height);
+  m.gl.check("roses");
 }
 
 void Renderer::draw_figure(const std::vector<RunSeries>& runs, FigureKind kind, int width, int height) {

@@ -42,3 +42,20 @@ def test_run_fabric_is_the_snapshot_fabric_of_the_cli(tmp_path):
     rose = run.rose(bins=12)
     assert len(rose["count"]) == 12 and abs(np.mean(rose["count"]) - 1) < 1e-12
     assert abs(np.mean(ovallab.snapshot_rose(snap, 12)["count"]) - 1) < 1e-12
+
+
+def test_shear_measures_of_a_run(tmp_path):
+    run = ovallab.Run(ovallab.Scene(TINY), str(tmp_path / "r"))
+    run.until("done")
+    run.finish()
+    m = ovallab.shear_measures(str(tmp_path / "r"))
+    s = run.series()
+    rev = s[(s.stage == 1)].groupby(["cycle", "phase"], sort=False).tail(1)
+    # the reversals are the ends of the half cycles; the loss is counted from the start
+    assert abs(m["r1_Z"] - rev.Z.iloc[0]) < 1e-5 and abs(m["r2_qp"] - rev.q_over_p.iloc[1]) < 1e-5
+    assert abs(m["r1_Z_loss"] - (m["start_Z"] - m["r1_Z"])) < 1e-5
+    assert abs(m["r2_Z_loss"] - (m["r1_Z"] - m["r2_Z"])) < 1e-5
+    assert m["r3_Z"] is None  # one cycle: no third reversal
+    # a dissipating cycle: a clockwise loop of positive area
+    assert m["loop_area_cycle_1"] > 0
+    assert run.shear_measures()["r1_Z"] == m["r1_Z"]

@@ -5,7 +5,8 @@ add_executable(render_tests
   test_ovals.cpp
   test_chains.cpp
   test_layouts.cpp
-  test_periodic.cpp)
+  test_periodic.cpp
+  test_roses.cpp)
 # the geometry helpers are tested directly, so the tests see the library's private headers
 target_include_directories(render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../render/src)
 target_link_libraries(render_tests PRIVATE ovallab_render ovallab_engine GTest::gtest_main ovallab_options)  # engine: test shapes

@@ -23,6 +23,8 @@ fail() { echo "FAIL: $*"; exit 1; }
 ok=$(awk -F, 'NR > 1 && $4 == 1' "$d/s/summary.csv" | wc -l)
 [ "$ok" -eq 4 ] || fail "$ok of 4 points ran"
 head -1 "$d/s/summary.csv" | grep -q "e_before_shear,Z_before_shear" || fail "summary columns"
+head -1 "$d/s/summary.csv" | grep -q "r1_Z_loss,r1_Z_mech_loss" || fail "no Z loss per half cycle in the summary"
+awk -F, 'NR == 1 {n = NF} NF != n {exit 1}' "$d/s/summary.csv" || fail "summary rows and header differ in length"
 awk -F, 'NR > 1 && $5 == ""' "$d/s/summary.csv" | grep -q . && fail "a point without e before shear"
 if "$bin" --version | grep -q "renderer OSMesa"; then  # a build without the renderer draws no figures
   for f in sample_aspect_ratio seed; do [ -s "$d/s/figures/$f.png" ] || fail "no figure for $f"; done
@@ -45,4 +47,5 @@ scene = "$src/tests/protocol/data/tiny.toml"
 TOML
 "$bin" sweep "$d/bad.toml" --out "$d/b" --run local
 grep -q "raise kn_N_m" "$d/b/failures.csv" || fail "the failure is not listed with its message"
+awk -F, 'NR == 1 {n = NF} NF != n {exit 1}' "$d/b/summary.csv" || fail "a failed point's summary row has the wrong length"
 echo "PASS: sweep of 4 points, resumed, and a failure listed"

@@ -11,10 +11,15 @@ namespace {
 // (a^k)_yy of an anisotropy written as magnitude and direction: -a cos 2 theta
 double along_y(double a, double theta_deg) { return -a * std::cos(2.0 * theta_deg * 3.14159265358979323846 / 180.0); }
 
-double qp_fabric(const SeriesRow& r) {
+
+}  // namespace
+
+double shear_measure_qp_fabric(const SeriesRow& r) {
   return 0.5 * (along_y(r.a_c, r.theta_c_deg) + along_y(r.a_n, r.theta_n_deg) + along_y(r.a_t, r.theta_t_deg) +
                 along_y(r.a_l, r.theta_l_deg));
 }
+
+namespace {
 
 std::string num(double v) {
   char b[32];
@@ -28,7 +33,7 @@ const char* const kState[] = {"e", "Z", "Z_mech", "qp", "eps_v", "a_c", "a_n", "
                               "a_c_strong", "a_c_weak"};
 std::vector<double> state_values(const SeriesRow& r) {
   return {r.void_ratio, r.Z, r.Z_mech, r.q_over_p, r.eps_v, r.a_c, r.a_n, r.a_t, r.a_l, r.a_p,
-          along_y(r.a_c, r.theta_c_deg), qp_fabric(r), r.a_c_strong, r.a_c_weak};
+          along_y(r.a_c, r.theta_c_deg), shear_measure_qp_fabric(r), r.a_c_strong, r.a_c_weak};
 }
 constexpr std::size_t kStateCount = sizeof(kState) / sizeof(kState[0]);
 

@@ -43,6 +43,18 @@ struct SeriesPoint {
   int stage = 0;  // index of the protocol stage
 };
 
+// A rose diagram: a polar histogram over directions in [0, 180) deg (drawn mirrored over the
+// full turn, since a normal and its reverse, an axis and its reverse, are one direction), each
+// quantity normalised to a mean of 1 so that an isotropic fabric is the unit circle.
+struct RoseView {
+  std::string title;                 // e.g. "contact normals"
+  std::vector<double> filled;        // petals, one per bin from 0 deg (e.g. 2 pi E(theta) by count)
+  std::vector<double> outline;       // a second quantity as a closed line (empty: none)
+  std::string filled_label, outline_label;
+  double fit_a = 0, fit_theta_deg = 0;  // the fit 1 + a cos 2 (t - theta), dashed (a = 0: none)
+  std::string note;                  // written under the rose (e.g. "a_c = 0.21 at 88 deg")
+};
+
 struct Frame {
   // periodic cell: columns h0 = (cell[0], cell[1]) and h1 = (cell[2], cell[3]) span the cell,
   // lower-left corner at the origin (m)
@@ -56,6 +68,7 @@ struct Frame {
   int cycle = 0;
   std::string phase;       // "loading" / "unloading" / ""
   std::string title;       // shown in the figure header, e.g. the scene name
+  std::vector<RoseView> roses;  // the fabric, drawn beside the plots (ScenePlots) when present
 };
 
 // A chart that is not one of the paper's figures (the energy budget, the speed/accuracy trade):

@@ -65,6 +65,7 @@ struct RenderSettings {
   std::array<float, 3> background = {1.0f, 1.0f, 1.0f};  // linear 0..1 RGB
   bool colour_bar = true;
   bool header = true;
+  bool roses = true;  // ScenePlots: the frame's roses in a third column beside the plots
 };
 
 // One run of a report figure.
@@ -95,6 +96,7 @@ struct LayoutBoxes {
   PixelRect colour_bar;  // the gradient itself
   std::vector<PixelRect> plots;        // axes frames: q/p-eps1, q/p-gamma, q/p-epsv, Z-eps1
   std::vector<PixelRect> plot_panels;  // the same plots with their tick and axis labels
+  std::vector<PixelRect> roses;        // the rose panels (ScenePlots with roses)
   SceneView view;
 };
 
@@ -125,6 +127,8 @@ class Renderer {
   void draw_figure(const std::vector<RunSeries>& runs, FigureKind kind, int width, int height);
   // panels in a grid of `columns`
   void draw_chart(const std::vector<ChartPanel>& panels, int columns, int width, int height);
+  // rose diagrams in a grid of `columns`, with a title over the whole figure
+  void draw_roses(const std::vector<RoseView>& roses, int columns, const std::string& title, int width, int height);
   // The bound framebuffer as top-row-first RGBA8, width * height * 4 bytes.
   std::vector<std::uint8_t> read_pixels(int width, int height);
   // Waits until the GL has finished drawing (for timing; read_pixels waits anyway).
@@ -150,5 +154,7 @@ void render_chart_png(const std::vector<ChartPanel>& panels, int columns, int wi
                       const std::string& path);
 void render_figure_png(const std::vector<RunSeries>& runs, FigureKind kind, int width, int height,
                        const std::string& path);
+void render_roses_png(const std::vector<RoseView>& roses, int columns, const std::string& title, int width, int height,
+                      const std::string& path);
 
 }  // namespace ovallab::render

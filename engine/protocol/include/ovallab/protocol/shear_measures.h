@@ -24,6 +24,10 @@ struct ShearMeasures {
   std::vector<double> loop_area;
 };
 
+// (a^c + a^n + a^t + a^l)_yy / 2 of a row, from its magnitudes and directions: the stress
+// ratio the fabric predicts to first order (fabric.h)
+double shear_measure_qp_fabric(const SeriesRow& row);
+
 // the measures of the first cyclic shear stage of `rows`; `shear_stage` the index of the stage
 ShearMeasures shear_measures(const std::vector<SeriesRow>& rows, int shear_stage);
 
