@@ -3,7 +3,7 @@
 # target), with the factors apart: the shape (AR 1, 1.25, 1.43, 1.67), the seed (3), the size
 # distribution (the paper scenes' a in 0.75..3 mm, or a narrow 1.5..2.5 mm) and the
 # compression rate (the scenes' servo caps 2e-5 and 1e-4 in the gas, or 5x slower: 4e-6 and
-# 2e-5). 2048 grains (32 x 64) per run, so that the 30 runs take about 20 minutes on 2 cores;
+# 2e-5). 2048 grains (32 x 64) per run, so that the 23 runs take about 15 minutes on 2 cores;
 # the paper's 8192 are checked by the reproduction sweep (docs/reproduction.md).
 #   bash bench/frictionless_void_ratio.sh OUT [BIN]     ->  OUT/void_ratio.csv
 set -euo pipefail
@@ -28,6 +28,6 @@ one() {  # ar seed sizes rate
   rm -rf "$dir/snapshots" "$dir/checkpoint.bin"
 }
 for seed in 1 2 3; do for ar in 1.0 1.25 1.43 1.67; do one $ar $seed wide paper; done; done
-for seed in 1 2 3; do for ar in 1.0 1.25 1.43 1.67; do one $ar $seed narrow paper; done; done
-for seed in 1 2; do for ar in 1.25 1.43 1.67; do one $ar $seed wide slow; done; done
+for seed in 1 2; do for ar in 1.0 1.25 1.43 1.67; do one $ar $seed narrow paper; done; done
+for seed in 1; do for ar in 1.25 1.43 1.67; do one $ar $seed wide slow; done; done
 cat "$csv"

@@ -191,7 +191,7 @@ int rose_figure(const std::vector<std::string>& run_dirs, const std::vector<std:
   }
   const std::string title = (run_dirs.size() == 1 ? (labels.empty() ? run_name(run_dirs[0]) : labels[0]) + ": rose diagrams"
                                                   : std::string("Rose diagrams")) +
-                            " (each with a mean of 1: the grey unit circle is isotropic; dashed: the second-order fit)";
+                            " (each with a mean of 1: the grey circle is isotropic; dashed: the fit)";
   draw_roses(roses, static_cast<int>(per_run), title, width, height, out);
   return 0;
 }

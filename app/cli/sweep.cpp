@@ -337,7 +337,7 @@ int summarize(const std::string& dir) {
       fail << id << ",\"" << m << "\"\n";
       sum << ",,,";
       for (int k = 0; k < 2 * reversals + reversals / 2; ++k) sum << ',';  // the qp, Z and loop-area columns
-      sum << ",," << st.value("wall_s", 0.0);
+      sum << ",," << (st.is_object() ? st.value("wall_s", 0.0) : 0.0);
       for (std::size_t k = 0; k < measure_columns.size(); ++k) sum << ',';
       sum << '\n';
       continue;
@@ -372,7 +372,7 @@ int summarize(const std::string& dir) {
       }
       sum << ',' << (any ? std::to_string(area) : "");
     }
-    sum << ',' << (series.empty() ? 0.0 : series.back().energy_residual) << ',' << st.value("wall_s", 0.0);
+    sum << ',' << (series.empty() ? 0.0 : series.back().energy_residual) << ',' << (st.is_object() ? st.value("wall_s", 0.0) : 0.0);
     for (const auto& v : shear_measure_values(shear_measures(series, shear), reversals)) sum << ',' << v;
     sum << '\n';
     for (std::size_t k = 0; k < keys.size(); ++k) first_of[keys[k]].emplace(r[k + 1], id);

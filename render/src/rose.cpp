@@ -110,7 +110,9 @@ void draw_rose_grid(Canvas& canvas, const std::vector<RoseView>& roses, int colu
   const int cols = std::max(1, std::min<int>(columns, static_cast<int>(roses.size())));
   const int rows = (static_cast<int>(roses.size()) + cols - 1) / cols;
   const float m = 0.015f * std::min(width, height);
-  const float head = title.empty() ? 0.0f : std::clamp(height / 30.0f, 14.0f, 40.0f);
+  // the title fits the width: about half a font size a character
+  const float head = title.empty() ? 0.0f
+                                   : std::clamp(std::min(height / 30.0f, 1.8f * width / std::max<float>(20, title.size())), 10.0f, 40.0f);
   const int cw = static_cast<int>((width - 2 * m) / cols), ch = static_cast<int>((height - 2 * m - 1.6f * head) / rows);
   const float fs = std::clamp(std::min(cw, ch) / 22.0f, 9.0f, 30.0f);
   if (!title.empty())

@@ -29,6 +29,12 @@ awk -F, 'NR > 1 && $5 == ""' "$d/s/summary.csv" | grep -q . && fail "a point wit
 if "$bin" --version | grep -q "renderer OSMesa"; then  # a build without the renderer draws no figures
   for f in sample_aspect_ratio seed; do [ -s "$d/s/figures/$f.png" ] || fail "no figure for $f"; done
 fi
+# the report of tools/reproduction_report.py from the sweep (Debian's pandas and matplotlib)
+if /usr/bin/python3 -c "import pandas, matplotlib" 2>/dev/null; then
+  /usr/bin/python3 "$src/tools/reproduction_report.py" "$d/s" --bin "$bin" --out "$d/docs" > /dev/null
+  grep -q "conclusion (iv)" "$d/docs/reproduction.md" || fail "the report has no verdict of conclusion (iv)"
+  [ -s "$d/docs/reproduction/figs2-5_bands.png" ] || fail "the report drew no Figs. 2-5"
+fi
 # interrupt one point: its run stopped at a checkpoint, its status gone
 before=$(stat -c %Y "$d/s/runs/p000/status.json")
 rm -rf "$d/s/runs/p003"
