@@ -4,7 +4,7 @@
 # distribution (the paper scenes' a in 0.75..3 mm, or a narrow 1.5..2.5 mm) and the
 # compression rate (the scenes' servo caps 2e-5 and 1e-4 in the gas, or 5x slower: 4e-6 and
 # 2e-5). 2048 grains (32 x 64) per run, so that the 23 runs take about 15 minutes on 2 cores;
-# the paper's 8192 are checked by the reproduction sweep (docs/reproduction.md).
+# then the paper's 8192 grains once per oval shape (wide8192).
 #   bash bench/frictionless_void_ratio.sh OUT [BIN]     ->  OUT/void_ratio.csv
 set -euo pipefail
 out=${1:?give an output directory}
@@ -19,6 +19,7 @@ one() {  # ar seed sizes rate
   local set=(--set "sample.aspect_ratio=$ar" --set "seed=$seed" --set sample.columns=32 --set sample.rows=64
              --set stage.1.target_void_ratio=0 --set threads=2)
   [ "$sizes" = narrow ] && set+=(--set sample.a_min_m=1.5e-3 --set sample.a_max_m=2.5e-3)
+  [ "$sizes" = wide8192 ] && set+=(--set sample.columns=64 --set sample.rows=128)  # the paper's 8192 grains
   [ "$rate" = slow ] && set+=(--set stage.1.max_strain_increment=4e-6 --set stage.1.gas_strain_increment=2e-5)
   rm -rf "$dir"
   local t0=$SECONDS
@@ -30,4 +31,5 @@ one() {  # ar seed sizes rate
 for seed in 1 2 3; do for ar in 1.0 1.25 1.43 1.67; do one $ar $seed wide paper; done; done
 for seed in 1 2; do for ar in 1.0 1.25 1.43 1.67; do one $ar $seed narrow paper; done; done
 for seed in 1; do for ar in 1.25 1.43 1.67; do one $ar $seed wide slow; done; done
+for seed in 1; do for ar in 1.25 1.43 1.67; do one $ar $seed wide8192 paper; done; done
 cat "$csv"

@@ -230,9 +230,14 @@ def main():
           ", ".join(label(x) for x in ars), ", ".join("%s: %d" % (label(k), v) for k, v in seeds.items()),
           fmt(*stats(s, "start_e")[1.0][:2], digits=4) if 1.0 in ars else "–"))
     wall = s.wall_s.astype(float)
-    w("Wall time of the points (each on 1 thread, two at a time, `status.json`): %.0f .. %.0f s, %.0f s in all "
-      "(%.0f min of machine time for 2 points at a time: about %.0f min from the one command).\n" % (
-          wall.min(), wall.max(), wall.sum(), wall.sum() / 60, wall.sum() / 120))
+    # the sweep's own wall clock: from the first point's start to the last one's end (each
+    # status.json is written at the end of its point, which ran wall_s seconds)
+    ends = [os.path.getmtime(os.path.join(a.sweep, "runs", i, "status.json")) for i in s.id]
+    span = max(ends) - min(e - t for e, t in zip(ends, wall))
+    w("Wall time (each point on 1 thread, two at a time, from the points' `status.json`): a point took %.0f .. %.0f s, "
+      "%.1f min of point time in all; the sweep ran %.1f min from its first point's start to its last one's end, "
+      "at low priority (`olong`) on a 2-core machine shared with other work: an upper bound.\n" % (
+          wall.min(), wall.max(), wall.sum() / 60, span / 60))
 
     # figures
     f25 = figures_2_to_5(s, series, figdir)
@@ -366,19 +371,20 @@ def main():
               ", ".join("%s %s" % (label(x), fmt(*S("r1_Z_mech_loss")[x][:2])) for x in ovals),
               ", ".join("%s %s" % (label(x), fmt(*S("r2_Z_mech_loss")[x][:2])) for x in ovals)),
           fab_line(["r1_a_c", "r2_a_c"]))
-    per = []
-    ok4 = True
+    per, verdicts = [], {}
     for x in ars:
         d = s[s.ar == x]
         diff = (d.r2_Z_loss - d.r1_Z_loss).astype(float)
         m, sd = diff.mean(), diff.std(ddof=1)
-        if x > 1:  # the paper's samples are ovals; the disks are told apart
-            ok4 = ok4 and (m - 2 * sd / math.sqrt(len(diff)) > 0)
-        per.append("%s %s (%d of %d seeds)%s" % (label(x), fmt(m, sd), int((diff > 0).sum()), len(diff),
-                                                  " (not in the paper)" if x == 1.0 else ""))
+        se2 = 2 * sd / math.sqrt(len(diff))
+        verdicts[x] = "reproduced" if m - se2 > 0 else "not reproduced" if m + se2 < 0 else "not separable from the seed scatter"
+        per.append("%s %s (higher in unloading in %d of %d seeds)%s" % (
+            label(x), fmt(m, sd), int((diff > 0).sum()), len(diff), " (not in the paper)" if x == 1.0 else ""))
+    ov = [verdicts[x] for x in ovals]
+    v4 = ("**reproduced**" if all(v == "reproduced" for v in ov) else
+          "; ".join("%s **%s**" % (label(x), verdicts[x]) for x in ars))
     claim("§6, conclusion (iv)", "The reduction of Z is higher during unloading than during loading, whatever the aspect ratio.",
-          "**reproduced**" if ok4 else "**not reproduced** (or not separable): see the numbers",
-          "loss in unloading minus loss in loading: " + "; ".join(per))
+          v4, "loss in unloading minus loss in loading (per seed, then mean ± sd): " + "; ".join(per))
     any_sep = []
     for col in ("r1_qp", "r2_qp", "loop_area_cycle_1", "r2_eps_v"):
         st = S(col)
