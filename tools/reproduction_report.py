@@ -431,9 +431,14 @@ def main():
                 cells.append("%.4f → %.4f (%+.4f)" % (scale * float(p[c]), scale * float(r[c]), scale * d))
             w("| %s seed %d | %s |" % (label(r.ar), r.seed, " | ".join(cells)))
         w("")
-        w("Largest change against the seed sd (the largest sd over the shapes): " + "; ".join(
-            "%s %.4f (sd %.4f)" % (c, max(diffs[c]) if diffs[c] else float("nan"),
-                                   max(S(c)[x][1] for x in ovals)) for c in cols) + ".\n")
+        sc = {c: (100.0 if "loop" in c else 1.0) for c in cols}
+        w("Largest change against the seed sd of `paper` (the largest sd over the shapes): " + "; ".join(
+            "%s %.4f (sd %.4f)" % (c, sc[c] * max(diffs[c]) if diffs[c] else float("nan"),
+                                   sc[c] * max(S(c)[x][1] for x in ovals)) for c in cols) + ".")
+        beyond = [(c, d) for c in cols for d in diffs[c] if d > max(S(c)[x][1] for x in ovals)]
+        w("Changes beyond that sd: %d of %d%s. The preparation is the same bits, so each difference is the strain "
+          "rate's alone.\n" % (len(beyond), sum(len(v) for v in diffs.values()),
+                               (" (" + ", ".join("%s %.4f" % (c, sc[c] * d) for c, d in beyond) + ")") if beyond else ""))
         bw = b.wall_s.astype(float)
         w("Wall time of a `balanced` point: %.0f .. %.0f s against %.0f .. %.0f s for `paper` (1 thread, two at a time).\n"
           % (bw.min(), bw.max(), s[s.ar > 1].wall_s.min(), s[s.ar > 1].wall_s.max()))
@@ -484,9 +489,8 @@ def main():
         path = os.path.join(figdir, "lammps_first_loading.png")
         fig.savefig(path, dpi=110)
         plt.close(fig)
-        ref = lm[lm.code == "lammps_x_1rank"]
-
-        def maxdiff(code, col):
+        def maxdiff(code, col, against="lammps_x_1rank"):
+            ref = lm[lm.code == against]
             o = lm[lm.code == code].sort_values("eps_1")
             x = ref.eps_1[(ref.eps_1 >= o.eps_1.min()) & (ref.eps_1 <= o.eps_1.max())]
             y = ref[col][x.index]
@@ -500,10 +504,11 @@ def main():
         w("![LAMMPS against ovallab](%s)\n" % os.path.relpath(path, a.out))
         w("| run | max abs d(q/p) | max abs dZ | max abs de |")
         w("|---|---|---|---|")
-        for code in ("lammps_x_2ranks", "lammps_v_1rank", "ovallab"):
-            if (lm.code == code).any():
-                w("| %s against LAMMPS remap x, 1 rank | %.4f | %.3f | %.5f |" % (names[code], maxdiff(code, "q_over_p"),
-                                                                              maxdiff(code, "Z"), maxdiff(code, "void_ratio")))
+        for code, against in (("lammps_x_2ranks", "lammps_x_1rank"), ("lammps_v_1rank", "lammps_x_1rank"),
+                              ("ovallab", "lammps_x_1rank"), ("ovallab", "lammps_v_1rank")):
+            if (lm.code == code).any() and (lm.code == against).any():
+                w("| %s against %s | %.4f | %.3f | %.5f |" % (names[code], names[against], maxdiff(code, "q_over_p", against),
+                                                             maxdiff(code, "Z", against), maxdiff(code, "void_ratio", against)))
         w("")
         notes = os.path.join(ROOT, "tools", "reproduction_lammps_notes.md")
         if os.path.exists(notes):
