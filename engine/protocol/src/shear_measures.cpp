@@ -87,7 +87,9 @@ std::vector<std::string> shear_measure_columns(int reversals) {
   std::vector<std::string> c;
   for (const char* s : kState) c.push_back(std::string("start_") + s);
   for (int k = 1; k <= reversals; ++k) {
-    const std::string p = "r" + std::to_string(k) + "_";
+    std::string p = "r";  // built by appends: GCC 12 warns (-Wrestrict) on "r" + to_string
+    p += std::to_string(k);
+    p += '_';
     for (const char* s : kState) c.push_back(p + s);
     c.push_back(p + "Z_loss");
     c.push_back(p + "Z_mech_loss");
