@@ -6,17 +6,21 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <toml++/toml.h>
 #include <variant>
 
 #include "frame_builder.h"
 #include "ovallab/engine/error.h"
+#include "ovallab/protocol/csv.h"
 #include "ovallab/protocol/estimate.h"
 #include "ovallab/protocol/run.h"
+#include "ovallab/protocol/run_files.h"
 #include "ovallab/protocol/schema.h"
 #ifdef OVALLAB_HAVE_RENDER
 #include "ovallab/render/osmesa_context.h"
@@ -43,7 +47,14 @@ toml::table dict_to_table(const py::dict& d, const std::string& where) {
 
 TomlValue to_toml(const py::handle& v, const std::string& where) {
   if (py::isinstance<py::bool_>(v)) return v.cast<bool>();
-  if (py::isinstance<py::int_>(v)) return v.cast<std::int64_t>();
+  if (py::isinstance<py::int_>(v)) {
+    // a Python int has no bound: one beyond 64 bits is named, not cast into a RuntimeError
+    int overflow = 0;
+    const long long i = PyLong_AsLongLongAndOverflow(v.ptr(), &overflow);
+    if (overflow != 0)
+      throw Error(where + " = " + std::string(py::str(v)) + " is out of range: a scene integer fits in 64 bits (see ovallab.keys() for the key's range)");
+    return static_cast<std::int64_t>(i);
+  }
   if (py::isinstance<py::float_>(v)) return v.cast<double>();
   if (py::isinstance<py::str>(v)) return v.cast<std::string>();
   if (py::isinstance<py::dict>(v)) return dict_to_table(v.cast<py::dict>(), where);
@@ -228,40 +239,50 @@ py::array_t<std::uint8_t> render_run(const Run& run, int width, int height, cons
 }
 
 py::dict read_snapshot(const std::string& dir) {
-  // the snapshot's CSV files as dicts of float arrays, and cell.json as a dict
+  // the snapshot's CSV files as dicts of float arrays (the checked CSV reader: every cell a
+  // finite number), and cell.json as a dict
+  if (!std::filesystem::is_directory(dir)) throw Error("'" + dir + "' is not a snapshot directory (snapshots/<step>)");
   const auto csv = [](const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw Error("cannot open '" + path + "': is it a snapshot directory (snapshots/<step>)?");
-    std::string line;
-    std::getline(in, line);
-    std::vector<std::string> names;
-    std::stringstream hs(line);
-    for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
-    std::vector<std::vector<double>> cols(names.size());
-    int no = 1;
-    while (std::getline(in, line)) {
-      ++no;
-      std::stringstream ss(line);
-      std::size_t k = 0;
-      for (std::string c; std::getline(ss, c, ','); ++k) {
-        char* end = nullptr;
-        const double v = std::strtod(c.c_str(), &end);
-        if (k >= names.size() || *end != '\0') throw Error(path + ":" + std::to_string(no) + ": not a row of numbers");
-        cols[k].push_back(v);
-      }
-    }
+    const CsvTable t = read_csv(path, "a snapshot's table written by ovallab run");
+    if (t.cut) throw Error(path + ":" + std::to_string(t.cut_line) + ": a partial row (a snapshot is written whole: damaged)");
     py::dict d;
-    for (std::size_t k = 0; k < names.size(); ++k) d[py::str(names[k])] = copy(cols[k]);
+    for (std::size_t c = 0; c < t.header.size(); ++c) {
+      std::vector<double> col(t.rows.size());
+      for (std::size_t r = 0; r < t.rows.size(); ++r) col[r] = t.number(r, c);
+      d[py::str(t.header[c])] = copy(col);
+    }
     return d;
   };
   py::dict d;
   d["particles"] = csv(dir + "/particles.csv");
   d["contacts"] = csv(dir + "/contacts.csv");
-  std::ifstream cj(dir + "/cell.json");
+  const std::string cpath = dir + "/cell.json";
+  std::ifstream cj(cpath);
+  if (!cj) throw Error("'" + dir + "' is not a snapshot: cell.json is missing");
   std::stringstream ss;
   ss << cj.rdbuf();
+  if (!nlohmann::json::accept(ss.str())) throw Error(cpath + ": not JSON (a damaged snapshot)");
   d["cell"] = py::module_::import("json").attr("loads")(ss.str());
   return d;
+}
+
+// steps with the GIL released, looking for Ctrl-C (a KeyboardInterrupt) every few steps, so a
+// notebook kernel can stop a long call; the run stays at the step it reached
+template <class Step>
+void step_checking_signals(Step&& one_step) {
+  using Clock = std::chrono::steady_clock;
+  auto last = Clock::now();
+  for (;;) {
+    {
+      py::gil_scoped_release release;
+      for (int j = 0; j < 16; ++j)
+        if (!one_step()) return;
+    }
+    if (Clock::now() - last > std::chrono::milliseconds(50)) {
+      last = Clock::now();
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    }
+  }
 }
 
 }  // namespace
@@ -276,6 +297,8 @@ PYBIND11_MODULE(_ovallab, m) {
       if (p) std::rethrow_exception(p);
     } catch (const Error& e) {
       error(e.what());
+    } catch (const std::filesystem::filesystem_error& e) {
+      error(e.what());  // a path that cannot be made or read is the user's to fix, as on the command line
     }
   });
   m.attr("__version__") = ovallab_version();
@@ -329,21 +352,32 @@ PYBIND11_MODULE(_ovallab, m) {
       }, py::arg("dir"), py::arg("write") = false, py::arg("threads") = 0,
          "Continues the run in dir from its checkpoint (in memory unless write=True)")
       .def("step", [](Run& r, std::int64_t n) {
-        py::gil_scoped_release release;
-        for (std::int64_t k = 0; k < n && !r.done(); ++k) r.step();
-      }, py::arg("n") = 1, "n protocol steps (fewer if the protocol ends)")
+        std::int64_t k = 0;
+        step_checking_signals([&] {
+          if (k >= n || r.done()) return false;
+          r.step();
+          ++k;
+          return true;
+        });
+      }, py::arg("n") = 1, "n protocol steps (fewer if the protocol ends); Ctrl-C stops it where it is")
       .def("until", [](Run& r, const std::string& what, std::int64_t max_steps) {
         if (what != "reversal" && what != "stage_end" && what != "cycle_end" && what != "done")
           throw Error("until(\"" + what + "\"): give \"reversal\", \"cycle_end\", \"stage_end\" or \"done\"");
-        py::gil_scoped_release release;
-        for (std::int64_t k = 0; k < max_steps && !r.done(); ++k) {
+        std::int64_t k = 0;
+        bool seen = false;
+        step_checking_signals([&] {
+          if (k >= max_steps || r.done()) return false;
           r.step();
-          if (event_seen(r.events(), what)) return true;
-        }
-        return r.done();
+          ++k;
+          seen = event_seen(r.events(), what);
+          return !seen;
+        });
+        return seen || r.done();
       }, py::arg("event"), py::arg("max_steps") = std::int64_t{1} << 40,
-         "Steps until the event (reversal, cycle_end, stage_end, done); True when it came")
-      .def("save", &Run::save, py::arg("dir"), "A run directory of the current state, that ovallab run --resume continues")
+         "Steps until the event (reversal, cycle_end, stage_end, done); True when it came. Ctrl-C stops it where it is")
+      .def("save", &Run::save, py::arg("dir"),
+           "A run directory of the current state, that ovallab run --resume continues; a directory holding another run "
+           "is refused (an earlier save of this run is replaced)")
       .def("finish", &Run::finish, "The end of a run with a directory: last checkpoint, snapshot and manifest")
       .def_property_readonly("done", &Run::done)
       .def_property_readonly("step_count", [](const Run& r) { return r.sim().step_count(); })
@@ -413,21 +447,28 @@ PYBIND11_MODULE(_ovallab, m) {
            "a frame as an RGB numpy array (height, width, 3), drawn through OSMesa as the CLI's frames");
 
   m.def("read_series", [](const std::string& path) { return series_object(read_series_file(path)); }, py::arg("path"),
-        "a series.csv written by ovallab run (a DataFrame with pandas, else a dict of arrays)");
+        "a series.csv written by ovallab run, checked as the CLI checks it (a DataFrame with pandas, else a dict of arrays)");
   m.def("read_run", [](const std::string& dir) {
+    const RunFiles run = read_run_files(dir);
     py::dict d;
-    d["scene"] = scene_dict(load_scene(dir + "/scene.toml"));
-    d["series"] = series_object(read_series_file(dir + "/series.csv"));
+    d["scene"] = scene_dict(run.scene);
+    d["series"] = series_object(run.series);
+    d["complete"] = run.complete;
+    d["incomplete"] = run.incomplete;
     py::list snaps;
     if (std::filesystem::is_directory(dir + "/snapshots")) {
       std::vector<long long> steps;
-      for (const auto& e : std::filesystem::directory_iterator(dir + "/snapshots")) steps.push_back(std::stoll(e.path().filename().string()));
+      for (const auto& e : std::filesystem::directory_iterator(dir + "/snapshots")) {
+        const std::string n = e.path().filename().string();
+        if (e.is_directory() && !n.empty() && n.find_first_not_of("0123456789") == std::string::npos) steps.push_back(std::stoll(n));
+      }
       std::sort(steps.begin(), steps.end());
       for (long long s : steps) snaps.append(dir + "/snapshots/" + std::to_string(s));
     }
     d["snapshots"] = snaps;
     return d;
-  }, py::arg("dir"), "a run directory: its resolved scene, its series and its snapshot directories");
+  }, py::arg("dir"), "a run directory: its resolved scene, its series (checked against the scene), whether it is complete "
+                     "(and if not, why) and its snapshot directories");
   m.def("read_snapshot", &read_snapshot, py::arg("dir"),
         "a snapshot directory: particles and contacts as dicts of arrays, and cell.json");
   bind_fabric(m);  // after Run: it adds Run.fabric(), .fabric_contacts() and .rose()

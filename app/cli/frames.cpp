@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "ovallab/engine/error.h"
+#include "ovallab/protocol/output.h"
 #ifdef OVALLAB_HAVE_RENDER
 #include "ovallab/render/osmesa_context.h"
 #include "ovallab/render/renderer.h"
@@ -33,8 +34,9 @@ double mean_grain_force_N(const Scene& scene, const ParticleTable& particles) {
 }
 
 std::string movie_command(const std::string& frames_dir, int framerate) {
-  return "ffmpeg -y -framerate " + std::to_string(framerate) + " -i " + frames_dir +
-         "/frame_%05d.png -c:v libx264 -pix_fmt yuv420p " + frames_dir + "/movie.mp4";
+  // the directory is the user's --out: quoted, so that no path runs as a command
+  return "ffmpeg -y -framerate " + std::to_string(framerate) + " -i " + shell_quote(frames_dir + "/frame_%05d.png") +
+         " -c:v libx264 -pix_fmt yuv420p " + shell_quote(frames_dir + "/movie.mp4");
 }
 
 void make_movie(const std::string& frames_dir, int framerate, bool run) {

@@ -128,6 +128,9 @@ int info(const std::string& path) {
               "sheared, %.2g preparing\n", est.seconds(), est.seconds_low(), est.seconds_high(),
               g * static_cast<double>(est.preparation_steps) / est.preparation_rate,
               g * static_cast<double>(est.shear_steps) / est.shear_rate, est.shear_rate, est.preparation_rate);
+  // what run refuses before its first step (a cell too narrow for its grains, an unstable dt),
+  // info refuses too, after showing what it could
+  build_simulation(scene);
   return 0;
 }
 

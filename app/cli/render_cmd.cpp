@@ -9,31 +9,18 @@
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/compare.h"
 #include "ovallab/protocol/fabric_io.h"
+#include "ovallab/protocol/run_files.h"
 #include "ovallab/protocol/scene.h"
 #include "ovallab/protocol/shear_measures.h"
 
 namespace ovallab::cli {
 namespace {
 
-std::string run_name(const std::string& run_dir) {
-  try {
-    return scene_title(load_scene(run_dir + "/scene.toml"));
-  } catch (const Error&) {
-    return std::filesystem::path(run_dir).filename().string();
-  }
-}
-
-// the stage kinds of a run, to keep the shear rows for the figures
-std::vector<render::SeriesPoint> shear_points(const std::string& run_dir) {
-  const Scene s = load_scene(run_dir + "/scene.toml");
+// the rows of a run's cyclic stages, for the figures
+std::vector<render::SeriesPoint> shear_points(const RunFiles& run) {
   std::vector<render::SeriesPoint> out;
-  const std::string path = run_dir + "/series.csv";
-  for (const auto& r : read_series_file(path)) {
-    if (r.stage >= static_cast<int>(s.stages.size()))
-      throw Error(path + ": a row of stage " + std::to_string(r.stage + 1) + ", but " + run_dir + "/scene.toml has " +
-                  std::to_string(s.stages.size()) + " stages");
-    if (s.stages[static_cast<std::size_t>(r.stage)].is<CyclicShearStage>()) out.push_back(series_point(r));
-  }
+  for (const auto& r : run.series)
+    if (run.scene.stages[static_cast<std::size_t>(r.stage)].is<CyclicShearStage>()) out.push_back(series_point(r));
   return out;
 }
 
@@ -64,8 +51,9 @@ int render_snapshots(const std::string& run_dir, const FrameSettings& settings, 
   FrameSettings s = settings;
   s.width += s.width % 2;  // even sizes for ffmpeg's yuv420p
   s.height += s.height % 2;
-  const std::string name = run_name(run_dir);
-  const std::vector<SeriesRow> rows = read_series_file(run_dir + "/series.csv");
+  const RunFiles run = read_run_files(run_dir);
+  const std::string name = scene_title(run.scene);
+  const std::vector<SeriesRow>& rows = run.series;
   const auto frame_at = [&](long long step) {
     std::vector<SeriesRow> upto;
     for (const auto& r : rows)
@@ -98,27 +86,33 @@ int render_snapshots(const std::string& run_dir, const FrameSettings& settings, 
 }
 
 int compare(const std::string& a, const std::string& b) {
-  const Scene scene = load_scene(a + "/scene.toml");
-  int shear = -1;
-  for (std::size_t k = 0; k < scene.stages.size() && shear < 0; ++k)
-    if (scene.stages[k].is<CyclicShearStage>()) shear = static_cast<int>(k);
+  const RunFiles ra = read_run_files(a), rb = read_run_files(b);
+  const int shear = first_shear_stage(ra.scene);
   if (shear < 0) throw Error(a + "/scene.toml has no cyclic_shear stage to compare");
-  const CurveErrors e = compare_shear(read_series_file(a + "/series.csv"), read_series_file(b + "/series.csv"), shear);
+  if (static_cast<std::size_t>(shear) >= rb.scene.stages.size() || !rb.scene.stages[static_cast<std::size_t>(shear)].is<CyclicShearStage>())
+    throw Error(b + "/scene.toml has no cyclic_shear stage " + std::to_string(shear + 1) + " (the one of " + a +
+                "): the runs follow other protocols");
+  CurveErrors e;
+  try {
+    e = compare_shear(ra.series, rb.series, shear, ra.complete, rb.complete);
+  } catch (const Error& err) {
+    std::string why = std::string(err.what()) + " (" + a + "/series.csv against " + b + "/series.csv";
+    for (const RunFiles* r : {&ra, &rb})
+      if (!r->complete) why += "; " + r->dir + " is incomplete: " + r->incomplete;
+    throw Error(why + ")");
+  }
   std::printf("%s against %s, %d half cycles, %d points:\n", b.c_str(), a.c_str(), e.half_cycles, e.points);
   std::printf("q/p(eps_1)   RMS %.4g  max %.4g\nZ(eps_1)     RMS %.4g  max %.4g\neps_v(eps_1) RMS %.4g  max %.4g\n"
-              "at reversals: q/p %.4g, Z %.4g (largest differences)\n",
-              e.qp_rms, e.qp_max, e.Z_rms, e.Z_max, e.epsv_rms, e.epsv_max, e.qp_reversal_max, e.Z_reversal_max);
+              "at reversals: q/p %.4g, Z %.4g (largest differences, over %d reversals both runs reached)\n",
+              e.qp_rms, e.qp_max, e.Z_rms, e.Z_max, e.epsv_rms, e.epsv_max, e.qp_reversal_max, e.Z_reversal_max, e.reversals);
+  for (const RunFiles* r : {&ra, &rb})
+    if (!r->complete)
+      std::printf("note: run %s (%s) is incomplete: %s; compared over what it holds, its last half cycle partial\n",
+                  r == &ra ? "A" : "B", r->dir.c_str(), r->incomplete.c_str());
   return 0;
 }
 
 namespace {
-
-// the index of a run's cyclic shear stage (-1: none)
-int shear_stage_of(const Scene& s) {
-  for (std::size_t k = 0; k < s.stages.size(); ++k)
-    if (s.stages[k].is<CyclicShearStage>()) return static_cast<int>(k);
-  return -1;
-}
 
 std::vector<long long> snapshot_steps(const std::string& run_dir) {
   namespace fs = std::filesystem;
@@ -141,15 +135,15 @@ int rose_figure(const std::vector<std::string>& run_dirs, const std::vector<std:
   std::size_t per_run = 0;
   for (std::size_t r = 0; r < run_dirs.size(); ++r) {
     const std::string& dir = run_dirs[r];
-    const std::string name = r < labels.size() ? labels[r] : run_name(dir);
-    const Scene scene = load_scene(dir + "/scene.toml");
-    const auto rows = read_series_file(dir + "/series.csv");
-    const int shear = shear_stage_of(scene);
+    const RunFiles run = read_run_files(dir);
+    const std::string name = r < labels.size() ? labels[r] : scene_title(run.scene);
+    const auto& rows = run.series;
+    const int shear = first_shear_stage(run.scene);
     const auto steps = snapshot_steps(dir);
     if (steps.empty()) throw Error("run '" + dir + "' has no snapshots yet: no roses to draw");
     // the snapshot of each moment asked for: the prepared state, or the end of half cycle k
     std::vector<std::pair<std::string, long long>> when;
-    const auto reversals = shear >= 0 ? reversal_rows(rows, shear) : std::vector<SeriesRow>{};
+    const auto reversals = shear >= 0 ? reversal_rows(rows, shear, run.complete) : std::vector<SeriesRow>{};
     std::vector<std::string> asked = at;
     if (asked.empty()) {
       asked.push_back("start");
@@ -189,7 +183,7 @@ int rose_figure(const std::vector<std::string>& run_dirs, const std::vector<std:
     per_run = when.size();
     roses.insert(roses.end(), axes.begin(), axes.end());
   }
-  const std::string title = (run_dirs.size() == 1 ? (labels.empty() ? run_name(run_dirs[0]) : labels[0]) + ": rose diagrams"
+  const std::string title = (run_dirs.size() == 1 ? (labels.empty() ? scene_title(load_scene(run_dirs[0] + "/scene.toml")) : labels[0]) + ": rose diagrams"
                                                   : std::string("Rose diagrams")) +
                             " (each with a mean of 1: the grey circle is isotropic; dashed: the fit)";
   draw_roses(roses, static_cast<int>(per_run), title, width, height, out);
@@ -207,15 +201,15 @@ int fabric_figure(const std::vector<std::string>& run_dirs, const std::vector<st
   relation.y_label = "(a_c + a_n + a_t + a_l)_yy / 2";
   for (std::size_t r = 0; r < run_dirs.size(); ++r) {
     const std::string& dir = run_dirs[r];
-    const Scene scene = load_scene(dir + "/scene.toml");
-    const int shear = shear_stage_of(scene);
+    const RunFiles run = read_run_files(dir);
+    const int shear = first_shear_stage(run.scene);
     render::ChartLine qp, fab, rel;
-    qp.label = r < labels.size() ? labels[r] : run_name(dir);
+    qp.label = r < labels.size() ? labels[r] : scene_title(run.scene);
     qp.colour = rel.colour = static_cast<int>(2 * r);
     fab.colour = static_cast<int>(2 * r + 1);
     fab.label = qp.label + ": fabric";
     qp.label += ": q/p";
-    for (const auto& row : read_series_file(dir + "/series.csv")) {
+    for (const auto& row : run.series) {
       if (row.stage != shear) continue;
       const double f = shear_measure_qp_fabric(row);
       qp.x.push_back(100 * row.eps_1), qp.y.push_back(row.q_over_p);
@@ -245,10 +239,12 @@ int figure(const std::vector<std::string>& run_dirs, const std::vector<std::stri
   std::vector<std::string> names;
   std::vector<std::vector<render::SeriesPoint>> series;
   for (std::size_t k = 0; k < run_dirs.size(); ++k) {
-    names.push_back(k < labels.size() ? labels[k] : run_name(run_dirs[k]));
-    series.push_back(shear_points(run_dirs[k]));
+    const RunFiles run = read_run_files(run_dirs[k]);
+    names.push_back(k < labels.size() ? labels[k] : scene_title(run.scene));
+    series.push_back(shear_points(run));
     if (series.back().empty())
       throw Error("run '" + run_dirs[k] + "' has no cyclic-shear rows in series.csv yet: nothing to plot");
+    if (!run.complete) std::printf("note: %s is incomplete: %s (drawn as far as it goes)\n", run_dirs[k].c_str(), run.incomplete.c_str());
   }
   for (const auto& f : draw_figures(names, series, kind, out, width, height)) std::printf("figure: %s\n", f.c_str());
   return 0;

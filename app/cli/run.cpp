@@ -69,9 +69,10 @@ int run(const RunOptions& o) {
   const std::string dir = o.out_dir;
   std::unique_ptr<Run> run;
   if (o.resume) {
-    if (!o.set.empty()) throw Error("--set changes a new run's scene; a resumed run keeps the scene it was written with");
+    // --set on resume: only what resume_policy.h allows, each change recorded
     Run::ResumeOptions r;
     r.threads = o.threads;
+    r.overrides = o.set;
     run = Run::resume(dir, r);
   } else {
     Scene scene = load_scene(o.scene_path, o.set);
@@ -83,6 +84,14 @@ int run(const RunOptions& o) {
   const Protocol& protocol = run->protocol();
 
   Progress progress(o.quiet);
+  // a finished run: nothing to resume, and nothing of it is written again
+  if (o.resume && run->done()) {
+    progress.say(dir + " holds a finished run (step " + std::to_string(sim.step_count()) + "): nothing to resume");
+    return 0;
+  }
+  if (o.resume)
+    for (const auto& c : run->record().changes)
+      if (c.step == sim.step_count()) progress.say("  from step " + std::to_string(c.step) + ": " + c.key + " " + c.from + " -> " + c.to);
   bool want_frames = o.frames && scene.output.frame_every > 0;
   if (want_frames && !FrameRecorder::available()) {
     std::fprintf(stderr, "ovallab: warning: built without the renderer (OVALLAB_RENDER=OFF): no frames\n");

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "ovallab/engine/error.h"
+#include "ovallab/protocol/csv.h"
 #include "ovallab/protocol/fabric_io.h"
 
 namespace ovallab {
@@ -145,75 +146,6 @@ render::Frame frame_from_simulation(const Simulation& sim, const Protocol& proto
   return f;
 }
 
-namespace {
-
-// a CSV file with a header row, every cell checked when it is read: errors name the file, the
-// line and the column
-struct Csv {
-  std::string path;
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::vector<int> lines;  // the file line of each row
-
-  int col(const std::string& name) const {
-    for (std::size_t k = 0; k < header.size(); ++k)
-      if (header[k] == name) return static_cast<int>(k);
-    throw Error(path + ": no column '" + name + "' in the header");
-  }
-  [[noreturn]] void fail(std::size_t r, int c, const std::string& why) const {
-    throw Error(path + ":" + std::to_string(lines[r]) + ": column '" + header[static_cast<std::size_t>(c)] + "' " + why);
-  }
-  double number(std::size_t r, int c) const {
-    const std::string& cell = rows[r][static_cast<std::size_t>(c)];
-    char* end = nullptr;
-    const double v = std::strtod(cell.c_str(), &end);
-    if (cell.empty() || *end != '\0' || !std::isfinite(v)) fail(r, c, "= '" + cell + "' is not a finite number");
-    return v;
-  }
-  long integer(std::size_t r, int c, long lo, long hi) const {
-    const std::string& cell = rows[r][static_cast<std::size_t>(c)];
-    char* end = nullptr;
-    const long v = std::strtol(cell.c_str(), &end, 10);
-    if (cell.empty() || *end != '\0' || v < lo || v > hi)
-      fail(r, c, "= '" + cell + "' is not an integer in " + std::to_string(lo) + " .. " + std::to_string(hi));
-    return v;
-  }
-};
-
-Csv read_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot open '" + path + "'");
-  Csv c;
-  c.path = path;
-  std::string line;
-  int no = 0;
-  while (std::getline(in, line)) {
-    ++no;
-    if (line.empty()) continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (c.header.empty()) {
-      c.header = cells;
-      continue;
-    }
-    if (cells.size() != c.header.size())
-      throw Error(path + ":" + std::to_string(no) + ": " + std::to_string(cells.size()) + " values where the header has " +
-                  std::to_string(c.header.size()) + " (a damaged or cut file)");
-    c.rows.push_back(std::move(cells));
-    c.lines.push_back(no);
-  }
-  if (c.header.empty()) throw Error(path + " is empty");
-  return c;
-}
-
-}  // namespace
-
-std::vector<render::SeriesPoint> read_series_csv(const std::string& path, long long up_to_step) {
-  return series_points(read_series_file(path, up_to_step));
-}
-
 render::Frame frame_from_snapshot(const std::string& dir, const std::vector<render::SeriesPoint>& series,
                                   const std::string& title) {
   render::Frame f;
@@ -236,8 +168,9 @@ render::Frame frame_from_snapshot(const std::string& dir, const std::vector<rend
   }
   if (!(f.cell[0] * f.cell[3] - f.cell[1] * f.cell[2] > 0)) throw Error(cpath + ": the cell matrix H_m is degenerate");
   f.title = title;
-  const Csv p = read_csv(dir + "/particles.csv");
-  const int x = p.col("x"), y = p.col("y"), th = p.col("theta"), a = p.col("a"), b = p.col("b"), r = p.col("r_end"),
+  const CsvTable p = read_csv(dir + "/particles.csv", "a snapshot's grains written by ovallab run");
+  if (p.cut) throw Error(p.path + ":" + std::to_string(p.cut_line) + ": a partial row (a snapshot is written whole: damaged)");
+  const std::size_t x = p.col("x"), y = p.col("y"), th = p.col("theta"), a = p.col("a"), b = p.col("b"), r = p.col("r_end"),
             nc = p.col("n_contacts"), w = p.col("omega"), vx = p.col("vx"), vy = p.col("vy");
   for (std::size_t k = 0; k < p.rows.size(); ++k) {
     render::ParticleView v;
@@ -260,10 +193,11 @@ render::Frame frame_from_snapshot(const std::string& dir, const std::vector<rend
     v.vy_fluct = p.number(k, vy);
     f.particles.push_back(v);
   }
-  const Csv c = read_csv(dir + "/contacts.csv");
-  const int ci = c.col("i"), cjj = c.col("j"), ix = c.col("image_x"), iy = c.col("image_y"), fn = c.col("fn"),
+  const CsvTable c = read_csv(dir + "/contacts.csv", "a snapshot's contacts written by ovallab run");
+  if (c.cut) throw Error(c.path + ":" + std::to_string(c.cut_line) + ": a partial row (a snapshot is written whole: damaged)");
+  const std::size_t ci = c.col("i"), cjj = c.col("j"), ix = c.col("image_x"), iy = c.col("image_y"), fn = c.col("fn"),
             ft = c.col("ft"), sl = c.col("sliding");
-  const long last = static_cast<long>(f.particles.size()) - 1;
+  const std::int64_t last = static_cast<std::int64_t>(f.particles.size()) - 1;
   for (std::size_t k = 0; k < c.rows.size(); ++k) {
     render::ContactView v;
     v.i = static_cast<int>(c.integer(k, ci, 0, last));

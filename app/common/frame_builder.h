@@ -36,7 +36,4 @@ render::Frame frame_from_snapshot(const std::string& snapshot_dir,
                                   const std::vector<render::SeriesPoint>& series,
                                   const std::string& title);
 
-// series.csv of a run as plot points; up_to_step < 0 reads all rows. Throws ovallab::Error.
-std::vector<render::SeriesPoint> read_series_csv(const std::string& path, long long up_to_step = -1);
-
 }  // namespace ovallab

@@ -9,13 +9,16 @@ add_custom_target(ovallab_version_header
 add_library(ovallab_protocol STATIC
   src/checkpoint.cpp
   src/compare.cpp
+  src/csv.cpp
   src/estimate.cpp
   src/fabric_io.cpp
   src/import.cpp
   src/output.cpp
   src/presets.cpp
   src/protocol.cpp
+  src/resume_policy.cpp
   src/run.cpp
+  src/run_files.cpp
   src/scene.cpp
   src/schema.cpp
   src/series.cpp

@@ -238,9 +238,9 @@ TEST(Checkpoint, RefusedForAnEditedScene) {
   fs::copy(tiny_run(), d, fs::copy_options::recursive);  // a finished run: at the end of stage 2
   const std::string scene = slurp(d / "scene.toml");
   const std::string shear = scene.substr(scene.find("[[stage]]\ntype = \"cyclic_shear\""));
-  for (const auto& [from, to, why] : {std::tuple{std::string("columns = 6"), std::string("columns = 64"), "another sample"},
-                                      std::tuple{std::string("aspect_ratio = 1.43"), std::string("aspect_ratio = 1.5"), "another sample"},
-                                      std::tuple{shear, std::string(), "stage 3 of 1"}}) {
+  for (const auto& [from, to, why] : {std::tuple{std::string("columns = 6"), std::string("columns = 64"), "sample.columns 6 -> 64"},
+                                      std::tuple{std::string("aspect_ratio = 1.43"), std::string("aspect_ratio = 1.5"), "sample.aspect_ratio 1.43 -> 1.5"},
+                                      std::tuple{shear, std::string(), "stage.2 [[stage]] cyclic_shear -> (none)"}}) {
     std::string edited = scene;
     ASSERT_NE(edited.find(from), std::string::npos) << from;
     edited.replace(edited.find(from), from.size(), to);
@@ -317,10 +317,12 @@ TEST(Fuzz, ImportedPackingRefusesOrAccepts) {
   }
 }
 
-Sample import_text(const std::string& csv, std::string* error) {
+// the packing p.csv holding csv (or a directory p.csv)
+Sample import_text(const std::string& csv, std::string* error, bool directory = false) {
   const fs::path dir = ovallab::test::scratch("import_rows");
   fs::create_directories(dir);
-  std::ofstream(dir / "p.csv") << csv;
+  if (directory) fs::create_directories(dir / "p.csv");
+  else std::ofstream(dir / "p.csv") << csv;
   const Scene s = parse_scene("[sample]\nimport_csv = \"p.csv\"\ncell_x_m = 0.2\ncell_y_m = 0.1\n[[stage]]\ntype = \"compression\"\n",
                               (dir / "scene.toml").string());
   try {
@@ -344,6 +346,24 @@ TEST(Import, EveryRowIsCheckedAndNamed) {
     EXPECT_NE(e.find("p.csv:3"), std::string::npos) << row << ": " << e;
     EXPECT_NE(e.find(want), std::string::npos) << row << ": " << e;
   }
+}
+
+// 20 grains at one position ran with no contacts; a directory was "no grains in the packing"
+TEST(Import, CoincidentGrainsAndDirectoriesAreRefused) {
+  std::string rows = "id,x,y,theta,a,b\n", e;
+  for (int k = 0; k < 20; ++k) rows += std::to_string(k) + ",0.05,0.05,0,0.004,0.003\n";
+  import_text(rows, &e);
+  EXPECT_NE(e.find("p.csv:3: this grain's centre is 0 m from that of the grain of line 2"), std::string::npos) << e;
+  // across the periodic boundary too
+  e.clear();
+  import_text("id,x,y,theta,a,b\n0,0.0001,0.05,0,0.004,0.003\n1,0.1999,0.05,0,0.004,0.003\n", &e);
+  EXPECT_NE(e.find("p.csv:3:"), std::string::npos) << e;
+  // neighbours that touch, as another code's packing does, are kept
+  e.clear();
+  EXPECT_EQ(import_text("id,x,y,theta,a,b\n0,0.05,0.05,0,0.004,0.003\n1,0.0559,0.05,1.5708,0.004,0.003\n", &e).particles.size(), 2u) << e;
+  e.clear();
+  import_text("", &e, true);
+  EXPECT_NE(e.find("is not a file but a directory"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -82,7 +82,8 @@ def test_reading_every_view_between_steps_leaves_the_cli_run(tmp_path):
     # (the shear starts near step 34 100: friction, so tangential springs, from there on)
     stop = 36000
     cli("run", TINY, "--out", str(tmp_path / "cli"), "--set", f"output.snapshot_every={stop}", "--stop-after", str(stop))
-    run = ovallab.Run(ovallab.Scene(TINY))
+    # the same scene (a checkpoint holds the scene it was written with, format 6)
+    run = ovallab.Run(ovallab.Scene(TINY, [f"output.snapshot_every={stop}"]))
     while run.step_count < stop and not run.done:
         run.step(min(500 if run.step_count < 34000 else 37, stop - run.step_count))
         assert np.isfinite(read_everything(run))

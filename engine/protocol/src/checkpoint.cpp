@@ -1,6 +1,10 @@
-// checkpoint.bin: a header (magic, format, sizes, the grains' fingerprint, a CRC32 of the
-// payload), then the payload: the engine's and the protocol's state, field by field. Nothing
-// in a checkpoint is trusted before the checksum and every count and index are checked.
+// checkpoint.bin: a header (magic, format, sizes, the grains' fingerprint, the step, a CRC32 of
+// the header's fields and the payload), then the payload: the engine's and the protocol's
+// state field by field, the scene it was written with and the length and CRC32 of the series
+// rows it counts. Nothing in a checkpoint is trusted before the checksum and every count and
+// index are checked.
+// Format 6 (issue 17): the CRC covers the header's sizes, fingerprint and step too (format 5
+// left the step outside it); the payload holds the resolved scene and the series' CRC32.
 #include <zlib.h>
 
 #include <cmath>
@@ -15,13 +19,13 @@
 namespace ovallab {
 namespace {
 
-constexpr char kMagic[8] = {'O', 'V', 'L', 'C', 'K', 'P', 'T', '5'};
-constexpr std::uint32_t kFormat = 5;
+constexpr char kMagic[8] = {'O', 'V', 'L', 'C', 'K', 'P', 'T', '6'};
+constexpr std::uint32_t kFormat = 6;
 
 struct Header {
   char magic[8];
   std::uint32_t format;
-  std::uint32_t crc32;  // of the payload
+  std::uint32_t crc32;  // of the fields below and the payload
   std::uint64_t payload_bytes;
   std::uint64_t grains;
   std::uint64_t pairs;
@@ -29,6 +33,7 @@ struct Header {
   std::int64_t step;
 };
 static_assert(sizeof(Header) == 56, "written as raw bytes: no padding");
+constexpr std::size_t kCheckedFrom = 16;  // the header's bytes after the CRC, which it covers
 
 struct BinOut {
   std::string buf;
@@ -36,6 +41,10 @@ struct BinOut {
   template <class T> void vec(const std::vector<T>& v) {
     pod<std::uint64_t>(v.size());
     buf.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  void text(const std::string& s) {
+    pod<std::uint64_t>(s.size());
+    buf += s;
   }
 };
 
@@ -58,6 +67,13 @@ struct BinIn {
     v.resize(n);
     std::memcpy(v.data(), data + at, n * sizeof(T));
     at += n * sizeof(T);
+  }
+  void text(std::string& s) {
+    std::uint64_t n = 0;
+    pod(n);
+    if (n > size - at) throw Error(path + " is damaged: a text is longer than the file");
+    s.assign(data + at, n);
+    at += n;
   }
 };
 
@@ -119,11 +135,16 @@ void visit_checkpoint(IO& io, C& c) {
   visit_optional(io, c.restart.before_network);
   io.pod(c.protocol);
   io.pod(c.series_bytes);
+  io.pod(c.series_crc32);
   io.pod(c.frames_written);
+  io.text(c.scene_toml);
 }
 
-std::uint32_t crc_of(const char* data, std::size_t n) {
-  return static_cast<std::uint32_t>(crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(data), n));
+// of the header's fields after the CRC, then the payload
+std::uint32_t crc_of(const char* header, const char* payload, std::size_t n) {
+  const uLong crc = crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(header) + kCheckedFrom,
+                            sizeof(Header) - kCheckedFrom);
+  return static_cast<std::uint32_t>(crc32_z(crc, reinterpret_cast<const Bytef*>(payload), n));
 }
 
 // every count and index of the state, so that a damaged checkpoint is refused, never run
@@ -185,8 +206,11 @@ void check_protocol(const ProtocolState& p, const Scene& scene, const std::strin
                 " (was scene.toml edited? resume with the scene the run was written with)");
   };
   const auto stages = static_cast<std::int32_t>(scene.stages.size());
-  if (p.stage < 0 || p.stage > stages) bad("it is at stage " + std::to_string(p.stage + 1) + " of " + std::to_string(stages));
-  if (p.phase < 0 || p.phase > 1 || p.cycle < 0 || p.level < 0 || p.trial < 0) bad("a negative or impossible index");
+  if (p.stage < 0 || p.stage > stages || (p.stage == stages && !p.done) || (p.done && p.stage != stages))
+    bad("it is at stage " + std::to_string(p.stage + 1) + " of " + std::to_string(stages) + (p.done ? ", finished" : ""));
+  if (p.phase < 0 || p.phase > 1 || p.cycle < 0 || p.level < 0 || p.trial < 0 || p.started < 0 || p.started > 1 ||
+      p.done < 0 || p.done > 1)
+    bad("a negative or impossible index");
   if (p.stage == stages) return;
   const Stage& s = scene.stages[static_cast<std::size_t>(p.stage)];
   if (const auto* c = s.as<CompressionStage>()) {
@@ -199,6 +223,10 @@ void check_protocol(const ProtocolState& p, const Scene& scene, const std::strin
 }
 
 }  // namespace
+
+std::uint32_t crc32_update(std::uint32_t crc, const std::string& bytes) {
+  return static_cast<std::uint32_t>(crc32_z(crc, reinterpret_cast<const Bytef*>(bytes.data()), bytes.size()));
+}
 
 std::uint64_t particle_fingerprint(const ParticleTable& particles) {
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a
@@ -222,18 +250,18 @@ void write_checkpoint(const std::string& run_dir, const Checkpoint& c, const Par
   Header h{};
   std::memcpy(h.magic, kMagic, sizeof kMagic);
   h.format = kFormat;
-  h.crc32 = crc_of(o.buf.data(), o.buf.size());
   h.payload_bytes = o.buf.size();
   h.grains = c.engine.state.size();
   h.pairs = c.engine.pairs.size();
   h.fingerprint = particle_fingerprint(particles);
   h.step = c.engine.step;
+  h.crc32 = crc_of(reinterpret_cast<const char*>(&h), o.buf.data(), o.buf.size());
   std::string file(reinterpret_cast<const char*>(&h), sizeof h);
   file += o.buf;
   write_file_atomic(run_dir + "/checkpoint.bin", file);
 }
 
-Checkpoint read_checkpoint(const std::string& run_dir, const ParticleTable& particles, const Scene* scene) {
+Checkpoint read_checkpoint(const std::string& run_dir) {
   const std::string path = run_dir + "/checkpoint.bin";
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("no checkpoint in '" + run_dir + "' (" + path + " is missing): nothing to resume; start with ovallab run SCENE --out DIR");
@@ -244,24 +272,18 @@ Checkpoint read_checkpoint(const std::string& run_dir, const ParticleTable& part
   std::memcpy(&h, buf.data(), sizeof h);
   if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0 || h.format != kFormat)
     throw Error(path + " was written by another version of ovallab (format " + std::string(h.magic + 7, 1) +
-                "); resume it with that version, or start the run again");
+                ", this one reads format " + std::to_string(kFormat) + "); resume it with that version, or start the run again");
   if (h.payload_bytes != buf.size() - sizeof h)
     throw Error(path + " is damaged: " + std::to_string(buf.size() - sizeof h) + " bytes of payload where the header says " +
                 std::to_string(h.payload_bytes) + " (cut short, or written by a process that was killed)");
-  if (crc_of(buf.data() + sizeof h, h.payload_bytes) != h.crc32)
+  if (crc_of(buf.data(), buf.data() + sizeof h, h.payload_bytes) != h.crc32)
     throw Error(path + " is damaged: its checksum does not match; start the run again, or resume an earlier copy");
-  if (h.grains != particles.size() || h.fingerprint != particle_fingerprint(particles)) {
-    std::ostringstream m;
-    m << path << " belongs to another sample: it holds " << h.grains << " grains, the scene builds "
-      << particles.size() << (h.grains == particles.size() ? " of other shapes or masses" : "")
-      << " (was scene.toml edited? resume with the scene the run was written with)";
-    throw Error(m.str());
-  }
   BinIn r{buf.data() + sizeof h, static_cast<std::size_t>(h.payload_bytes), 0, path};
   Checkpoint c;
   visit_checkpoint(r, c);
   if (r.at != r.size) throw Error(path + " is damaged: bytes after the last field");
   if (c.engine.pairs.size() != h.pairs) throw Error(path + " is damaged: the header and the payload count other pairs");
+  if (c.engine.step != h.step) throw Error(path + " is damaged: the header and the payload are at other steps");
   if (c.series_bytes < 0 || c.frames_written < 0) throw Error(path + " is damaged: a negative count");
   for (Simulation::Snapshot* s : {&c.engine, c.restart.before_contact ? &*c.restart.before_contact : nullptr,
                                   c.restart.before_network ? &*c.restart.before_network : nullptr}) {
@@ -269,7 +291,27 @@ Checkpoint read_checkpoint(const std::string& run_dir, const ParticleTable& part
     check_structure(*s, h.grains, path);
     s->cell.set(s->cell.H);  // the inverse is derived, not stored
   }
+  c.grains = h.grains;
+  c.fingerprint = h.fingerprint;
+  return c;
+}
+
+void check_checkpoint_fits(const Checkpoint& c, const std::string& run_dir, const ParticleTable& particles,
+                           const Scene* scene) {
+  const std::string path = run_dir + "/checkpoint.bin";
+  if (c.grains != particles.size() || c.fingerprint != particle_fingerprint(particles)) {
+    std::ostringstream m;
+    m << path << " belongs to another sample: it holds " << c.grains << " grains, the scene builds "
+      << particles.size() << (c.grains == particles.size() ? " of other shapes or masses" : "")
+      << " (was scene.toml edited? resume with the scene the run was written with)";
+    throw Error(m.str());
+  }
   if (scene) check_protocol(c.protocol, *scene, path);
+}
+
+Checkpoint read_checkpoint(const std::string& run_dir, const ParticleTable& particles, const Scene* scene) {
+  Checkpoint c = read_checkpoint(run_dir);
+  check_checkpoint_fits(c, run_dir, particles, scene);
   return c;
 }
 

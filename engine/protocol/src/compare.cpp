@@ -35,15 +35,22 @@ bool at_strain(const HalfCycle& h, double x, F f, double& out) {
   return false;
 }
 
+// a half cycle whose end the run did not reach: the last rows of a series that is not complete
+bool partial(const HalfCycle& h, const std::vector<SeriesRow>& rows, bool complete) {
+  return !complete && h.back() == &rows.back();
+}
+
 }  // namespace
 
-std::vector<SeriesRow> reversal_rows(const std::vector<SeriesRow>& rows, int stage) {
+std::vector<SeriesRow> reversal_rows(const std::vector<SeriesRow>& rows, int stage, bool complete) {
   std::vector<SeriesRow> out;
-  for (const auto& h : half_cycles(rows, stage)) out.push_back(*h.back());
+  for (const auto& h : half_cycles(rows, stage))
+    if (!partial(h, rows, complete)) out.push_back(*h.back());
   return out;
 }
 
-CurveErrors compare_shear(const std::vector<SeriesRow>& reference, const std::vector<SeriesRow>& run, int stage) {
+CurveErrors compare_shear(const std::vector<SeriesRow>& reference, const std::vector<SeriesRow>& run, int stage,
+                          bool reference_complete, bool run_complete) {
   const auto ref = half_cycles(reference, stage), other = half_cycles(run, stage);
   CurveErrors e;
   e.half_cycles = static_cast<int>(std::min(ref.size(), other.size()));
@@ -63,9 +70,11 @@ CurveErrors compare_shear(const std::vector<SeriesRow>& reference, const std::ve
       e.epsv_max = std::max(e.epsv_max, std::fabs(dv));
       ++e.points;
     }
-    const SeriesRow &a = *ref[static_cast<std::size_t>(h)].back(), &b = *other[static_cast<std::size_t>(h)].back();
-    e.qp_reversal_max = std::max(e.qp_reversal_max, std::fabs(b.q_over_p - a.q_over_p));
-    e.Z_reversal_max = std::max(e.Z_reversal_max, std::fabs(b.Z - a.Z));
+    const HalfCycle &ha = ref[static_cast<std::size_t>(h)], &hb = other[static_cast<std::size_t>(h)];
+    if (partial(ha, reference, reference_complete) || partial(hb, run, run_complete)) continue;
+    e.qp_reversal_max = std::max(e.qp_reversal_max, std::fabs(hb.back()->q_over_p - ha.back()->q_over_p));
+    e.Z_reversal_max = std::max(e.Z_reversal_max, std::fabs(hb.back()->Z - ha.back()->Z));
+    ++e.reversals;
   }
   if (e.points == 0) throw Error("the runs' half cycles share no strain range to compare");
   e.qp_rms = std::sqrt(qp2 / e.points);

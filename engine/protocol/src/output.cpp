@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <toml++/toml.h>
@@ -94,7 +95,7 @@ void set_invocation(int argc, char** argv) {
   }
 }
 
-void write_manifest(const std::string& run_dir, const Scene& scene, const Simulation& sim, const RunRecord* record) {
+void write_manifest(const std::string& run_dir, const Scene& scene, const Simulation& sim, const RunRecord& record) {
   nlohmann::json j;
   j["program"] = "ovallab";
   j["version"] = ovallab_version();
@@ -114,11 +115,16 @@ void write_manifest(const std::string& run_dir, const Scene& scene, const Simula
   j["critical_dt_s"] = sim.critical_step().dt_s;
   j["threads"] = sim.threads();
   j["hardware_threads"] = ::sysconf(_SC_NPROCESSORS_ONLN);
-  if (record) {
-    j["finished"] = record->finished;
+  j["run_id"] = record.id;
+  j["step"] = sim.step_count();
+  nlohmann::json changes = nlohmann::json::array();
+  for (const auto& c : record.changes) changes.push_back({{"step", c.step}, {"key", c.key}, {"from", c.from}, {"to", c.to}});
+  j["changes"] = changes;
+  if (record.ended) {
+    j["finished"] = record.finished;
     j["ended"] = iso_time(std::chrono::system_clock::now());
-    j["steps_this_process"] = record->steps;
-    j["wall_time_s"] = record->wall_s;
+    j["steps_this_process"] = record.steps;
+    j["wall_time_s"] = record.wall_s;
   }
   // the resolved scene, every default filled in, through toml++'s JSON formatter
   std::ostringstream js;
@@ -127,7 +133,39 @@ void write_manifest(const std::string& run_dir, const Scene& scene, const Simula
   write_file_atomic(run_dir + "/manifest.json", j.dump(2) + "\n");
 }
 
-SeriesWriter::SeriesWriter(const std::string& path, bool resume, std::int64_t keep_bytes) : path_(path) {
+RunRecord read_run_record(const std::string& run_dir, std::int64_t* step) {
+  RunRecord r;
+  const std::string path = run_dir + "/manifest.json";
+  std::ifstream in(path);
+  if (!in) return r;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (!j.is_object()) throw Error("not a JSON object");
+    r.id = j.value("run_id", std::string());
+    if (j.contains("changes"))
+      for (const auto& c : j.at("changes"))
+        r.changes.push_back({c.at("step").get<std::int64_t>(), c.at("key").get<std::string>(), c.at("from").get<std::string>(),
+                             c.at("to").get<std::string>()});
+    r.ended = j.contains("finished");
+    r.finished = j.value("finished", false);
+    r.steps = j.value("steps_this_process", std::int64_t{0});
+    r.wall_s = j.value("wall_time_s", 0.0);
+    if (step) *step = j.value("step", std::int64_t{-1});
+  } catch (const std::exception& e) {
+    throw Error(path + " is damaged (" + e.what() + "); restore it from a copy, or delete it (the run then writes a new "
+                "one, without its earlier record)");
+  }
+  return r;
+}
+
+SeriesWriter::SeriesWriter(const std::string& path) : path_(path) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | O_TRUNC, 0644);
+  if (fd_ < 0) throw Error("cannot open " + path + " for writing: " + cause());
+  write_all(series_header() + "\n");
+}
+
+SeriesWriter::SeriesWriter(const std::string& path, bool resume, std::int64_t keep_bytes, std::uint32_t keep_crc32)
+    : path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (resume ? 0 : O_TRUNC), 0644);
   if (fd_ < 0) throw Error("cannot open " + path + " for writing: " + cause());
   if (resume) {
@@ -138,7 +176,7 @@ SeriesWriter::SeriesWriter(const std::string& path, bool resume, std::int64_t ke
       throw Error(path + " is shorter than its checkpoint expects (" + std::to_string(keep_bytes) +
                   " bytes): the series before the checkpoint is lost; start the run again");
     }
-    truncate(keep_bytes);  // rows after the checkpoint are taken again
+    truncate(keep_bytes, keep_crc32);  // rows after the checkpoint are taken again
   } else {
     write_all(series_header() + "\n");
   }
@@ -160,17 +198,25 @@ void SeriesWriter::write_all(const std::string& text) {
                 "ovallab run --resume on the run directory (it repairs the series from the last checkpoint)");
   }
   bytes_ += static_cast<std::int64_t>(text.size());
+  crc_ = crc32_update(crc_, text);
 }
 
 void SeriesWriter::append(const SeriesRow& row) { write_all(series_line(row) + "\n"); }
 
-void SeriesWriter::truncate(std::int64_t bytes) {
+void SeriesWriter::truncate(std::int64_t bytes, std::uint32_t crc32) {
   if (::ftruncate(fd_, bytes) != 0) throw Error("cannot cut " + path_ + ": " + cause());
   bytes_ = bytes;
+  crc_ = crc32;
 }
 
 void SeriesWriter::sync() {
   if (::fdatasync(fd_) != 0) throw Error("cannot write " + path_ + " to disk: " + cause());
+}
+
+std::string shell_quote(const std::string& word) {
+  std::string o = "'";
+  for (char c : word) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return o + "'";
 }
 
 RunLock::RunLock(const std::string& dir) {

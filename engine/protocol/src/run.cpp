@@ -1,15 +1,43 @@
 #include "ovallab/protocol/run.h"
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "ovallab/engine/error.h"
+#include "ovallab/protocol/resume_policy.h"
 
 namespace ovallab {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// an id to tell runs apart (not part of any result: the checkpoint and series do not hold it)
+std::string new_run_id() {
+  std::random_device rd;
+  const std::uint64_t v = (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^
+                          static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+bool holds_run(const std::string& dir) { return fs::exists(dir + "/series.csv") || fs::exists(dir + "/checkpoint.bin"); }
+
+// scene.toml of a run: the resolved scene, after the changes made on resume (if any)
+std::string scene_file_text(const Scene& scene, const std::vector<RecordedChange>& changes) {
+  std::string head;
+  for (const auto& c : changes)
+    head += "# changed on resume at step " + std::to_string(c.step) + ": " + c.key + " " + c.from + " -> " + c.to + "\n";
+  return head + scene_to_toml(scene);
+}
+
+}  // namespace
 
 Run::Run(const Scene& scene, const std::string& dir) : Run(scene, dir, true) {}
 
@@ -21,57 +49,98 @@ Run::Run(const Scene& scene, const std::string& dir, bool fresh)
   if (!dir_.empty()) {
     fs::create_directories(dir_);
     lock_ = std::make_unique<RunLock>(dir_);
-    if (fresh && (fs::exists(dir_ + "/series.csv") || fs::exists(dir_ + "/checkpoint.bin")))
+    if (fresh && holds_run(dir_))
       throw Error("'" + dir_ + "' already holds a run; continue it with ovallab run --resume " + dir_ +
                   ", or choose another --out (nothing was overwritten)");
   }
   sim_ = std::make_unique<Simulation>(build_simulation(*scene_));
   protocol_ = std::make_unique<Protocol>(*scene_, *sim_);
+  if (fresh) record_.id = new_run_id();
   if (fresh && !dir_.empty()) {
     write_file_atomic(dir_ + "/scene.toml", scene_to_toml(*scene_));
-    write_manifest(dir_, *scene_, *sim_);
-    writer_ = std::make_unique<SeriesWriter>(dir_ + "/series.csv", false, 0);
+    write_manifest(dir_, *scene_, *sim_, record_);
+    writer_ = std::make_unique<SeriesWriter>(dir_ + "/series.csv");
   }
 }
 
 Run::~Run() = default;
 
 std::unique_ptr<Run> Run::resume(const std::string& dir, const ResumeOptions& options) {
-  if (!fs::exists(dir + "/scene.toml"))
+  const std::string scene_path = dir + "/scene.toml";
+  if (!fs::exists(scene_path))
     throw Error("'" + dir + "' holds no run to resume (scene.toml is missing); start one with ovallab run SCENE --out " + dir);
-  Scene scene = load_scene(dir + "/scene.toml", options.overrides);
+  // the scene the checkpoint was written with, against scene.toml as it is now
+  Checkpoint c = read_checkpoint(dir);
+  const std::string cpath = dir + "/checkpoint.bin";
+  const Scene saved = parse_scene(c.scene_toml, cpath + " (the scene it was written with)");
+  const Scene file = load_scene(scene_path);
+  std::string edits;
+  for (const auto& ch : scene_changes(saved, file))
+    if (ch.key != "threads") edits += "\n  " + change_text(ch);
+  if (!edits.empty())
+    throw Error(scene_path + " was edited after the run's checkpoint was written; a run continues with the scene it "
+                "was written with, and these keys differ (checkpoint -> scene.toml):" + edits +
+                "\n  restore them (the scene is also in " + dir + "/manifest.json), or start a new run from the edited scene "
+                "(ovallab run " + scene_path + " --out NEW); what may change on resume goes through --set (docs/running.md, Resuming)");
+  Scene scene = options.overrides.empty() ? file : load_scene(scene_path, options.overrides);
+  // the thread count is free (the checkpoint keeps none: any count gives the same bits)
+  std::vector<SceneChange> changes;
+  for (auto& ch : scene_changes(saved, scene))
+    if (ch.key != "threads") changes.push_back(std::move(ch));
+  if (options.write) {
+    std::string refused;
+    if (c.protocol.done && !changes.empty())
+      throw Error(dir + " holds a finished run: nothing of it changes any more (--set refused; nothing was written)");
+    for (const auto& ch : changes)
+      if (const std::string why = resume_refusal(ch, saved, c.protocol, c.engine.step); !why.empty())
+        refused += "\n  " + change_text(ch) + ": " + why;
+    if (!refused.empty()) throw Error("--set on resuming " + dir + " refused:" + refused);
+  }
   if (options.threads > 0) scene.threads = options.threads;
+  const RunRecord record = read_run_record(dir);
   std::unique_ptr<Run> run(new Run(scene, options.write ? dir : std::string(), false));
+  check_checkpoint_fits(c, dir, run->sim_->particles(), run->scene_.get());
   // what a killed run was writing when it died: the files themselves are intact
   if (options.write)
     for (const auto& e : fs::recursive_directory_iterator(dir))
       if (e.path().extension() == ".tmp") fs::remove(e.path());
-  Checkpoint c = read_checkpoint(dir, run->sim_->particles(), run->scene_.get());
   run->sim_->restore(c.engine);
   run->protocol_->resume(c.protocol, std::move(c.restart));
   run->frames_ = c.frames_written;
   run->first_step_ = c.engine.step;
-  // the rows up to the checkpoint; rows written after it are taken again
+  // the rows up to the checkpoint, as the checkpoint counted them; rows written after it are taken again
   const std::string path = dir + "/series.csv";
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) || st.st_size < c.series_bytes)
+    throw Error(path + " is missing or shorter than its checkpoint expects (" + std::to_string(c.series_bytes) +
+                " bytes, the file has " + std::to_string(::stat(path.c_str(), &st) == 0 ? st.st_size : 0) +
+                "); the run cannot be resumed from " + dir);
   std::ifstream in(path, std::ios::binary);
   std::string text(static_cast<std::size_t>(c.series_bytes), '\0');
   if (!in || !in.read(text.data(), static_cast<std::streamsize>(text.size())))
-    throw Error(path + " is missing or shorter than its checkpoint expects (" + std::to_string(c.series_bytes) +
-                " bytes); the run cannot be resumed from " + dir);
-  std::stringstream lines(text);
-  std::string line;
-  std::getline(lines, line);
-  if (line != series_header()) throw Error(path + " does not start with the series header of this version");
-  int row = 1;
-  while (std::getline(lines, line)) {
-    SeriesRow r;
-    ++row;
-    if (!parse_series_line(line, r))
-      throw Error(path + ":" + std::to_string(row) + ": a damaged row before the checkpoint; the run cannot be resumed");
-    run->series_.push_back(r);
-  }
+    throw Error("cannot read " + path + ": check its permissions");
+  if (crc32_update(0, text) != c.series_crc32)
+    throw Error(path + " was changed before the checkpoint's last row: its first " + std::to_string(c.series_bytes) +
+                " bytes are not those the checkpoint counted (CRC32); restore the file, or start the run again");
+  SeriesCheck check;
+  check.scene = run->scene_.get();
+  run->series_ = parse_series(text, path, check).rows;
   if (!run->series_.empty()) run->last_row_step_ = run->series_.back().step;
-  if (options.write) run->writer_ = std::make_unique<SeriesWriter>(path, true, c.series_bytes);
+  // the record of the run: its id, and what was changed on resume
+  run->record_.id = record.id.empty() ? new_run_id() : record.id;
+  run->record_.changes = record.changes;
+  for (const auto& ch : changes)  // (overridden is the label of these changes, not one of its own)
+    if (ch.key != "overridden") run->record_.changes.push_back({c.engine.step, ch.key, ch.from, ch.to});
+  if (options.write) {
+    run->writer_ = std::make_unique<SeriesWriter>(path, true, c.series_bytes, c.series_crc32);
+    if (!changes.empty()) {
+      // the new scene in scene.toml, the manifest and a checkpoint of this same state, so that
+      // the three agree from now on
+      write_file_atomic(scene_path, scene_file_text(*run->scene_, run->record_.changes));
+      write_manifest(dir, *run->scene_, *run->sim_, run->record_);
+      run->write_checkpoint();
+    }
+  }
   return run;
 }
 
@@ -112,13 +181,12 @@ void Run::step() {
       // a target-void-ratio trial starts again from an earlier step (first stage only): the
       // rows up to it are those of every trial, the rows after it belonged to the last one
       const std::int64_t from = protocol_->restart_step();
-      std::int64_t bytes = static_cast<std::int64_t>(series_header().size() + 1);
       std::size_t keep = 0;
-      while (keep < series_.size() && series_[keep].step <= from)
-        bytes += static_cast<std::int64_t>(series_line(series_[keep++]).size() + 1);
+      while (keep < series_.size() && series_[keep].step <= from) ++keep;
+      const auto [bytes, crc] = series_prefix(keep);
       series_.resize(keep);
       last_row_step_ = keep ? series_.back().step : -1;
-      if (writer_) writer_->truncate(bytes);
+      if (writer_) writer_->truncate(bytes, crc);
     }
     const bool end = e.kind == ProtocolEvent::Kind::Reversal || e.kind == ProtocolEvent::Kind::StageEnd;
     row = row || end;
@@ -139,12 +207,25 @@ void Run::finish() {
   write_checkpoint();
   write_snapshot();
   if (!dir_.empty()) {
-    RunRecord r;
+    RunRecord r = record_;
+    r.ended = true;
     r.steps = sim_->step_count() - first_step_;
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
     r.finished = done();
-    write_manifest(dir_, *scene_, *sim_, &r);
+    write_manifest(dir_, *scene_, *sim_, r);
   }
+}
+
+std::pair<std::int64_t, std::uint32_t> Run::series_prefix(std::size_t rows) const {
+  std::string text = series_header() + "\n";
+  std::uint32_t crc = crc32_update(0, text);
+  std::int64_t bytes = static_cast<std::int64_t>(text.size());
+  for (std::size_t k = 0; k < rows; ++k) {
+    text = series_line(series_[k]) + "\n";
+    crc = crc32_update(crc, text);
+    bytes += static_cast<std::int64_t>(text.size());
+  }
+  return {bytes, crc};
 }
 
 Checkpoint Run::checkpoint_now() const {
@@ -155,11 +236,14 @@ Checkpoint Run::checkpoint_now() const {
   c.frames_written = frames_;
   if (writer_) {
     c.series_bytes = writer_->bytes();
+    c.series_crc32 = writer_->crc32();
   } else {
-    std::int64_t bytes = static_cast<std::int64_t>(series_header().size() + 1);
-    for (const auto& r : series_) bytes += static_cast<std::int64_t>(series_line(r).size() + 1);
-    c.series_bytes = bytes;
+    std::tie(c.series_bytes, c.series_crc32) = series_prefix(series_.size());
   }
+  // the scene without its thread count: a checkpoint has the same bits whatever the count
+  Scene s = *scene_;
+  s.threads = 1;
+  c.scene_toml = scene_to_toml(s);
   return c;
 }
 
@@ -177,13 +261,23 @@ void Run::write_snapshot() {
 void Run::save(const std::string& dir) const {
   fs::create_directories(dir);
   const RunLock lock(dir);
-  write_file_atomic(dir + "/scene.toml", scene_to_toml(*scene_));
-  write_manifest(dir, *scene_, *sim_);
+  // a directory that holds a run: only an earlier save of this run is replaced
+  if (holds_run(dir)) {
+    const RunRecord there = read_run_record(dir);
+    if (there.id.empty() || there.id != record_.id)
+      throw Error("'" + dir + "' already holds another run" + (there.ended && there.finished ? " (a finished one)" : "") +
+                  "; save into a new directory (nothing was overwritten)");
+  }
+  write_file_atomic(dir + "/scene.toml", scene_file_text(*scene_, record_.changes));
+  RunRecord record = record_;
+  record.ended = record.finished = done();  // a finished run saved is a finished run directory
+  write_manifest(dir, *scene_, *sim_, record);
   std::string csv = series_header() + "\n";
   for (const auto& r : series_) csv += series_line(r) + "\n";
   write_file_atomic(dir + "/series.csv", csv);
   Checkpoint c = checkpoint_now();
   c.series_bytes = static_cast<std::int64_t>(csv.size());
+  c.series_crc32 = crc32_update(0, csv);
   ovallab::write_checkpoint(dir, c, sim_->particles());
 }
 

@@ -66,6 +66,10 @@ class TableReader {
     if (!n) return fallback;
     auto s = n->value_exact<std::string>();
     if (!s) fail(*n, key, "must be a string");
+    // one line of text: it goes into file names' neighbours, TOML, CSV and messages
+    for (char c : *s)
+      if (static_cast<unsigned char>(c) < 32 || c == 127)
+        fail(*n, key, "holds a control character (a NUL, newline or tab); give one line of printable text");
     if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), *s) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
@@ -111,6 +115,7 @@ class TableReader {
   }
 
   bool has(const std::string& key) const { return table_.contains(key); }
+  const toml::node* node(const std::string& key) const { return table_.get(key); }
 
   // every key not read is unknown
   void finish() const {

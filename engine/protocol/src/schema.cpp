@@ -1,6 +1,7 @@
 #include "ovallab/protocol/schema.h"
 
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -267,6 +268,12 @@ std::string toml_literal(const Value& v) {
           std::string o = "\"";
           for (char c : x) {
             if (c == '"' || c == '\\') o += '\\';
+            if (static_cast<unsigned char>(c) < 32 || c == 127) {  // TOML's escape: the text reads back
+              char u[8];
+              std::snprintf(u, sizeof u, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+              o += u;
+              continue;
+            }
             o += c;
           }
           return o + "\"";

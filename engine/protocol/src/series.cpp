@@ -1,12 +1,15 @@
 #include "ovallab/protocol/series.h"
 
+#include <sys/stat.h>
+
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
-#include <sstream>
+#include <limits>
 
 #include "ovallab/engine/error.h"
 #include "ovallab/engine/fabric.h"
+#include "ovallab/protocol/csv.h"
+#include "ovallab/protocol/scene.h"
 
 namespace ovallab {
 
@@ -125,59 +128,98 @@ std::string series_line(const SeriesRow& r) {
   return line;
 }
 
-std::vector<SeriesRow> read_series_file(const std::string& path, std::int64_t up_to_step) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot open the series '" + path + "': is it an ovallab run directory?");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::vector<SeriesRow> rows;
-  std::size_t at = 0;
-  int line_no = 0;
-  while (at < text.size()) {
-    const std::size_t end = text.find('\n', at);
-    if (end == std::string::npos) break;  // a row still being written
-    const std::string line = text.substr(at, end - at);
-    at = end + 1;
-    if (++line_no == 1) {
-      if (line != series_header())
-        throw Error(path + ":1: not the series header of this ovallab version (columns " + series_header() + ")");
-      continue;
-    }
-    SeriesRow r;
-    if (!parse_series_line(line, r))
-      throw Error(path + ":" + std::to_string(line_no) + ": a damaged row (want " + std::to_string(series_table().size()) +
-                  " values: " + series_header() + ")");
-    if (r.stage < 0 || r.cycle < 0 || r.step < 0)
-      throw Error(path + ":" + std::to_string(line_no) + ": a negative stage, cycle or step");
-    if (up_to_step >= 0 && r.step > up_to_step) break;
-    rows.push_back(r);
+namespace {
+
+// a row's stage, cycle and phase against the stage it names
+void check_stage(const CsvTable& t, std::size_t r, const SeriesRow& row, const Scene& scene) {
+  const auto n = scene.stages.size();
+  if (static_cast<std::size_t>(row.stage) >= n)
+    t.fail(r, 2, "= " + std::to_string(row.stage) + ", but the run's scene has " + std::to_string(n) +
+                     (n == 1 ? " stage" : " stages") + " (the series numbers them 0 .. " + std::to_string(n - 1) + ")");
+  const Stage& st = scene.stages[static_cast<std::size_t>(row.stage)];
+  if (const auto* c = st.as<CyclicShearStage>()) {
+    if (row.phase.empty() || row.cycle < 1 || row.cycle > c->cycles)
+      t.fail_row(r, "cycle " + std::to_string(row.cycle) + ", phase '" + row.phase + "' in stage " + std::to_string(row.stage) +
+                        ", a cyclic shear of " + std::to_string(c->cycles) + (c->cycles == 1 ? " cycle" : " cycles") +
+                        " (its rows have cycle 1 .. " + std::to_string(c->cycles) + ", phase loading or unloading)");
+  } else if (!row.phase.empty() || row.cycle != 0) {
+    t.fail_row(r, "cycle " + std::to_string(row.cycle) + ", phase '" + row.phase + "' in stage " + std::to_string(row.stage) +
+                      ", a " + st.type() + " stage (its rows have cycle 0 and no phase)");
   }
-  if (line_no == 0) throw Error(path + " is empty: the run wrote no series yet");
-  return rows;
 }
 
-bool parse_series_line(const std::string& line, SeriesRow& row) {
+}  // namespace
+
+SeriesFile parse_series(const std::string& text, const std::string& path, const SeriesCheck& check) {
+  const CsvTable t = parse_csv(text, path, "a series written by ovallab run");
   const auto& table = series_table();
-  std::stringstream ss(line);
-  std::string cell;
-  std::size_t k = 0;
-  for (; std::getline(ss, cell, ','); ++k) {
-    if (k >= table.size()) return false;
-    char* end = nullptr;
-    bool ok = true;
-    std::visit(
-        [&](auto m) {
-          auto& v = row.*m;
-          using T = std::decay_t<decltype(v)>;
-          if constexpr (std::is_same_v<T, std::string>) v = cell;
-          else if constexpr (std::is_same_v<T, double>) v = std::strtod(cell.c_str(), &end);
-          else v = static_cast<T>(std::strtoll(cell.c_str(), &end, 10));
-          if constexpr (!std::is_same_v<T, std::string>) ok = !cell.empty() && end && *end == '\0';
-        },
-        table[k].member);
-    if (!ok) return false;
+  if (t.header != series_columns()) {
+    std::size_t k = 0;
+    while (k < t.header.size() && k < table.size() && t.header[k] == table[k].name) ++k;
+    throw Error(path + ":1: not the series header of this ovallab version: " +
+                (k < t.header.size() ? "column " + std::to_string(k + 1) + " is '" + t.header[k] + "'"
+                                     : "the header ends after " + std::to_string(k) + " columns") +
+                (k < table.size() ? std::string(", where this version writes '") + table[k].name + "'" : std::string(" (one too many)")) +
+                " (columns " + series_header() + ")");
   }
-  // a phase may be empty, so a row can end in an empty last cell only if it is the phase
-  return k == table.size();
+  constexpr std::int64_t kIntMax = 2147483647;
+  SeriesFile f;
+  f.cut = t.cut;
+  f.cut_line = t.cut_line;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    SeriesRow row;
+    for (std::size_t c = 0; c < table.size(); ++c) {
+      std::visit(
+          [&](auto m) {
+            auto& v = row.*m;
+            using T = std::decay_t<decltype(v)>;
+            if constexpr (std::is_same_v<T, std::string>) {
+              v = t.text(r, c);
+              if (!v.empty() && v != "loading" && v != "unloading")
+                t.fail(r, c, "= '" + v.substr(0, 40) + "' is not a phase (loading, unloading, or empty outside a cyclic stage)");
+            } else if constexpr (std::is_same_v<T, double>) {
+              v = t.number(r, c);
+            } else if constexpr (std::is_same_v<T, int>) {
+              v = static_cast<int>(t.integer(r, c, 0, kIntMax));
+            } else {
+              v = t.integer(r, c, 0, std::numeric_limits<std::int64_t>::max());
+            }
+          },
+          table[c].member);
+    }
+    if (row.phase.empty() != (row.cycle == 0))
+      t.fail_row(r, "cycle " + std::to_string(row.cycle) + " with phase '" + row.phase + "' (a cyclic stage's rows have both, others neither)");
+    if (!f.rows.empty()) {
+      const SeriesRow& prev = f.rows.back();
+      if (row.step <= prev.step)
+        t.fail_row(r, "step " + std::to_string(row.step) + " after step " + std::to_string(prev.step) + ": the steps are out of order");
+      if (row.stage < prev.stage)
+        t.fail_row(r, "stage " + std::to_string(row.stage) + " after stage " + std::to_string(prev.stage) + ": the stages are out of order");
+      if (row.time_s < prev.time_s) t.fail_row(r, "the time runs backwards");
+    }
+    if (check.scene) check_stage(t, r, row, *check.scene);
+    if (check.up_to_step >= 0 && row.step > check.up_to_step) break;
+    f.rows.push_back(row);
+  }
+  return f;
+}
+
+SeriesFile read_series(const std::string& path, const SeriesCheck& check) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw Error("cannot open the series '" + path + "': it does not exist (is it an ovallab run directory?)");
+  if (!S_ISREG(st.st_mode)) throw Error("'" + path + "' is not a series file but a directory or special file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read the series '" + path + "': check its permissions");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.empty()) throw Error(path + " is empty: the run wrote no series yet");
+  return parse_series(text, path, check);
+}
+
+std::vector<SeriesRow> read_series_file(const std::string& path, std::int64_t up_to_step) {
+  SeriesCheck c;
+  c.up_to_step = up_to_step;
+  return read_series(path, c).rows;
 }
 
 }  // namespace ovallab

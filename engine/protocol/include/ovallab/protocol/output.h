@@ -26,31 +26,51 @@ void write_snapshot(const std::string& run_dir, const Simulation& sim, const Pro
 
 // The process's own record for manifests: the command line (set once by main) and the start.
 void set_invocation(int argc, char** argv);
-struct RunRecord {
-  std::int64_t steps = 0;   // steps taken by this process
-  double wall_s = 0;        // its wall time
-  bool finished = false;
+// a key changed when the run was resumed (resume_policy.h)
+struct RecordedChange {
+  std::int64_t step = 0;
+  std::string key, from, to;
 };
-// manifest.json: the resolved scene, seed, version, commit, compiler, host, date, command line
-// and, when given, what the run took
-void write_manifest(const std::string& run_dir, const Scene& scene, const Simulation& sim,
-                    const RunRecord* record = nullptr);
+// what a manifest records of the run beyond its scene
+struct RunRecord {
+  std::string id;                       // the run's identity (a save replaces only its own run)
+  std::vector<RecordedChange> changes;  // keys changed on resume, in order
+  bool ended = false;                   // the run ended in this process: the fields below are set
+  std::int64_t steps = 0;               // steps taken by this process
+  double wall_s = 0;                    // its wall time
+  bool finished = false;                // the protocol is done
+};
+// manifest.json: the resolved scene, seed, version, commit, compiler, host, date, command line,
+// the step it was written at, the run's id and changes and, at its end, what the run took
+void write_manifest(const std::string& run_dir, const Scene& scene, const Simulation& sim, const RunRecord& record);
+// the id, changes and end of the run in run_dir's manifest.json (an empty id when there is none);
+// throws ovallab::Error for a manifest that is not JSON
+RunRecord read_run_record(const std::string& run_dir, std::int64_t* step = nullptr);
 
 struct Checkpoint {
   Simulation::Snapshot engine;
   RestartPoints restart;  // where the next preparation trial would start from
   ProtocolState protocol;
   std::int64_t series_bytes = 0;  // length of series.csv when it was taken
+  std::uint32_t series_crc32 = 0; // and the CRC32 of those bytes
   std::int64_t frames_written = 0;
+  std::string scene_toml;         // the resolved scene it was written with (threads = 1)
+  std::uint64_t grains = 0, fingerprint = 0;  // from the header (read only)
 };
 
 // checkpoint.bin in the run directory (atomic), with a header of format, sizes, the grains'
-// fingerprint and a CRC32 of the payload
+// fingerprint, the step and a CRC32 of those fields and the payload
 void write_checkpoint(const std::string& run_dir, const Checkpoint& c, const ParticleTable& particles);
-// Reads and checks checkpoint.bin: the header and checksum, then every count and index, and
-// that it belongs to these grains and (when given) this scene. Throws ovallab::Error naming what
-// is wrong.
+// Reads and checks checkpoint.bin: the header and checksum, then every count and index. Throws
+// ovallab::Error naming what is wrong.
+Checkpoint read_checkpoint(const std::string& run_dir);
+// that a checkpoint belongs to these grains and (when given) its protocol state to this scene
+void check_checkpoint_fits(const Checkpoint& c, const std::string& run_dir, const ParticleTable& particles,
+                           const Scene* scene);
+// both of the above
 Checkpoint read_checkpoint(const std::string& run_dir, const ParticleTable& particles, const Scene* scene);
+// zlib's CRC32 of bytes, continued from crc (0 to start)
+std::uint32_t crc32_update(std::uint32_t crc, const std::string& bytes);
 
 // A fingerprint of the grains (shapes and masses): a checkpoint resumes only the sample it was
 // written from.
@@ -59,22 +79,30 @@ std::uint64_t particle_fingerprint(const ParticleTable& particles);
 // series.csv, appended one row per write
 class SeriesWriter {
  public:
-  // fresh: writes the header; resume: cuts the file back to `keep_bytes`
-  SeriesWriter(const std::string& path, bool resume, std::int64_t keep_bytes);
+  // a fresh series: writes the header
+  explicit SeriesWriter(const std::string& path);
   ~SeriesWriter();
   SeriesWriter(const SeriesWriter&) = delete;
   SeriesWriter& operator=(const SeriesWriter&) = delete;
+  // resume: keep_crc32 is the CRC32 of the kept bytes
+  SeriesWriter(const std::string& path, bool resume, std::int64_t keep_bytes, std::uint32_t keep_crc32);
   void append(const SeriesRow& row);
-  // drops every row after the first `bytes` (a discarded preparation trial)
-  void truncate(std::int64_t bytes);
+  // drops every row after the first `bytes`, whose CRC32 is crc32 (a discarded preparation trial)
+  void truncate(std::int64_t bytes, std::uint32_t crc32);
   std::int64_t bytes() const { return bytes_; }
+  std::uint32_t crc32() const { return crc_; }  // of the bytes written
   void sync();  // on disk, before a checkpoint names its length
  private:
   void write_all(const std::string& text);
   int fd_ = -1;
   std::string path_;
   std::int64_t bytes_ = 0;
+  std::uint32_t crc_ = 0;
 };
+
+// a word for a POSIX shell (a script, or a command for std::system): single-quoted, each '
+// written as '\''
+std::string shell_quote(const std::string& word);
 
 // An exclusive lock on a run directory for the life of the run: a second run into the same
 // directory is refused instead of mixing its files with the first one's.

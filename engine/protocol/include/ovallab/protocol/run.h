@@ -29,9 +29,13 @@ class Run {
   struct ResumeOptions {
     int threads = 0;               // 0: the scene's
     bool write = true;             // go on writing into the directory (else in memory)
-    std::vector<std::string> overrides;  // scene keys changed from the saved scene (see load_scene)
+    // scene keys changed from the saved scene (see load_scene); a run that writes may change
+    // only what resume_policy.h allows, and records each change
+    std::vector<std::string> overrides;
   };
   // The run in `dir` continued from its checkpoint, with the same bits as if never stopped.
+  // Refuses a scene.toml edited since the checkpoint (naming the keys), a series.csv changed
+  // before it, and a checkpoint that is damaged or of another scene.
   static std::unique_ptr<Run> resume(const std::string& dir, const ResumeOptions& options);
   static std::unique_ptr<Run> resume(const std::string& dir) { return resume(dir, ResumeOptions{}); }
 
@@ -48,7 +52,8 @@ class Run {
   void write_checkpoint();  // into the run directory, now
   void write_snapshot();    // snapshots/<step>/ in the run directory, now
   // the whole run as a directory the CLI resumes: scene.toml, manifest.json, series.csv and
-  // checkpoint.bin of the current state (the GUI's "save checkpoint")
+  // checkpoint.bin of the current state (the GUI's "save checkpoint"). Refuses a directory
+  // that holds another run (it replaces only an earlier save of this same run).
   void save(const std::string& dir) const;
 
   // called with each frame due (every frame_every steps); set by those that render
@@ -65,11 +70,14 @@ class Run {
   const std::vector<SeriesRow>& series() const { return series_; }
   const std::string& dir() const { return dir_; }
   std::int64_t frames_written() const { return frames_; }
+  const RunRecord& record() const { return record_; }  // id and changes
 
  private:
   Run(const Scene& scene, const std::string& dir, bool fresh);
   Checkpoint checkpoint_now() const;
   void add_row();
+  // the length and CRC32 of series.csv holding the header and the first `rows` rows
+  std::pair<std::int64_t, std::uint32_t> series_prefix(std::size_t rows) const;
 
   std::unique_ptr<RunLock> lock_;  // with a directory: no second run writes into it
   std::unique_ptr<Scene> scene_;  // held by pointer: the protocol keeps a reference
@@ -82,6 +90,7 @@ class Run {
   std::int64_t frames_ = 0;
   std::int64_t last_row_step_ = -1;
   std::int64_t first_step_ = 0;  // of this process, for the manifest
+  RunRecord record_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 

@@ -50,10 +50,27 @@ const std::vector<SeriesColumn>& series_table();
 std::vector<std::string> series_columns();
 std::string series_header();
 std::string series_line(const SeriesRow& r);
-// a line of series.csv back into a row; false if it does not have the table's columns
-bool parse_series_line(const std::string& line, SeriesRow& row);
-// the rows of a series.csv (the rows up to step up_to_step when >= 0); a last line without
-// its newline (a file being written) is left out. Throws ovallab::Error naming file and line.
+
+struct Scene;
+// what a series is checked against when it is read
+struct SeriesCheck {
+  const Scene* scene = nullptr;   // the run's scene: each row's stage, cycle and phase against its stages
+  std::int64_t up_to_step = -1;   // keep the rows up to this step (all when < 0)
+};
+struct SeriesFile {
+  std::vector<SeriesRow> rows;
+  // the last line had no newline: a run still writing it, or a file cut short (not a row)
+  bool cut = false;
+  int cut_line = 0;
+};
+// Reads and checks a series.csv: this version's header; every row whole; every value a finite
+// number, step, stage and cycle whole numbers read as 64 bits (never wrapped); phase loading,
+// unloading or empty, and empty exactly when the cycle is 0; steps increasing, stages and time
+// never decreasing; with a scene, each row's stage one of its stages and its cycle and phase
+// those of that stage's kind. Throws ovallab::Error naming the file, the line and the column.
+SeriesFile read_series(const std::string& path, const SeriesCheck& check = {});
+SeriesFile parse_series(const std::string& text, const std::string& path, const SeriesCheck& check = {});
+// the rows of read_series
 std::vector<SeriesRow> read_series_file(const std::string& path, std::int64_t up_to_step = -1);
 
 }  // namespace ovallab

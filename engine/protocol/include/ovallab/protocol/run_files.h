@@ -1,0 +1,29 @@
+// A run directory as the commands that read it see it (compare, figure, render, summarize,
+// Python's read_run): its scene, its series checked against that scene (series.h), and whether
+// the run is complete, so that a run still going, stopped or cut short is named as such.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ovallab/protocol/scene.h"
+#include "ovallab/protocol/series.h"
+
+namespace ovallab {
+
+struct RunFiles {
+  std::string dir;
+  Scene scene;
+  std::vector<SeriesRow> series;
+  bool complete = false;   // the manifest says the protocol finished and the series holds its last row
+  std::string incomplete;  // why it is not complete ("" when it is), e.g. "it has not finished: ..."
+};
+
+// Reads and checks a run directory's scene.toml, series.csv and manifest.json. Throws
+// ovallab::Error naming the file (and line) that cannot be read.
+RunFiles read_run_files(const std::string& dir);
+
+// the index of the scene's first cyclic shear stage, or -1
+int first_shear_stage(const Scene& scene);
+
+}  // namespace ovallab

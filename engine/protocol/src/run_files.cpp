@@ -1,0 +1,50 @@
+#include "ovallab/protocol/run_files.h"
+
+#include <filesystem>
+
+#include "ovallab/engine/error.h"
+#include "ovallab/protocol/output.h"
+
+namespace ovallab {
+
+int first_shear_stage(const Scene& scene) {
+  for (std::size_t k = 0; k < scene.stages.size(); ++k)
+    if (scene.stages[k].is<CyclicShearStage>()) return static_cast<int>(k);
+  return -1;
+}
+
+RunFiles read_run_files(const std::string& dir) {
+  if (!std::filesystem::is_directory(dir)) throw Error("'" + dir + "' is not a run directory (no such directory)");
+  if (!std::filesystem::exists(dir + "/scene.toml"))
+    throw Error("'" + dir + "' is not a run directory: scene.toml is missing (made by ovallab run)");
+  RunFiles r;
+  r.dir = dir;
+  r.scene = load_scene(dir + "/scene.toml");
+  SeriesCheck check;
+  check.scene = &r.scene;
+  const SeriesFile f = read_series(dir + "/series.csv", check);
+  r.series = f.rows;
+  std::int64_t step = -1;
+  const RunRecord rec = read_run_record(dir, &step);
+  const auto where = [&] {
+    if (r.series.empty()) return std::string("its series holds no row yet");
+    const SeriesRow& s = r.series.back();
+    std::string w = "its series ends at step " + std::to_string(s.step) + ", stage " + std::to_string(s.stage + 1) + " of " +
+                    std::to_string(r.scene.stages.size());
+    if (!s.phase.empty()) w += ", cycle " + std::to_string(s.cycle) + " " + s.phase;
+    return w;
+  };
+  if (f.cut)
+    r.incomplete = "series.csv ends with a partial row (line " + std::to_string(f.cut_line) +
+                   ": a run still writing it, or a file cut short); " + where();
+  else if (!std::filesystem::exists(dir + "/manifest.json"))
+    r.incomplete = "it has no manifest.json; " + where();
+  else if (!rec.ended || !rec.finished)
+    r.incomplete = "it has not finished (running, or stopped: ovallab run --resume " + dir + " continues it); " + where();
+  else if (r.series.empty() || r.series.back().step != step)
+    r.incomplete = "its manifest says it finished at step " + std::to_string(step) + ", but " + where() + " (series.csv cut short?)";
+  r.complete = r.incomplete.empty();
+  return r;
+}
+
+}  // namespace ovallab
