@@ -8,6 +8,7 @@
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/output.h"
 #include "ovallab/protocol/schema.h"
+#include "ovallab/protocol/sweep_file.h"
 
 namespace {
 std::string command(const CLI::App& app) {
@@ -37,7 +38,9 @@ int main(int argc, char** argv) {
   r->add_flag("--movie", run.movie, "turn the frames into movie.mp4 with ffmpeg at the end (if installed)");
   r->add_option("--stages", run.stages, "stop with a checkpoint when this many stages are done (prepare once, shear later)");
   r->add_option("--set", run.set, "KEY=VALUE: change a scene key for this run, as table.key or stage.N.key "
-                                  "(e.g. --set material.kn_N_m=5e7 --set stage.2.cycles=1); the run's scene.toml records it");
+                                  "(e.g. --set material.kn_N_m=5e7 --set stage.2.cycles=1); the run's scene.toml records it. With "
+                                  "--resume: threads, name, [output] and the keys of a stage not begun yet, recorded in the "
+                                  "manifest (docs/running.md)");
   std::string run_preset;
   r->add_option("--preset", run_preset, "fast, balanced or paper: measured settings over the scene's own (docs/trade.md)")
       ->check(CLI::IsMember({"none", "paper", "balanced", "fast"}))
@@ -82,6 +85,8 @@ int main(int argc, char** argv) {
   i->add_option("scene", info_scene, "scene file, or run directory")->required();
 
   auto* k = app.add_subcommand("keys", "every scene key with its unit, default, range and meaning (Markdown)");
+  bool sweep_keys = false;
+  k->add_flag("--sweep", sweep_keys, "the keys of a sweep file instead");
 
   ovallab::cli::BenchOptions bench;
   auto* b = app.add_subcommand("bench", "particle-steps per second on the scene's sheared state (and K x K copies of it)");
@@ -169,7 +174,7 @@ int main(int argc, char** argv) {
     if (*sp) return ovallab::cli::sweep_point(point_dir, point_id);
     if (*su) return ovallab::cli::summarize(summary_dir);
     if (*k) {
-      std::fputs(ovallab::schema::markdown_table().c_str(), stdout);
+      std::fputs((sweep_keys ? ovallab::sweep_keys_markdown() : ovallab::schema::markdown_table()).c_str(), stdout);
       return 0;
     }
     if (*b) return ovallab::cli::bench(bench);

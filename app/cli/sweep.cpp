@@ -5,7 +5,9 @@
 //   ovallab summarize DIR        summary.csv, failures.csv and figures/ from the points
 // Decisions: a point that fails is a result (its status holds the message), not a failed
 // workflow; rerunning the workflow skips points with a status and resumes the others from their
-// checkpoints; to retry a failed point, delete its status.json.
+// checkpoints; to retry a failed point, delete its status.json. The sweep file is read by
+// sweep_file.h (a schema, as scenes are); every value that reaches a script or a command line
+// is quoted there, and the names Slurm takes are plain names.
 #include <unistd.h>
 
 #include <chrono>
@@ -15,105 +17,28 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
-#include <toml++/toml.h>
 
 #include "commands.h"
 #include "frames.h"
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/compare.h"
+#include "ovallab/protocol/csv.h"
 #include "ovallab/protocol/estimate.h"
 #include "ovallab/protocol/run.h"
+#include "ovallab/protocol/run_files.h"
 #include "ovallab/protocol/shear_measures.h"
+#include "ovallab/protocol/sweep_file.h"
 
 namespace ovallab::cli {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Point {
-  std::string id;
-  std::vector<std::string> values;  // one per grid key, as TOML literals
-  double estimate_s = 0;
-  std::int64_t grains = 0;
-};
-
-struct Sweep {
-  std::string base;                 // the base scene (absolute)
-  std::vector<std::string> keys;    // the grid's keys, in file order
-  std::vector<std::vector<std::string>> values;
-  int threads = 1, jobs = 0;
-  std::string partition = "debug", account;
-  double time_factor = 2.0;
-};
-
-std::string literal(const toml::node& n) {
-  std::ostringstream o;
-  if (const auto* s = n.as_string()) {
-    o << '"' << s->get() << '"';
-    return o.str();
-  }
-  if (const auto* d = n.as_floating_point()) {
-    // the shortest form that reads back to the same double
-    char buf[64];
-    for (int digits = 6; digits <= 17; ++digits) {
-      std::snprintf(buf, sizeof buf, "%.*g", digits, d->get());
-      if (std::strtod(buf, nullptr) == d->get()) break;
-    }
-    return buf;
-  }
-  n.visit([&](const auto& v) { o << v; });
-  return o.str();
-}
-
 std::string plain(const std::string& literal) {
   return literal.size() >= 2 && literal.front() == '"' ? literal.substr(1, literal.size() - 2) : literal;
-}
-
-Sweep read_sweep(const std::string& path) {
-  toml::table t;
-  try {
-    t = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw Error(path + ":" + std::to_string(e.source().begin.line) + ": malformed TOML: " + std::string(e.description()));
-  }
-  Sweep s;
-  const auto* scene = t.get_as<std::string>("scene");
-  if (!scene) throw Error(path + ": give the base scene: scene = \"quick.toml\" (relative to the sweep file)");
-  fs::path p(scene->get());
-  if (p.is_relative()) p = fs::path(path).parent_path() / p;
-  s.base = fs::absolute(p).string();
-  const auto* grid = t.get_as<toml::table>("grid");
-  if (!grid || grid->empty())
-    throw Error(path + ": give the keys to vary in [grid], e.g. \"sample.aspect_ratio\" = [1.25, 1.67] and seed = [1, 2]");
-  for (const auto& [k, v] : *grid) {
-    const auto* a = v.as_array();
-    if (!a || a->empty()) throw Error(path + ": [grid] " + std::string(k.str()) + " must be a non-empty array of values");
-    s.keys.emplace_back(k.str());
-    s.values.emplace_back();
-    for (const auto& e : *a) s.values.back().push_back(literal(e));
-  }
-  if (const auto* r = t.get_as<toml::table>("run")) {
-    s.threads = static_cast<int>(r->get_as<std::int64_t>("threads") ? r->get_as<std::int64_t>("threads")->get() : 1);
-    s.jobs = static_cast<int>(r->get_as<std::int64_t>("jobs") ? r->get_as<std::int64_t>("jobs")->get() : 0);
-  }
-  if (const auto* r = t.get_as<toml::table>("slurm")) {
-    if (const auto* v = r->get_as<std::string>("partition")) s.partition = v->get();
-    if (const auto* v = r->get_as<std::string>("account")) s.account = v->get();
-    if (const auto* v = r->get_as<double>("time_factor")) s.time_factor = v->get();
-  }
-  for (const auto& [k, v] : t)
-    if (k.str() != "scene" && k.str() != "grid" && k.str() != "run" && k.str() != "slurm")
-      throw Error(path + ": '" + std::string(k.str()) + "' is not a sweep key (scene, [grid], [run], [slurm])");
-  return s;
-}
-
-std::vector<std::string> overrides_of(const Sweep& s, const Point& p) {
-  std::vector<std::string> o;
-  for (std::size_t k = 0; k < s.keys.size(); ++k) o.push_back(s.keys[k] + "=" + p.values[k]);
-  o.push_back("threads=" + std::to_string(s.threads));
-  return o;
 }
 
 std::string self_exe() {
@@ -122,14 +47,44 @@ std::string self_exe() {
   return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string("ovallab");
 }
 
+// a string for YAML (JSON is YAML): quoted, with its escapes
+std::string yaml_string(const std::string& s) { return nlohmann::json(s).dump(); }
+
+// the ids of a sweep directory's points (points.csv, written by ovallab sweep)
+std::vector<std::string> point_ids(const std::string& dir) {
+  if (!fs::exists(dir + "/points.csv"))
+    throw Error("'" + dir + "' is not a sweep directory: points.csv is missing (made by ovallab sweep)");
+  const CsvTable t = read_csv(dir + "/points.csv", "the points of a sweep (written by ovallab sweep)");
+  const std::size_t c = t.col("id");
+  std::vector<std::string> ids;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    if (!is_point_id(t.text(r, c))) t.fail(r, c, "= '" + t.text(r, c) + "' is not a point id (p000, p001, ...)");
+    ids.push_back(t.text(r, c));
+  }
+  if (t.cut) throw Error(dir + "/points.csv:" + std::to_string(t.cut_line) + ": a partial row (a damaged file)");
+  return ids;
+}
+
+// a file name from a scene key: letters, digits and _ only
+std::string file_name(const std::string& key) {
+  std::string f;
+  for (char c : key) f += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return f;
+}
+
 const char* kSnakefile = R"(# Generated by ovallab sweep: one run per point of the grid, then the summary.
 # Locally:  snakemake -j 2 --rerun-incomplete
 # On Slurm: snakemake --slurm -j 16 --rerun-incomplete --max-status-checks-per-second 1 \
 #             --default-resources slurm_partition=<partition>
 # Rerunning skips points with a runs/<id>/status.json and resumes the others from their
 # checkpoints; delete a status.json to run that point again.
+import shlex
 configfile: "config.yaml"
 POINTS = list(config["points"].keys())
+BIN = shlex.quote(config["bin"])  # the ovallab binary, quoted for the shell
+
+wildcard_constraints:
+    point="p[0-9]+"
 
 rule all:
     input: "summary.csv"
@@ -141,95 +96,97 @@ rule point:
         mem_mb=lambda wc: config["points"][wc.point]["mem_mb"],
         runtime=lambda wc: config["points"][wc.point]["runtime_min"]
     log: "logs/{point}.log"
-    shell: "'{config[bin]}' sweep-point . {wildcards.point} > {log} 2>&1"
+    shell: "{BIN} sweep-point . {wildcards.point} > {log} 2>&1"
 
 rule summary:
     input: expand("runs/{point}/status.json", point=POINTS)
     output: "summary.csv"
-    shell: "'{config[bin]}' summarize ."
+    shell: "{BIN} summarize ."
 )";
 
 }  // namespace
 
 int sweep(const std::string& sweep_path, const std::string& out, const std::string& mode) {
-  const Sweep s = read_sweep(sweep_path);
-  // the grid, first key slowest
-  std::vector<Point> points(1);
-  for (std::size_t k = 0; k < s.keys.size(); ++k) {
-    std::vector<Point> next;
-    for (const auto& p : points)
-      for (const auto& v : s.values[k]) {
-        Point q = p;
-        q.values.push_back(v);
-        next.push_back(q);
-      }
-    points = next;
+  const SweepSpec s = read_sweep_file(sweep_path);
+  std::vector<SweepPoint> points = sweep_points(s);
+  std::ostringstream csv, cfg;
+  csv << "id";
+  for (const auto& a : s.grid) csv << ',' << csv_field(a.key);
+  csv << ",estimated_s\n";
+  const std::string bin = self_exe();
+  std::string from;
+  for (char c : sweep_path) from += static_cast<unsigned char>(c) < 32 ? '?' : c;  // a comment is one line
+  cfg << "# generated by ovallab sweep from " << from << "\nbin: " << yaml_string(bin) << "\nthreads: " << s.threads
+      << "\npoints:\n";
+  double longest = 0;
+  std::int64_t most_grains = 0;
+  std::vector<std::pair<std::string, std::string>> scenes;  // file, text
+  for (const SweepPoint& p : points) {
+    const Scene scene = load_scene(s.base, sweep_overrides(s, p));  // every point is checked before anything is written
+    const Sample sample = build_sample(scene);
+    const RunEstimate est = estimate_run(scene, sample.particles, s.threads);
+    scenes.emplace_back("scenes/" + p.id + ".toml", scene_to_toml(scene));
+    csv << p.id;
+    for (const auto& v : p.values) csv << ',' << csv_field(plain(v));
+    csv << ',' << static_cast<long>(std::lround(est.seconds())) << '\n';
+    // Slurm's resources: the estimate with a margin, and memory for the grains (measured: about
+    // 1.5 kB a grain with its pairs, snapshots and frames) plus the process
+    const long runtime_min = std::max(5L, static_cast<long>(std::ceil(s.time_factor * est.seconds() / 60.0)));
+    const long mem_mb = 300 + static_cast<long>(est.grains * 3 / 1000);
+    cfg << "  " << p.id << ": {runtime_min: " << runtime_min << ", mem_mb: " << mem_mb << "}\n";
+    longest = std::max(longest, s.time_factor * est.seconds());
+    most_grains = std::max<std::int64_t>(most_grains, est.grains);
+  }
+  // an existing directory is this sweep's (a rerun resumes it), or it is refused
+  if (fs::exists(out) && !fs::is_directory(out)) throw Error("'" + out + "' is a file, not a sweep directory; choose another --out");
+  if (fs::is_directory(out) && !fs::is_empty(out)) {
+    std::ifstream in(out + "/points.csv", std::ios::binary);
+    if (!in)
+      throw Error("'" + out + "' already holds files and is not a sweep directory (no points.csv); choose another --out "
+                  "(nothing was written)");
+    const std::string before((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (before != csv.str())
+      throw Error("'" + out + "' holds another sweep (its points.csv differs from this grid's), and its runs would be taken "
+                  "for this one's; choose another --out (nothing was written)");
   }
   fs::create_directories(out + "/scenes");
   fs::create_directories(out + "/runs");
   fs::create_directories(out + "/logs");
-  std::ostringstream csv, cfg;
-  csv << "id";
-  for (const auto& k : s.keys) csv << ',' << k;
-  csv << ",estimated_s\n";
-  const std::string bin = self_exe();
-  cfg << "# generated by ovallab sweep from " << sweep_path << "\nbin: \"" << bin << "\"\nthreads: " << s.threads
-      << "\npoints:\n";
-  double longest = 0;
-  for (std::size_t n = 0; n < points.size(); ++n) {
-    Point& p = points[n];
-    char id[32];
-    std::snprintf(id, sizeof id, "p%03zu", n);
-    p.id = id;
-    const Scene scene = load_scene(s.base, overrides_of(s, p));  // every point is checked before anything runs
-    const Sample sample = build_sample(scene);
-    const RunEstimate est = estimate_run(scene, sample.particles, s.threads);
-    p.estimate_s = est.seconds();
-    p.grains = est.grains;
-    write_file_atomic(out + "/scenes/" + p.id + ".toml", scene_to_toml(scene));
-    csv << p.id;
-    for (const auto& v : p.values) csv << ',' << plain(v);
-    csv << ',' << static_cast<long>(std::lround(p.estimate_s)) << '\n';
-    // Slurm's resources: the estimate with a margin, and memory for the grains (measured: about
-    // 1.5 kB a grain with its pairs, snapshots and frames) plus the process
-    const long runtime_min = std::max(5L, static_cast<long>(std::ceil(s.time_factor * p.estimate_s / 60.0)));
-    const long mem_mb = 300 + static_cast<long>(p.grains * 3 / 1000);
-    cfg << "  " << p.id << ": {runtime_min: " << runtime_min << ", mem_mb: " << mem_mb << "}\n";
-    longest = std::max(longest, s.time_factor * p.estimate_s);
-  }
+  for (const auto& [file, text] : scenes) write_file_atomic(out + "/" + file, text);
   write_file_atomic(out + "/points.csv", csv.str());
   write_file_atomic(out + "/config.yaml", cfg.str());
   write_file_atomic(out + "/Snakefile", kSnakefile);
-  // the same sweep as a Slurm job array, for clusters without Snakemake
+  // the same sweep as a Slurm job array, for clusters without Snakemake; every value quoted
+  // (the wrapped command twice: once for this script's shell, once for the job's)
   std::ostringstream sh;
   const long minutes = std::max(5L, static_cast<long>(std::ceil(longest / 60.0)));
+  const std::string account = s.account.empty() ? "" : " -A " + shell_quote(s.account);
+  const std::string point_cmd = shell_quote(bin) + " sweep-point . \"$(printf p%03d \"$SLURM_ARRAY_TASK_ID\")\"";
   sh << "#!/usr/bin/env bash\n# Generated by ovallab sweep: the points as a Slurm job array, then the summary.\n"
      << "#   bash slurm_array.sh        (from this directory; submits both jobs)\n"
      << "set -euo pipefail\ncd \"$(dirname \"$0\")\"\n"
      << "array=$(sbatch --parsable --array=0-" << points.size() - 1 << " --cpus-per-task=" << s.threads
-     << " --mem=" << 300 + points.front().grains * 3 / 1000 << "M --time=" << minutes << " -p " << s.partition
-     << (s.account.empty() ? "" : " -A " + s.account) << " -o logs/%A_%a.out --wrap \"" << bin
-     << " sweep-point . \\$(printf p%03d \\$SLURM_ARRAY_TASK_ID)\")\n"
-     << "sbatch --parsable --dependency=afterany:$array -p " << s.partition
-     << (s.account.empty() ? "" : " -A " + s.account) << " -o logs/summary.out --wrap \"" << bin << " summarize .\"\n"
+     << " --mem=" << 300 + most_grains * 3 / 1000 << "M --time=" << minutes << " -p " << shell_quote(s.partition) << account
+     << " -o logs/%A_%a.out --wrap " << shell_quote(point_cmd) << ")\n"
+     << "sbatch --parsable --dependency=afterany:\"$array\" -p " << shell_quote(s.partition) << account
+     << " -o logs/summary.out --wrap " << shell_quote(shell_quote(bin) + " summarize .") << "\n"
      << "echo \"submitted: the points as job array $array, the summary after it\"\n";
   write_file_atomic(out + "/slurm_array.sh", sh.str());
   std::printf("%zu points of %s in %s (points.csv, scenes/, Snakefile, config.yaml, slurm_array.sh)\n", points.size(),
               s.base.c_str(), out.c_str());
+  const int jobs = s.jobs > 0 ? s.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (mode == "none") {
-    std::printf("run them: cd %s && snakemake -j %d --rerun-incomplete\n", out.c_str(),
-                s.jobs > 0 ? s.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    std::printf("run them: cd %s && snakemake -j %d --rerun-incomplete\n", shell_quote(out).c_str(), jobs);
     return 0;
   }
   if (std::system("command -v snakemake > /dev/null 2>&1") != 0)
     throw Error("snakemake is not installed (apt-get install snakemake), so the sweep cannot run; its workflow is in " +
                 out + " (or submit " + out + "/slurm_array.sh to Slurm)");
-  const int jobs = s.jobs > 0 ? s.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::string cmd = "cd '" + out + "' && snakemake --rerun-incomplete --quiet ";
+  std::string cmd = "cd " + shell_quote(out) + " && snakemake --rerun-incomplete --quiet ";
   if (mode == "slurm")
     cmd += "--slurm -j " + std::to_string(std::max<std::size_t>(1, points.size())) +
-           " --max-status-checks-per-second 1 --default-resources slurm_partition=" + s.partition +
-           (s.account.empty() ? "" : " slurm_account=" + s.account);
+           " --max-status-checks-per-second 1 --default-resources " + shell_quote("slurm_partition=" + s.partition) +
+           (s.account.empty() ? "" : " " + shell_quote("slurm_account=" + s.account));
   else
     cmd += "-j " + std::to_string(jobs) + " --cores " + std::to_string(jobs * s.threads);
   std::printf("%s\n", cmd.c_str());
@@ -242,6 +199,11 @@ int sweep(const std::string& sweep_path, const std::string& out, const std::stri
 }
 
 int sweep_point(const std::string& dir, const std::string& id) {
+  // only the ids the sweep made: an id is a path component, never a path
+  const std::vector<std::string> ids = point_ids(dir);
+  if (std::find(ids.begin(), ids.end(), id) == ids.end())
+    throw Error("'" + id + "' is not a point of the sweep in " + dir + " (its points: " +
+                (ids.empty() ? std::string("none") : ids.front() + " .. " + ids.back()) + ", listed in points.csv); nothing was written");
   const std::string run = dir + "/runs/" + id, status = run + "/status.json";
   if (fs::exists(status)) return 0;  // done, or failed: its status says which
   const auto t0 = std::chrono::steady_clock::now();
@@ -275,26 +237,14 @@ int sweep_point(const std::string& dir, const std::string& id) {
 
 int summarize(const std::string& dir) {
   // points.csv: id, the grid's keys, estimated_s
-  std::ifstream in(dir + "/points.csv");
-  if (!in) throw Error("'" + dir + "' is not a sweep directory: points.csv is missing (made by ovallab sweep)");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  {
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) header.push_back(c);
-  }
-  const std::vector<std::string> keys(header.begin() + 1, header.end() - 1);
-  std::vector<std::vector<std::string>> rows;
-  while (std::getline(in, line)) {
-    std::vector<std::string> r;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) r.push_back(c);
-    if (r.size() == header.size()) rows.push_back(r);
-  }
+  point_ids(dir);  // the ids are checked
+  const CsvTable points = read_csv(dir + "/points.csv", "the points of a sweep (written by ovallab sweep)");
+  if (points.header.size() < 3 || points.header.front() != "id" || points.header.back() != "estimated_s")
+    throw Error(dir + "/points.csv:1: not the header of a sweep's points (id, the grid's keys, estimated_s)");
+  const std::vector<std::string> keys(points.header.begin() + 1, points.header.end() - 1);
   std::ostringstream sum, fail;
   sum << "id";
-  for (const auto& k : keys) sum << ',' << k;
+  for (const auto& k : keys) sum << ',' << csv_field(k);
   sum << ",ok,e_before_shear,Z_before_shear,Z_mech_before_shear";
   const int reversals = 6;  // the columns of the first reversals (a shorter run leaves them empty)
   for (int r = 1; r <= reversals; ++r) sum << ",qp_reversal_" << r << ",Z_reversal_" << r;
@@ -307,46 +257,55 @@ int summarize(const std::string& dir) {
   sum << '\n';
   fail << "id,message\n";
   std::map<std::string, std::map<std::string, std::string>> first_of;  // key -> value -> first ok point
-  for (const auto& r : rows) {
+  std::map<std::string, RunFiles> runs;                               // the ok points' files
+  int not_run = 0, damaged = 0;
+  for (std::size_t row = 0; row < points.rows.size(); ++row) {
+    const auto& r = points.rows[row];
     const std::string& id = r[0];
     const std::string run = dir + "/runs/" + id;
-    nlohmann::json st;
-    std::ifstream sj(run + "/status.json");
     bool ok = false;
+    double wall = 0;
     std::string message = "not run yet (no runs/" + id + "/status.json)";
-    if (sj) {
+    if (std::ifstream sj(run + "/status.json"); sj) {
       try {
-        st = nlohmann::json::parse(sj);
+        const nlohmann::json st = nlohmann::json::parse(sj);
+        if (!st.is_object()) throw std::runtime_error("not a JSON object");
         ok = st.value("ok", false);
         message = st.value("message", std::string());
+        wall = st.value("wall_s", 0.0);
       } catch (const std::exception& e) {
-        message = std::string("a damaged status.json: ") + e.what();
+        message = "a damaged runs/" + id + "/status.json (" + std::string(e.what()) + "); delete it to run the point again";
+        ++damaged;
+      }
+    } else {
+      ++not_run;
+    }
+    if (ok) {
+      try {
+        RunFiles f = read_run_files(run);
+        if (!f.complete) throw Error(run + " is incomplete: " + f.incomplete);
+        runs.emplace(id, std::move(f));
+      } catch (const Error& e) {
+        ok = false;
+        message = e.what();
+        ++damaged;
       }
     }
     sum << id;
-    for (std::size_t k = 0; k < keys.size(); ++k) sum << ',' << r[k + 1];
+    for (std::size_t k = 0; k < keys.size(); ++k) sum << ',' << csv_field(r[k + 1]);
     sum << ',' << (ok ? 1 : 0);
     if (!ok) {
-      // one CSV field: quotes doubled, the message on one line
-      std::string m;
-      for (char ch : message) {
-        if (ch == '"') m += "\"\"";
-        else if (ch == '\n') m += ' ';
-        else m += ch;
-      }
-      fail << id << ",\"" << m << "\"\n";
+      fail << id << ',' << csv_field(message.empty() ? "failed" : message) << '\n';
       sum << ",,,";
       for (int k = 0; k < 2 * reversals + reversals / 2; ++k) sum << ',';  // the qp, Z and loop-area columns
-      sum << ",," << (st.is_object() ? st.value("wall_s", 0.0) : 0.0);
+      sum << ",," << wall;
       for (std::size_t k = 0; k < measure_columns.size(); ++k) sum << ',';
       sum << '\n';
       continue;
     }
-    const Scene scene = load_scene(run + "/scene.toml");
-    const auto series = read_series_file(run + "/series.csv");
-    int shear = -1;
-    for (std::size_t k = 0; k < scene.stages.size() && shear < 0; ++k)
-      if (scene.stages[k].is<CyclicShearStage>()) shear = static_cast<int>(k);
+    const RunFiles& f = runs.at(id);
+    const auto& series = f.series;
+    const int shear = first_shear_stage(f.scene);
     const SeriesRow* before = nullptr;
     for (const auto& s : series)
       if (s.stage < shear) before = &s;
@@ -372,11 +331,14 @@ int summarize(const std::string& dir) {
       }
       sum << ',' << (any ? std::to_string(area) : "");
     }
-    sum << ',' << (series.empty() ? 0.0 : series.back().energy_residual) << ',' << (st.is_object() ? st.value("wall_s", 0.0) : 0.0);
+    sum << ',' << (series.empty() ? 0.0 : series.back().energy_residual) << ',' << wall;
     for (const auto& v : shear_measure_values(shear_measures(series, shear), reversals)) sum << ',' << v;
     sum << '\n';
     for (std::size_t k = 0; k < keys.size(); ++k) first_of[keys[k]].emplace(r[k + 1], id);
   }
+  if (not_run == static_cast<int>(points.rows.size()))
+    throw Error("no point of the sweep in " + dir + " has run yet (no runs/ID/status.json): run the workflow first, "
+                "cd " + shell_quote(dir) + " && snakemake -j 2 --rerun-incomplete (nothing was written)");
   write_file_atomic(dir + "/summary.csv", sum.str());
   write_file_atomic(dir + "/failures.csv", fail.str());
   // one overlay per varied key: the first run of each of its values
@@ -387,21 +349,21 @@ int summarize(const std::string& dir) {
       std::vector<std::string> labels;
       std::vector<std::vector<render::SeriesPoint>> series;
       for (const auto& [value, id] : by_value) {
-        const std::string run = dir + "/runs/" + id;
-        const Scene scene = load_scene(run + "/scene.toml");
+        const RunFiles& f = runs.at(id);
         std::vector<render::SeriesPoint> pts;
-        for (const auto& s : read_series_file(run + "/series.csv"))
-          if (scene.stages[static_cast<std::size_t>(s.stage)].is<CyclicShearStage>()) pts.push_back(series_point(s));
+        for (const auto& s : f.series)
+          if (f.scene.stages[static_cast<std::size_t>(s.stage)].is<CyclicShearStage>()) pts.push_back(series_point(s));
         labels.push_back(key + " = " + value);
         series.push_back(pts);
       }
-      std::string file = key;
-      for (auto& ch : file)
-        if (ch == '.' || ch == '/') ch = '_';
-      draw_figures(labels, series, "all", dir + "/figures/" + file + ".png", 1600, 1200);
+      draw_figures(labels, series, "all", dir + "/figures/" + file_name(key) + ".png", 1600, 1200);
     }
   }
-  std::printf("%s/summary.csv: %zu points, %s/failures.csv\n", dir.c_str(), rows.size(), dir.c_str());
+  std::printf("%s/summary.csv: %zu points (%d not run yet), %s/failures.csv\n", dir.c_str(), points.rows.size(), not_run,
+              dir.c_str());
+  if (damaged > 0)
+    throw Error(std::to_string(damaged) + " points' files could not be read; each is listed in " + dir +
+                "/failures.csv with what is wrong");
   return 0;
 }
 

@@ -24,6 +24,7 @@ add_library(ovallab_protocol STATIC
   src/series.cpp
   src/shear_measures.cpp
   src/snapshot.cpp
+  src/sweep_file.cpp
 )
 add_dependencies(ovallab_protocol ovallab_version_header)
 target_include_directories(ovallab_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
