@@ -11,7 +11,13 @@
 // - every run writes about 200 series rows per half cycle, whatever its strain increment, so
 //   the curves are compared at the same resolution;
 // - cost is the wall time of the whole run (the reference's preparation plus the variant's
-//   shear for a shear variant), measured in this process, run after run.
+//   shear for a shear variant), measured in this process, run after run, reported beside the
+//   steps and particle-steps that time paid for, so a speed-up can be read from the work too;
+// - the reference and the noise floor step the same shear, so their shear times are a check of
+//   the clock: each shear is timed in chunks of kChunk steps, and when the two differ by more
+//   than three standard deviations of a sum of such chunks (from their chunk-to-chunk spread),
+//   trade.md says so and by how much: the machine's speed changed between the runs.
+// - the output directory must be new (or empty): a trade never overwrites another.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,7 +29,9 @@
 #include "frames.h"
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/compare.h"
+#include "ovallab/protocol/csv.h"
 #include "ovallab/protocol/run.h"
+#include "ovallab/protocol/run_files.h"
 
 namespace ovallab::cli {
 namespace {
@@ -31,10 +39,15 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+constexpr std::int64_t kChunk = 250;  // steps per timed chunk of a shear
+
 struct Entry {
   std::string name, kind, key, value;
   double prep_s = 0, shear_s = 0;  // wall time of what this run stepped itself
+  double shear_sd_s = 0;           // the standard deviation of shear_s from its chunks' spread
   double cost_s = 0;               // of the whole run from scratch
+  std::int64_t cost_steps = 0;     // the steps cost_s paid for (a shear variant: the reference's preparation too)
+  double cost_particle_steps = 0;
   std::int64_t steps = 0;          // of the shear
   double rate = 0;                 // particle-steps/s of the shear
   CurveErrors err;
@@ -56,10 +69,10 @@ Entry entry(std::string name, std::string kind, std::string key = {}, std::strin
   return e;
 }
 
-int first_shear_stage(const Scene& s) {
-  for (std::size_t k = 0; k < s.stages.size(); ++k)
-    if (s.stages[k].is<CyclicShearStage>()) return static_cast<int>(k);
-  throw Error(s.path + ": the scene has no cyclic_shear stage, so there is no shear to trade");
+int shear_stage_of(const Scene& s) {
+  const int k = first_shear_stage(s);
+  if (k < 0) throw Error(s.path + ": the scene has no cyclic_shear stage, so there is no shear to trade");
+  return k;
 }
 
 // a key that changes only the shear (see above)
@@ -79,7 +92,7 @@ bool is_shear_key(const Scene& s, const std::string& key) {
 
 // ~200 rows per half cycle of the (first) shear stage
 std::string sampling_override(const Scene& s) {
-  const auto& c = *s.stages[static_cast<std::size_t>(first_shear_stage(s))].as<CyclicShearStage>();
+  const auto& c = *s.stages[static_cast<std::size_t>(shear_stage_of(s))].as<CyclicShearStage>();
   if (!(c.amplitude > 0)) return "output.series_every=" + std::to_string(s.output.series_every);
   const auto every = std::max<std::int64_t>(1, static_cast<std::int64_t>(2 * c.amplitude / (c.strain_increment * 200)));
   return "output.series_every=" + std::to_string(every);
@@ -110,9 +123,28 @@ void run_out(Run& r, int shear, Entry& e, bool quiet) {
   }
   t = Clock::now();
   const std::int64_t s1 = r.sim().step_count();
-  while (!r.done()) r.step();
+  // the shear in timed chunks: their spread is the timing's own noise
+  std::vector<double> chunk;  // seconds per step of each whole chunk
+  auto c0 = t;
+  std::int64_t in_chunk = 0;
+  while (!r.done()) {
+    r.step();
+    if (++in_chunk == kChunk) {
+      const auto now = Clock::now();
+      chunk.push_back(std::chrono::duration<double>(now - c0).count() / kChunk);
+      c0 = now;
+      in_chunk = 0;
+    }
+  }
   e.shear_s = std::chrono::duration<double>(Clock::now() - t).count();
   e.steps = r.sim().step_count() - s1;
+  if (chunk.size() >= 2) {
+    double m = 0, v = 0;
+    for (double c : chunk) m += c / static_cast<double>(chunk.size());
+    for (double c : chunk) v += (c - m) * (c - m) / static_cast<double>(chunk.size() - 1);
+    // a sum of steps/kChunk independent chunks, each with the chunks' spread
+    e.shear_sd_s = std::sqrt(v) * kChunk * std::sqrt(static_cast<double>(e.steps) / kChunk);
+  }
   e.rate = static_cast<double>(e.steps) * static_cast<double>(r.sim().particles().size()) / std::max(1e-9, e.shear_s);
   e.rows = r.series();
   e.residual = r.series().empty() ? 0.0 : r.series().back().energy_residual;
@@ -137,10 +169,38 @@ std::vector<std::string> split_values(const std::string& vary, std::string& key)
   return values;
 }
 
+// a run's name as a file name in runs/: what is not a letter, digit, space or one of . _ = + - becomes _
+std::string file_name(const std::string& name) {
+  std::string f;
+  for (char c : name) f += std::isalnum(static_cast<unsigned char>(c)) || std::string(" ._=+-").find(c) != std::string::npos ? c : '_';
+  return f;
+}
+
 std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
   return b;
+}
+
+// The reference and the noise floor step the same shear: a check of the clock itself
+std::string clock_check(const Entry& ref, const Entry& fl) {
+  const double diff = std::fabs(ref.shear_s - fl.shear_s), allowed = 3.0 * std::hypot(ref.shear_sd_s, fl.shear_sd_s);
+  const double pct = 100.0 * diff / std::max(1e-9, std::min(ref.shear_s, fl.shear_s));
+  std::string s = "Clock check: the reference and the noise floor stepped the same shear (" + std::to_string(ref.steps) +
+                  " steps each) in " + fmt("%.3g", ref.shear_s) + " s and " + fmt("%.3g", fl.shear_s) + " s, " +
+                  fmt("%.1f", pct) + " % apart; their chunk-to-chunk spread (" + std::to_string(kChunk) +
+                  " steps a chunk) allows " + fmt("%.2g", allowed) + " s (three standard deviations).";
+  if (ref.steps != fl.steps)
+    return s + " **They did not do the same work** (" + std::to_string(fl.steps) + " steps for the floor): costs are "
+               "not comparable.";
+  if (diff > allowed)
+    s += " **The two differ by " + fmt("%.2g", diff) + " s (" + fmt("%.1f", pct) + " %), more than their spread allows**: the "
+         "machine's speed changed between the runs (another job, a frequency change), so cost differences below about " +
+         fmt("%.0f", std::ceil(pct)) + " % are not resolved by this trade; read the speed-ups from the steps and "
+         "particle-steps, or measure again on a quiet machine.";
+  else
+    s += " Within it: the costs of this trade are comparable to that resolution.";
+  return s;
 }
 
 // trade.png: error against cost, one labelled point per run, the floor and the scatter dashed
@@ -182,55 +242,31 @@ void draw_trade_chart(const std::vector<Entry>& entries, const Entry& fl, int se
 
 // trade.png again from a trade directory's trade.csv (after a new renderer, or to look again)
 int trade_plot(const std::string& dir) {
-  std::ifstream in(dir + "/trade.csv");
-  if (!in) throw Error("cannot read " + dir + "/trade.csv: give a directory written by ovallab trade");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  {
-    std::stringstream h(line);
-    for (std::string c; std::getline(h, c, ',');) names.push_back(c);
-  }
-  const auto col = [&](const char* n) {
-    for (std::size_t k = 0; k < names.size(); ++k)
-      if (names[k] == n) return k;
-    throw Error(dir + "/trade.csv has no column " + n + ": written by another version of ovallab trade");
-  };
-  const std::size_t c_run = col("run"), c_kind = col("kind"), c_cost = col("cost_s"), c_qp = col("qp_rms"), c_z = col("Z_rms");
+  const std::string path = dir + "/trade.csv";
+  const CsvTable t = read_csv(path, "a trade table written by ovallab trade");
+  if (t.cut) throw Error(path + ":" + std::to_string(t.cut_line) + ": a partial row (ovallab trade writes the file whole: it is damaged)");
+  const std::size_t c_run = t.col("run"), c_kind = t.col("kind"), c_cost = t.col("cost_s"), c_qp = t.col("qp_rms"),
+                    c_z = t.col("Z_rms");
+  if (t.rows.empty()) throw Error(path + " holds no runs (only its header): nothing to draw; run ovallab trade again");
   std::vector<Entry> entries;
   Entry fl;
-  int seeds = 0, row = 1;
+  int seeds = 0, references = 0, floors = 0;
   double scatter_qp = 0, scatter_Z = 0;
-  while (std::getline(in, line)) {
-    ++row;
-    std::vector<std::string> f;
-    std::string cur;
-    bool quoted = false;
-    for (std::size_t k = 0; k < line.size(); ++k) {  // the run's name is quoted, with "" inside
-      const char ch = line[k];
-      if (ch == '"') {
-        if (quoted && k + 1 < line.size() && line[k + 1] == '"') cur += '"', ++k;
-        else quoted = !quoted;
-      } else if (ch == ',' && !quoted) {
-        f.push_back(cur), cur.clear();
-      } else {
-        cur += ch;
-      }
-    }
-    f.push_back(cur);
-    if (f.size() < names.size()) throw Error(dir + "/trade.csv:" + std::to_string(row) + ": a short row");
-    Entry e = entry(f[c_run], f[c_kind]);
-    try {
-      e.cost_s = std::stod(f[c_cost]);
-      e.err.qp_rms = std::stod(f[c_qp]);
-      e.err.Z_rms = std::stod(f[c_z]);
-    } catch (const std::exception&) {
-      throw Error(dir + "/trade.csv:" + std::to_string(row) + ": a cost or an error that is not a number");
-    }
-    if (e.kind == "noise floor") fl = e;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    Entry e = entry(t.text(r, c_run), t.text(r, c_kind));
+    if (e.kind != "reference" && e.kind != "noise floor" && e.kind != "seed" && e.kind != "shear variant" && e.kind != "full variant")
+      t.fail(r, c_kind, "= '" + e.kind.substr(0, 40) + "' is not a kind of run (reference, noise floor, seed, shear variant, full variant)");
+    e.cost_s = t.number(r, c_cost, 1e-9, 1e12);  // a cost is a positive time
+    e.err.qp_rms = t.number(r, c_qp, 0, 1e6);
+    e.err.Z_rms = t.number(r, c_z, 0, 1e6);
+    if (e.kind == "reference") ++references;
+    if (e.kind == "noise floor") fl = e, ++floors;
     if (e.kind == "seed") ++seeds, scatter_qp += e.err.qp_rms, scatter_Z += e.err.Z_rms;
     entries.push_back(e);
   }
+  if (references != 1 || floors != 1)
+    throw Error(path + " holds " + std::to_string(references) + " reference and " + std::to_string(floors) +
+                " noise-floor rows, where a trade writes one of each: not a trade's table");
   if (seeds > 0) scatter_qp /= seeds, scatter_Z /= seeds;
   if (!FrameRecorder::available()) throw Error("this ovallab was built without the renderer (OVALLAB_RENDER=OFF)");
   draw_trade_chart(entries, fl, seeds, scatter_qp, scatter_Z, dir + "/trade.png");
@@ -240,9 +276,12 @@ int trade_plot(const std::string& dir) {
 
 int trade(const TradeOptions& o) {
   Scene base = load_scene(o.scene_path);
-  const int shear = first_shear_stage(base);
+  const int shear = shear_stage_of(base);
   const std::string dir = o.out_dir;
-  fs::create_directories(dir + "/runs");
+  // a new directory: a trade never writes over another one, or over a run
+  if (fs::exists(dir) && (!fs::is_directory(dir) || !fs::is_empty(dir)))
+    throw Error("'" + dir + "' already exists and holds files (an earlier trade, or a run); a trade writes a new "
+                "directory: choose another --out, or remove that one (nothing was written)");
   const auto load = [&](std::vector<std::string> overrides) {
     if (o.threads > 0) overrides.push_back("threads=" + std::to_string(o.threads));
     Scene s = load_scene(o.scene_path, overrides);
@@ -261,6 +300,7 @@ int trade(const TradeOptions& o) {
   if (!o.quiet)
     std::fprintf(stderr, "ovallab trade: %s, %zu variants, the noise floor and %d seeds -> %s\n", base.name.c_str(),
                  variants.size(), o.seeds, dir.c_str());
+  fs::create_directories(dir + "/runs");
 
   std::vector<Entry> entries;
   // the reference: the scene as written; its prepared packing is kept for the shear variants
@@ -274,9 +314,10 @@ int trade(const TradeOptions& o) {
     ref.prep = r.protocol().measure();
     ref.prep_steps = r.sim().step_count();
     ref.stress_error = stress_error(r, r.scene());
-    fs::remove_all(dir + "/prepared");
     r.save(dir + "/prepared");
     run_out(r, shear, ref, o.quiet);
+    ref.cost_steps = ref.prep_steps + ref.steps;
+    ref.cost_particle_steps = static_cast<double>(ref.cost_steps) * static_cast<double>(r.sim().particles().size());
   }
   ref.cost_s = ref.prep_s + ref.shear_s;
   const std::string prepared_dir = dir + "/prepared";
@@ -295,12 +336,16 @@ int trade(const TradeOptions& o) {
     if (perturb) r->sim().mutable_state().sx[0] += 1e-12 / r->sim().cell().H(0, 0);  // 1e-12 m in one grain
     run_out(*r, shear, e, o.quiet);
     e.cost_s = ref.prep_s + e.shear_s;
+    e.cost_steps = ref.prep_steps + e.steps;
+    e.cost_particle_steps = static_cast<double>(e.cost_steps) * static_cast<double>(r->sim().particles().size());
     return e;
   };
   const auto full_run = [&](Entry e, const std::vector<std::string>& overrides) {
     Run r(load(overrides));
     run_out(r, shear, e, o.quiet);
     e.cost_s = e.prep_s + e.shear_s;
+    e.cost_steps = e.prep_steps + e.steps;
+    e.cost_particle_steps = static_cast<double>(e.cost_steps) * static_cast<double>(r.sim().particles().size());
     return e;
   };
   entries.push_back(ref);
@@ -322,11 +367,9 @@ int trade(const TradeOptions& o) {
   double scatter_qp = 0, scatter_Z = 0;
   for (auto& e : entries) {
     if (&e != &entries[0]) e.err = compare_shear(ref.rows, e.rows, shear);
-    std::ofstream(dir + "/runs/" + (e.name == "reference" ? "reference" : e.name) + ".csv") << [&] {
-      std::string csv = series_header() + "\n";
-      for (const auto& r : e.rows) csv += series_line(r) + "\n";
-      return csv;
-    }();
+    std::string csv = series_header() + "\n";
+    for (const auto& r : e.rows) csv += series_line(r) + "\n";
+    write_file_atomic(dir + "/runs/" + file_name(e.name) + ".csv", csv);
   }
   const Entry& fl = entries[1];
   for (const auto& e : entries)
@@ -342,11 +385,11 @@ int trade(const TradeOptions& o) {
   std::ostringstream csv;
   csv << "run,kind,key,value,cost_s,speedup,shear_s,shear_steps,particle_steps_per_s,qp_rms,qp_max,Z_rms,Z_max,"
          "epsv_rms,epsv_max,qp_reversal_max,Z_reversal_max,half_cycles,energy_residual,prep_steps,prep_s,"
-         "prep_void_ratio,prep_Z,prep_Z_mech,prep_stress_error,verdict\n";
+         "prep_void_ratio,prep_Z,prep_Z_mech,prep_stress_error,verdict,steps,particle_steps,shear_s_sd\n";
   csv.precision(6);
   for (const auto& e : entries) {
-    csv << '"' << e.name << "\"," << e.kind << ',' << e.key << ',' << e.value << ',' << e.cost_s << ','
-        << ref.cost_s / e.cost_s << ',' << e.shear_s << ',' << e.steps << ',' << e.rate << ',' << e.err.qp_rms << ','
+    csv << csv_field(e.name) << ',' << csv_field(e.kind) << ',' << csv_field(e.key) << ',' << csv_field(e.value) << ','
+        << e.cost_s << ',' << ref.cost_s / e.cost_s << ',' << e.shear_s << ',' << e.steps << ',' << e.rate << ',' << e.err.qp_rms << ','
         << e.err.qp_max << ',' << e.err.Z_rms << ',' << e.err.Z_max << ',' << e.err.epsv_rms << ',' << e.err.epsv_max << ','
         << e.err.qp_reversal_max << ',' << e.err.Z_reversal_max << ',' << e.err.half_cycles << ',' << e.residual << ',';
     if (e.prepared)
@@ -354,7 +397,7 @@ int trade(const TradeOptions& o) {
           << e.stress_error;
     else
       csv << ",,,,,";
-    csv << ',' << e.verdict << '\n';
+    csv << ',' << csv_field(e.verdict) << ',' << e.cost_steps << ',' << e.cost_particle_steps << ',' << e.shear_sd_s << '\n';
   }
   write_file_atomic(dir + "/trade.csv", csv.str());
 
@@ -366,11 +409,13 @@ int trade(const TradeOptions& o) {
         "floor is the reference run again with 1e-12 m moved in one grain";
   if (o.seeds > 0) md << "; the seed scatter is the mean error of " << o.seeds << " other seeds";
   md << ". Cost: wall time of the whole run on " << (o.threads > 0 ? o.threads : base.threads)
-     << " threads, measured run after run in one process.\n\n"
-     << "| run | cost (s) | speed-up | q/p RMS | Z RMS | eps_v RMS | q/p at reversals | Z at reversals | energy residual "
-        "| prepared e, Z, Z_mech (steps) | verdict |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << " threads, measured run after run in one process, beside the steps and particle-steps it paid for (a shear "
+        "variant's include the reference's preparation).\n\n"
+     << "| run | cost (s) | steps | particle-steps | speed-up | q/p RMS | Z RMS | eps_v RMS | q/p at reversals | Z at reversals "
+        "| energy residual | prepared e, Z, Z_mech (steps) | verdict |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& e : entries) {
-    md << "| " << e.name << " | " << fmt("%.1f", e.cost_s) << " | " << fmt("%.2f", ref.cost_s / e.cost_s) << " | "
+    md << "| " << e.name << " | " << fmt("%.1f", e.cost_s) << " | " << e.cost_steps << " | " << fmt("%.3g", e.cost_particle_steps)
+       << " | " << fmt("%.2f", ref.cost_s / e.cost_s) << " | "
        << (e.kind == "reference" ? "-" : fmt("%.3g", e.err.qp_rms)) << " | "
        << (e.kind == "reference" ? "-" : fmt("%.3g", e.err.Z_rms)) << " | "
        << (e.kind == "reference" ? "-" : fmt("%.3g", e.err.epsv_rms)) << " | "
@@ -398,6 +443,7 @@ int trade(const TradeOptions& o) {
   }
   md << " A variant below the floor changes nothing measurable; one within the seed scatter changes no conclusion "
         "drawn from one sample.\n";
+  md << "\n" << clock_check(ref, fl) << "\n";
   write_file_atomic(dir + "/trade.md", md.str());
 
   if (FrameRecorder::available()) draw_trade_chart(entries, fl, o.seeds, scatter_qp, scatter_Z, dir + "/trade.png");
