@@ -9,6 +9,7 @@
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/fabric_io.h"
 #include "ovallab/protocol/run.h"
+#include "ovallab/protocol/run_files.h"
 #include "ovallab/protocol/shear_measures.h"
 
 namespace py = pybind11;
@@ -91,10 +92,7 @@ std::vector<double> as_vector(const py::array_t<double, py::array::c_style | py:
 
 // the paper's measures of a run's rows, as the sweep summary's columns (None where missing)
 py::dict measures_dict(const Scene& scene, const std::vector<SeriesRow>& rows, int reversals) {
-  int shear = -1;
-  for (std::size_t k = 0; k < scene.stages.size() && shear < 0; ++k)
-    if (scene.stages[k].is<CyclicShearStage>()) shear = static_cast<int>(k);
-  const ShearMeasures m = shear_measures(rows, shear);
+  const ShearMeasures m = shear_measures(rows, first_shear_stage(scene));
   const auto names = shear_measure_columns(reversals);
   const auto values = shear_measure_values(m, reversals);
   py::dict d;
@@ -124,7 +122,8 @@ void bind_fabric(py::module_& m) {
   run.def("shear_measures", [](const Run& r, int reversals) { return measures_dict(r.scene(), r.series(), reversals); },
           py::arg("reversals") = 6, "the paper's measures of the series so far, as the sweep summary's columns");
   m.def("shear_measures", [](const std::string& dir, int reversals) {
-    return measures_dict(load_scene(dir + "/scene.toml"), read_series_file(dir + "/series.csv"), reversals);
+    const RunFiles run = read_run_files(dir);  // the series checked against its scene, as the CLI reads it
+    return measures_dict(run.scene, run.series, reversals);
   }, py::arg("dir"), py::arg("reversals") = 6,
      "the paper's measures of a run directory (the sweep summary's columns): start_* and r<k>_* states (e, Z, Z_mech, "
      "q/p, eps_v, a_c, a_n, a_t, a_l, a_p, ...), r<k>_Z_loss, r<k>_Z_mech_loss, loop_area_cycle_<k>");

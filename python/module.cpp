@@ -10,7 +10,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <toml++/toml.h>
 #include <variant>
@@ -19,6 +18,7 @@
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/csv.h"
 #include "ovallab/protocol/estimate.h"
+#include "ovallab/protocol/fabric_io.h"
 #include "ovallab/protocol/run.h"
 #include "ovallab/protocol/run_files.h"
 #include "ovallab/protocol/schema.h"
@@ -243,8 +243,7 @@ py::dict read_snapshot(const std::string& dir) {
   // finite number), and cell.json as a dict
   if (!std::filesystem::is_directory(dir)) throw Error("'" + dir + "' is not a snapshot directory (snapshots/<step>)");
   const auto csv = [](const std::string& path) {
-    const CsvTable t = read_csv(path, "a snapshot's table written by ovallab run");
-    if (t.cut) throw Error(path + ":" + std::to_string(t.cut_line) + ": a partial row (a snapshot is written whole: damaged)");
+    const CsvTable t = read_snapshot_table(path);
     py::dict d;
     for (std::size_t c = 0; c < t.header.size(); ++c) {
       std::vector<double> col(t.rows.size());
@@ -256,12 +255,10 @@ py::dict read_snapshot(const std::string& dir) {
   py::dict d;
   d["particles"] = csv(dir + "/particles.csv");
   d["contacts"] = csv(dir + "/contacts.csv");
-  const std::string cpath = dir + "/cell.json";
-  std::ifstream cj(cpath);
-  if (!cj) throw Error("'" + dir + "' is not a snapshot: cell.json is missing");
+  read_snapshot_cell(dir);  // checked as the CLI checks it, then given whole
+  std::ifstream cj(dir + "/cell.json");
   std::stringstream ss;
   ss << cj.rdbuf();
-  if (!nlohmann::json::accept(ss.str())) throw Error(cpath + ": not JSON (a damaged snapshot)");
   d["cell"] = py::module_::import("json").attr("loads")(ss.str());
   return d;
 }
@@ -456,15 +453,7 @@ PYBIND11_MODULE(_ovallab, m) {
     d["complete"] = run.complete;
     d["incomplete"] = run.incomplete;
     py::list snaps;
-    if (std::filesystem::is_directory(dir + "/snapshots")) {
-      std::vector<long long> steps;
-      for (const auto& e : std::filesystem::directory_iterator(dir + "/snapshots")) {
-        const std::string n = e.path().filename().string();
-        if (e.is_directory() && !n.empty() && n.find_first_not_of("0123456789") == std::string::npos) steps.push_back(std::stoll(n));
-      }
-      std::sort(steps.begin(), steps.end());
-      for (long long s : steps) snaps.append(dir + "/snapshots/" + std::to_string(s));
-    }
+    for (long long s : snapshot_steps(dir)) snaps.append(dir + "/snapshots/" + std::to_string(s));
     d["snapshots"] = snaps;
     return d;
   }, py::arg("dir"), "a run directory: its resolved scene, its series (checked against the scene), whether it is complete "

@@ -10,6 +10,7 @@
 #include "ovallab/protocol/estimate.h"
 #include "ovallab/protocol/fabric_io.h"
 #include "ovallab/protocol/protocol.h"
+#include "ovallab/protocol/run_files.h"
 
 namespace ovallab::cli {
 
@@ -31,17 +32,13 @@ void print_network(const char* name, const NetworkFabric& n) {
 
 // the last state of a run directory: its last series row and the fabric of its last snapshot
 int info_run(const std::string& dir) {
-  namespace fs = std::filesystem;
-  const Scene scene = load_scene(dir + "/scene.toml");
-  const auto rows = read_series_file(dir + "/series.csv");
-  long long last = -1;
-  if (fs::is_directory(dir + "/snapshots"))
-    for (const auto& e : fs::directory_iterator(dir + "/snapshots")) {
-      const std::string n = e.path().filename().string();
-      if (e.is_directory() && !n.empty() && n.find_first_not_of("0123456789") == std::string::npos)
-        last = std::max(last, std::stoll(n));
-    }
-  std::printf("# run %s: %s, %zu grains\n", dir.c_str(), scene.name.c_str(), build_sample(scene).particles.size());
+  const RunFiles run = read_run_files(dir);
+  const Scene& scene = run.scene;
+  const auto& rows = run.series;
+  const std::vector<long long> steps = snapshot_steps(dir);
+  const long long last = steps.empty() ? -1 : steps.back();
+  std::printf("# run %s: %s, %zu grains%s\n", dir.c_str(), scene.name.c_str(), build_sample(scene).particles.size(),
+              run.complete ? "" : (" (incomplete: " + run.incomplete + ")").c_str());
   if (!rows.empty()) {
     const SeriesRow& r = rows.back();
     std::printf("last row        step %lld, stage %d, cycle %d %s\n", static_cast<long long>(r.step), r.stage + 1, r.cycle,

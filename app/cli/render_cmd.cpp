@@ -40,14 +40,8 @@ int render_snapshots(const std::string& run_dir, const FrameSettings& settings, 
   namespace fs = std::filesystem;
   const fs::path snaps = fs::path(run_dir) / "snapshots";
   if (!fs::is_directory(snaps)) throw Error("'" + run_dir + "' has no snapshots/ directory: is it an ovallab run?");
-  std::vector<long long> steps;
-  for (const auto& d : fs::directory_iterator(snaps)) {
-    const std::string n = d.path().filename().string();
-    if (d.is_directory() && !n.empty() && n.find_first_not_of("0123456789") == std::string::npos)
-      steps.push_back(std::stoll(n));
-  }
+  const std::vector<long long> steps = snapshot_steps(run_dir);
   if (steps.empty()) throw Error("'" + snaps.string() + "' holds no snapshots yet");
-  std::sort(steps.begin(), steps.end());
   FrameSettings s = settings;
   s.width += s.width % 2;  // even sizes for ffmpeg's yuv420p
   s.height += s.height % 2;
@@ -111,23 +105,6 @@ int compare(const std::string& a, const std::string& b) {
                   r == &ra ? "A" : "B", r->dir.c_str(), r->incomplete.c_str());
   return 0;
 }
-
-namespace {
-
-std::vector<long long> snapshot_steps(const std::string& run_dir) {
-  namespace fs = std::filesystem;
-  std::vector<long long> steps;
-  if (fs::is_directory(run_dir + "/snapshots"))
-    for (const auto& d : fs::directory_iterator(run_dir + "/snapshots")) {
-      const std::string n = d.path().filename().string();
-      if (d.is_directory() && !n.empty() && n.find_first_not_of("0123456789") == std::string::npos)
-        steps.push_back(std::stoll(n));
-    }
-  std::sort(steps.begin(), steps.end());
-  return steps;
-}
-
-}  // namespace
 
 int rose_figure(const std::vector<std::string>& run_dirs, const std::vector<std::string>& labels,
                 const std::vector<std::string>& at, const std::string& out, int width, int height) {

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "ovallab/engine/error.h"
@@ -149,27 +148,18 @@ render::Frame frame_from_simulation(const Simulation& sim, const Protocol& proto
 render::Frame frame_from_snapshot(const std::string& dir, const std::vector<render::SeriesPoint>& series,
                                   const std::string& title) {
   render::Frame f;
-  const std::string cpath = dir + "/cell.json";
-  std::ifstream cj(cpath);
-  if (!cj) throw Error("'" + dir + "' is not a snapshot: cell.json is missing");
-  try {
-    const nlohmann::json cell = nlohmann::json::parse(cj);
-    f.cell[0] = cell.at("H_m").at(0).at(0);
-    f.cell[1] = cell.at("H_m").at(1).at(0);
-    f.cell[2] = cell.at("H_m").at(0).at(1);
-    f.cell[3] = cell.at("H_m").at(1).at(1);
-    f.step = cell.at("step");
-    f.time_s = cell.at("time_s");
-    f.stage_name = cell.at("stage");
-    f.phase = cell.at("phase");
-    f.cycle = cell.at("cycle");
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(cpath + ": not a snapshot's cell.json (" + e.what() + ")");
-  }
-  if (!(f.cell[0] * f.cell[3] - f.cell[1] * f.cell[2] > 0)) throw Error(cpath + ": the cell matrix H_m is degenerate");
+  const SnapshotCell cell = read_snapshot_cell(dir);
+  f.cell[0] = cell.H(0, 0);
+  f.cell[1] = cell.H(1, 0);
+  f.cell[2] = cell.H(0, 1);
+  f.cell[3] = cell.H(1, 1);
+  f.step = cell.step;
+  f.time_s = cell.time_s;
+  f.stage_name = cell.stage;
+  f.phase = cell.phase;
+  f.cycle = cell.cycle;
   f.title = title;
-  const CsvTable p = read_csv(dir + "/particles.csv", "a snapshot's grains written by ovallab run");
-  if (p.cut) throw Error(p.path + ":" + std::to_string(p.cut_line) + ": a partial row (a snapshot is written whole: damaged)");
+  const CsvTable p = read_snapshot_table(dir + "/particles.csv");
   const std::size_t x = p.col("x"), y = p.col("y"), th = p.col("theta"), a = p.col("a"), b = p.col("b"), r = p.col("r_end"),
             nc = p.col("n_contacts"), w = p.col("omega"), vx = p.col("vx"), vy = p.col("vy");
   for (std::size_t k = 0; k < p.rows.size(); ++k) {
@@ -193,18 +183,17 @@ render::Frame frame_from_snapshot(const std::string& dir, const std::vector<rend
     v.vy_fluct = p.number(k, vy);
     f.particles.push_back(v);
   }
-  const CsvTable c = read_csv(dir + "/contacts.csv", "a snapshot's contacts written by ovallab run");
-  if (c.cut) throw Error(c.path + ":" + std::to_string(c.cut_line) + ": a partial row (a snapshot is written whole: damaged)");
+  const CsvTable c = read_snapshot_table(dir + "/contacts.csv");
   const std::size_t ci = c.col("i"), cjj = c.col("j"), ix = c.col("image_x"), iy = c.col("image_y"), fn = c.col("fn"),
             ft = c.col("ft"), sl = c.col("sliding");
-  const std::int64_t last = static_cast<std::int64_t>(f.particles.size()) - 1;
   for (std::size_t k = 0; k < c.rows.size(); ++k) {
     render::ContactView v;
-    v.i = static_cast<int>(c.integer(k, ci, 0, last));
-    v.j = static_cast<int>(c.integer(k, cjj, 0, last));
+    v.i = static_cast<int>(snapshot_grain(c, k, ci, p));
+    v.j = static_cast<int>(snapshot_grain(c, k, cjj, p));
     const auto& pi = f.particles[static_cast<std::size_t>(v.i)];
     const auto& pj = f.particles[static_cast<std::size_t>(v.j)];
-    const double kx = static_cast<double>(c.integer(k, ix, -8, 8)), ky = static_cast<double>(c.integer(k, iy, -8, 8));
+    const double kx = static_cast<double>(c.integer(k, ix, -kSnapshotMaxImage, kSnapshotMaxImage)),
+                 ky = static_cast<double>(c.integer(k, iy, -kSnapshotMaxImage, kSnapshotMaxImage));
     v.xi = pi.x;
     v.yi = pi.y;
     v.lx = pj.x + f.cell[0] * kx + f.cell[2] * ky - pi.x;

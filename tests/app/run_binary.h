@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-namespace ovallab::testing {
+namespace ovallab::test {
 
 inline std::string bin() {
   const char* other = std::getenv("OVALLAB_TEST_BIN");
@@ -37,4 +37,4 @@ inline std::string sq(const std::string& w) {
   return o + "'";
 }
 
-}  // namespace ovallab::testing
+}  // namespace ovallab::test

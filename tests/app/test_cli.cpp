@@ -13,40 +13,18 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
-#include "../common/scratch.h"
+#include "../common/test_files.h"
+#include "run_binary.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using namespace ovallab::test;
 
 int sh(const std::string& cmd) {
   const int rc = std::system((cmd + " > /dev/null 2>&1").c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
-
-// exit code (-1 for a signal, a crash) and everything printed
-struct Output {
-  int code;
-  std::string text;
-};
-Output capture(const std::string& cmd) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::string text;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) text += buf;
-  const int rc = pclose(p);
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, text};
-}
-
-std::string bin() { return OVALLAB_BIN; }
-std::string tiny() { return std::string(OVALLAB_TESTDATA) + "/tiny.toml"; }
 
 fs::path fresh(const std::string& name) {
   return ovallab::test::scratch("cli_" + name);

@@ -1,31 +1,17 @@
 // The fabric from the command line: ovallab info of a run directory, the rose and fabric
 // figures of its snapshots, and their mistakes named.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <string>
+
+#include "run_binary.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Output {
-  int code;
-  std::string text;
-};
-Output capture(const std::string& cmd) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::string text;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) text += buf;
-  const int rc = pclose(p);
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, text};
-}
-
-std::string bin() { return OVALLAB_BIN; }
+using namespace ovallab::test;
 
 const fs::path& tiny_run() {
   static const fs::path d = [] {

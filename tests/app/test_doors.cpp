@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <sstream>
 
 #include "../common/test_files.h"
 #include "run_binary.h"
@@ -15,7 +16,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using namespace ovallab::testing;
+using namespace ovallab::test;
 
 std::string q(const fs::path& p) { return sq(p.string()); }
 Output ovallab(const std::string& args) { return capture(bin() + " " + args); }
@@ -354,6 +355,94 @@ TEST(Doors, ResumeRefusesAFlippedStepField) {
   EXPECT_NE(o.text.find("checkpoint.bin is damaged"), std::string::npos) << o.text;
 }
 
+// The fabric readers (issue 18's info RUN_DIR, figure --kind rose and fabric, over a snapshot's
+// cell.json, contacts.csv and particles.csv and the series' fabric columns) are doors too:
+// before, info and the roses read a degenerate cell, a normal of length 2, an image shift of
+// 0.5 and a grain of size -1, and every command read a_c = -0.5, a direction of 200 deg and a
+// strong fraction of 1.5; a snapshot directory named by 20 digits stopped info with "stoll".
+// Now each is refused naming the file, the line and the column.
+TEST(Doors, FabricReadersRefuseDamagedSnapshotsAndSeries) {
+  const fs::path d = copy_of_finished("fabric_files");
+  std::vector<fs::path> snaps;
+  for (const auto& e : fs::directory_iterator(d / "snapshots")) snaps.push_back(e.path());
+  ASSERT_FALSE(snaps.empty());
+  // a copy of each snapshot's file with one edit, the same in every snapshot
+  const auto in_every_snapshot = [&](const std::string& file, const std::function<std::string(std::string)>& edit) {
+    for (const auto& s : snaps) spit(s / file, edit(slurp(finished_run() / "snapshots" / s.filename() / file)));
+  };
+  const auto cell_of_row1 = [](std::string text, int column, const std::string& v) {  // row 1 of a table, column from 0
+    std::size_t at = text.find('\n') + 1;
+    for (int c = 0; c < column; ++c) at = text.find(',', at) + 1;
+    return text.replace(at, text.find_first_of(",\n", at) - at, v);
+  };
+  const auto restore = [&] {
+    fs::remove_all(d / "snapshots");
+    fs::copy(finished_run() / "snapshots", d / "snapshots", fs::copy_options::recursive);
+    fs::copy_file(finished_run() / "series.csv", d / "series.csv", fs::copy_options::overwrite_existing);
+  };
+  const std::string info = "info " + q(d), rose = "figure " + q(d) + " --kind rose --out " + q(d / "r.png");
+  const std::string fabric = "figure " + q(d) + " --kind fabric --out " + q(d / "f.png");
+  struct Case {
+    std::function<void()> damage;
+    std::string want;
+    std::vector<std::string> commands;
+  };
+  const auto h_degenerate = [](std::string t) {
+    const std::size_t at = t.find("\"H_m\"");
+    return t.replace(at, t.find("],", t.find("]", t.find("]", at) + 1)) + 1 - at, "\"H_m\": [[1, 0], [0, 0]]");
+  };
+  std::vector<Case> cases = {
+      {[&] { in_every_snapshot("cell.json", h_degenerate); }, "cell.json: key 'H_m' is a degenerate cell", {info, rose}},
+      {[&] { in_every_snapshot("cell.json", [](std::string t) { return t.substr(0, t.size() / 2); }); }, "cell.json: not JSON", {info, rose}},
+      {[&] { in_every_snapshot("contacts.csv", [&](std::string t) { return cell_of_row1(t, 6, "2"); }); },
+       "contacts.csv:2: column 'nx' and ny are not a unit normal", {info, rose}},
+      {[&] { in_every_snapshot("contacts.csv", [&](std::string t) { return cell_of_row1(t, 2, "0.5"); }); },
+       "contacts.csv:2: column 'image_x' = '0.5' is not a whole number in -8 .. 8", {info, rose}},
+      {[&] { in_every_snapshot("contacts.csv", [&](std::string t) { return cell_of_row1(t, 0, "72"); }); },
+       "contacts.csv:2: column 'i' = 72 names no grain", {info, rose}},
+      {[&] { in_every_snapshot("particles.csv", [&](std::string t) { return cell_of_row1(t, 4, "-1"); }); },
+       "particles.csv:2: column 'a' = -1 is out of range", {info, rose}},
+      {[&] { fs::create_directories(d / "snapshots/99999999999999999999"); }, "is no snapshot ovallab writes", {info, rose}},
+  };
+  // the series' fabric columns, for every command that reads them
+  const std::string series = slurp(finished_run() / "series.csv");
+  const auto column_of = [&](const std::string& name) {
+    std::stringstream header(series.substr(0, series.find('\n')));
+    int k = 0;
+    for (std::string c; std::getline(header, c, ',') && c != name;) ++k;
+    return k;
+  };
+  const auto series_row5 = [&](const std::string& name, const std::string& v) {
+    std::string s = series;
+    std::size_t at = 0;
+    for (int k = 0; k < 5; ++k) at = s.find('\n', at) + 1;
+    for (int c = 0; c < column_of(name); ++c) at = s.find(',', at) + 1;
+    spit(d / "series.csv", s.replace(at, s.find_first_of(",\n", at) - at, v));
+  };
+  const std::vector<std::string> all = {info, rose, fabric, "compare " + q(finished_run()) + " " + q(d)};
+  cases.push_back({[&] { series_row5("a_c", "-0.5"); }, "series.csv:6: column 'a_c' = -0.5 is out of range; allowed >= 0", all});
+  cases.push_back({[&] { series_row5("theta_n_strong_deg", "200"); },
+                         "series.csv:6: column 'theta_n_strong_deg' = 200 is out of range; allowed 0 .. 180", all});
+  cases.push_back({[&] { series_row5("strong_fraction", "1.5"); },
+                         "series.csv:6: column 'strong_fraction' = 1.5 is out of range; allowed 0 .. 1", all});
+  for (const Case& c : cases) {
+    restore();
+    c.damage();
+    for (const std::string& cmd : c.commands) {
+      if (cmd.rfind("figure", 0) == 0 && !OVALLAB_HAS_RENDER) continue;
+      const Output o = ovallab(cmd);
+      EXPECT_EQ(o.code, 1) << cmd << "\n" << c.want << "\n" << o.text;
+      EXPECT_NE(o.text.find(c.want), std::string::npos) << cmd << ": " << o.text;
+      EXPECT_FALSE(fs::exists(d / "r.png") || fs::exists(d / "f.png")) << cmd << " drew from a file it refused";
+    }
+  }
+  // the undamaged run reads back whole
+  restore();
+  const Output o = ovallab(info);
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("fabric of the last snapshot"), std::string::npos) << o.text;
+}
+
 // --- every door -----------------------------------------------------------------------------
 
 // every file under a directory with its content
@@ -413,6 +502,9 @@ TEST(Doors, NothingWrittenOutsideTheDirectoryAskedForAndNoFinishedRunOverwritten
       {"render ../run --width 64 --height 48", "run/rendered", false},
       {"trade-plot ../trade", "trade/trade.png", false},
       {"info " + tiny(), "", false},
+      {"info ../run", "", false},
+      {"figure ../run --kind rose --out ../rose.png --width 64 --height 48", "rose.png", false},
+      {"figure ../run --kind fabric --out ../fabric.png --width 64 --height 48", "fabric.png", false},
       {"keys", "", false},
       {"trade " + tiny() + " --vary stage.2.strain_increment=2e-6 --out ../trade3 --quiet", "trade3", false},
   };

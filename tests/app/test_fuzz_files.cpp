@@ -6,6 +6,7 @@
 // printed: mutations, refused, accepted.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 #include <random>
@@ -17,7 +18,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using namespace ovallab::testing;
+using namespace ovallab::test;
 
 fs::path fresh(const std::string& name) { return scratch_dir("fuzz", name); }
 
@@ -153,15 +154,20 @@ TEST(FuzzFiles, SeriesForCompareAndFigure) {
   const std::string good = slurp(finished_run() / "series.csv");
   std::mt19937_64 rng(17);
   Counts compare, figure;
-  for (int trial = 0; trial < 220; ++trial) {
+  Counts info;
+  for (int trial = 0; trial < 300; ++trial) {
     const Mutation m = mutate_table(good, rng, series_numeric);
     spit(d / "series.csv", m.text);
-    const std::string cmd = trial % 4 == 3 ? "figure" : "compare";
+    const std::string cmd = trial % 4 == 3 ? "figure" : trial % 4 == 2 ? "info" : "compare";
     const std::string args = cmd == "figure" ? " figure " + d.string() + " --out " + (d / "f.png").string() + " --width 64 --height 48"
+                             : cmd == "info" ? " info " + d.string()
                                              : " compare " + finished_run().string() + " " + d.string();
     const Output o = capture(bin() + args);
-    judge(o, m, "series.csv", cmd, cmd == "figure" ? figure : compare, [&] {
-      if (cmd == "compare") {
+    judge(o, m, "series.csv", cmd, cmd == "figure" ? figure : cmd == "info" ? info : compare, [&] {
+      if (cmd == "info") {
+        EXPECT_NE(o.text.find("fabric of the last snapshot"), std::string::npos) << o.text;
+        EXPECT_EQ(o.text.find("nan"), std::string::npos) << m.what << ": " << o.text;
+      } else if (cmd == "compare") {
         EXPECT_NE(o.text.find("RMS"), std::string::npos) << o.text;
         EXPECT_EQ(o.text.find("nan"), std::string::npos) << m.what << ": " << o.text;
         EXPECT_EQ(o.text.find("inf"), std::string::npos) << m.what << ": " << o.text;
@@ -173,8 +179,105 @@ TEST(FuzzFiles, SeriesForCompareAndFigure) {
   }
   std::printf("series.csv for compare: %d mutations, %d refused, %d accepted\n", compare.mutations, compare.refused, compare.accepted);
   std::printf("series.csv for figure: %d mutations, %d refused, %d accepted\n", figure.mutations, figure.refused, figure.accepted);
+  std::printf("series.csv for info: %d mutations, %d refused, %d accepted\n", info.mutations, info.refused, info.accepted);
   EXPECT_GT(compare.refused, 60);
   EXPECT_GT(compare.accepted, 10);
+}
+
+// a snapshot's files as info RUN_DIR and figure --kind rose read them (issue 18's fabric
+// readers): contacts.csv, particles.csv and cell.json of the run's last snapshot
+const fs::path& last_snapshot_of(const fs::path& run) {
+  static const fs::path s = [&] {
+    fs::path last;
+    for (const auto& e : fs::directory_iterator(run / "snapshots"))
+      if (last.empty() || std::stoll(e.path().filename().string()) > std::stoll(last.filename().string())) last = e.path();
+    return last;
+  }();
+  return s;
+}
+
+// cell.json: a value replaced by one of another type or range, a line deleted, bytes damaged.
+// The keys the readers take (H_m, step, time_s, stage, phase, cycle) refuse every value that
+// is not theirs; the others (material, stress) are not read.
+Mutation mutate_cell(const std::string& base, std::mt19937_64& rng) {
+  static const char* tokens[] = {"-1", "1.5", "\"x\"", "null", "true", "[]", "0", "nan", "18446744073709551616", "1e300", "2"};
+  std::vector<std::string> lines = lines_of(base);
+  Mutation m;
+  const std::size_t at = 1 + rng() % (lines.size() - 2);
+  std::string& line = lines[at];
+  const std::size_t colon = line.find("\": ");
+  const std::size_t open = line.find_first_not_of(' ');
+  // the key of the line; an H_m entry is a number on its own line, before the line "  ],"
+  std::string key = colon != std::string::npos ? line.substr(open + 1, colon - open - 1) : "";
+  const auto h_end = std::find(lines.begin(), lines.end(), "  ],") - lines.begin();
+  if (colon == std::string::npos && static_cast<std::ptrdiff_t>(at) < h_end && line.find_first_of("[]") == std::string::npos)
+    key = "H_m";
+  const bool value_line = !key.empty() && line.back() != '{' && line.back() != '[';
+  switch (value_line ? rng() % 4 : 3) {
+    case 0:
+    case 1: {
+      const std::string t = tokens[rng() % (sizeof tokens / sizeof *tokens)];
+      const bool comma = line.back() == ',';
+      line = (colon != std::string::npos ? line.substr(0, colon + 3) : line.substr(0, open)) + t + (comma ? "," : "");
+      m.what = key + " = " + t;
+      const bool whole = key == "step" || key == "cycle", number = key == "H_m" || key == "time_s", text = key == "stage" || key == "phase";
+      m.unreadable = t == "nan" ||  // not JSON
+                     (whole && t != "0" && t != "2") || (number && (t == "\"x\"" || t == "null" || t == "true" || t == "[]")) ||
+                     (key == "time_s" && t == "-1") || (text && t != "\"x\"") || (key == "phase" && t == "\"x\"");
+      m.text = join(lines);
+      break;
+    }
+    case 2:
+      m.what = "line " + std::to_string(at + 1) + " deleted";
+      lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(at));
+      m.text = join(lines);
+      break;
+    default: {
+      m.text = join(lines);
+      for (int k = 0, n = 1 + static_cast<int>(rng() % 3); k < n; ++k) {
+        const std::size_t p = rng() % m.text.size();
+        if (rng() % 2) m.text.erase(p, 1 + rng() % 4);
+        else m.text.insert(p, 1, "{}[],:\"0-e. x"[rng() % 13]);
+      }
+      m.what = "bytes";
+    }
+  }
+  return m;
+}
+
+TEST(FuzzFiles, SnapshotFilesForInfoAndRose) {
+  const fs::path d = fresh("snapshot") / "run";
+  fs::copy(finished_run(), d, fs::copy_options::recursive);
+  const fs::path snap = d / "snapshots" / last_snapshot_of(finished_run()).filename();
+  std::mt19937_64 rng(18);
+  for (const std::string file : {"contacts.csv", "particles.csv", "cell.json"}) {
+    const std::string good = slurp(snap / file);
+    Counts info, rose;
+    for (int trial = 0; trial < 120; ++trial) {
+      const Mutation m = file == "cell.json" ? mutate_cell(good, rng) : mutate_table(good, rng, [](const std::string&) { return true; });
+      spit(snap / file, m.text);
+      // the last snapshot is the end of the shear's one cycle: its second reversal
+      const bool draw = trial % 4 == 3 && OVALLAB_HAS_RENDER;
+      const std::string args = draw ? " figure " + d.string() + " --kind rose --at 2 --width 64 --height 48 --out " + (d / "r.png").string()
+                                    : " info " + d.string();
+      const Output o = capture(bin() + args);
+      judge(o, m, file, draw ? "figure --kind rose" : "info", draw ? rose : info, [&] {
+        if (draw) {
+          EXPECT_TRUE(fs::exists(d / "r.png")) << o.text;
+        } else {
+          EXPECT_NE(o.text.find("fabric of the last snapshot"), std::string::npos) << o.text;
+          EXPECT_EQ(o.text.find("nan"), std::string::npos) << m.what << ": " << o.text;
+        }
+      });
+      fs::remove(d / "r.png");
+    }
+    spit(snap / file, good);
+    std::printf("%s for info: %d mutations, %d refused, %d accepted\n", file.c_str(), info.mutations, info.refused, info.accepted);
+    std::printf("%s for figure --kind rose: %d mutations, %d refused, %d accepted\n", file.c_str(), rose.mutations, rose.refused,
+                rose.accepted);
+    EXPECT_GT(info.refused, 20) << file;
+    EXPECT_GT(info.accepted, 5) << file;
+  }
 }
 
 bool trade_numeric(const std::string& column) { return column == "cost_s" || column == "qp_rms" || column == "Z_rms"; }

@@ -5,6 +5,7 @@ exception, never a crash."""
 import math
 import os
 import random
+import re
 import shutil
 import signal
 import subprocess
@@ -127,6 +128,49 @@ def test_bad_input_raises_ovallab_error(tmp_path, finished):
     d = ovallab.read_run(str(run))
     assert not d["complete"] and "partial row" in d["incomplete"]
     assert ovallab.read_run(str(finished))["complete"]
+
+
+def test_fabric_readers_are_the_checked_ones(tmp_path, finished):
+    # the fabric readers (a snapshot's cell.json, contacts.csv, particles.csv and the series'
+    # fabric columns) refuse what the CLI refuses, naming the file and line; before, a
+    # degenerate cell, a normal of length 2, an image shift of 0.5 and a_c = -1 were read
+    snaps = sorted(os.listdir(finished / "snapshots"), key=int)
+    good = finished / "snapshots" / snaps[-1]
+    assert ovallab.snapshot_fabric(str(good))["all"]["contacts"] > 0
+    cell = (good / "cell.json").read_text()
+    contacts = (good / "contacts.csv").read_text().split("\n")
+
+    def contact_cell(column, value):
+        cells = contacts[1].split(",")
+        cells[column] = value
+        return "\n".join([contacts[0], ",".join(cells)] + contacts[2:])
+
+    cases = [
+        ("cell.json", re.sub(r'"H_m": \[[^]]*\][^]]*\][^]]*\]', '"H_m": [[1, 0], [0, 0]]', cell, flags=re.S),
+         r"cell.json: key 'H_m' is a degenerate cell"),
+        ("cell.json", cell.replace('"step"', '"stepp"'), r"cell.json: key 'step' is missing"),
+        ("contacts.csv", contact_cell(6, "2"), r"contacts.csv:2: column 'nx' and ny are not a unit normal"),
+        ("contacts.csv", contact_cell(2, "0.5"), r"contacts.csv:2: column 'image_x' = '0.5' is not a whole number"),
+    ]
+    for name, text, want in cases:
+        snap = tmp_path / ("snap_" + str(len(os.listdir(tmp_path))))
+        shutil.copytree(good, snap)
+        (snap / name).write_text(text)
+        for read in (ovallab.snapshot_fabric, ovallab.snapshot_rose, ovallab.read_snapshot):
+            if read is ovallab.read_snapshot and name != "cell.json":
+                continue  # read_snapshot gives the tables as they are: only their cells are checked
+            with pytest.raises(ovallab.Error, match=want):
+                read(str(snap))
+    run = tmp_path / "run"
+    shutil.copytree(finished, run)
+    lines = (finished / "series.csv").read_text().split("\n")
+    column = lines[0].split(",").index("a_c")
+    cells = lines[5].split(",")
+    cells[column] = "-1"
+    lines[5] = ",".join(cells)
+    (run / "series.csv").write_text("\n".join(lines))
+    with pytest.raises(ovallab.Error, match=r"series.csv:6: column 'a_c' = -1 is out of range; allowed >= 0"):
+        ovallab.shear_measures(str(run))
 
 
 # --- the fuzz of scene dicts ---------------------------------------------------------------

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "ovallab/engine/error.h"
@@ -81,7 +82,9 @@ double CsvTable::number(std::size_t r, std::size_t c, double lo, double hi) cons
   const double v = number(r, c);
   if (!(v >= lo && v <= hi)) {
     std::ostringstream m;
-    m << "= " << v << " is out of range; allowed " << lo << " .. " << hi;
+    m << "= " << v << " is out of range; allowed ";
+    if (hi == std::numeric_limits<double>::max()) m << ">= " << lo;
+    else m << lo << " .. " << hi;
     fail(r, c, m.str());
   }
   return v;

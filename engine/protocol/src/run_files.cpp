@@ -1,5 +1,7 @@
 #include "ovallab/protocol/run_files.h"
 
+#include <algorithm>
+#include <charconv>
 #include <filesystem>
 
 #include "ovallab/engine/error.h"
@@ -11,6 +13,23 @@ int first_shear_stage(const Scene& scene) {
   for (std::size_t k = 0; k < scene.stages.size(); ++k)
     if (scene.stages[k].is<CyclicShearStage>()) return static_cast<int>(k);
   return -1;
+}
+
+std::vector<long long> snapshot_steps(const std::string& run_dir) {
+  namespace fs = std::filesystem;
+  std::vector<long long> steps;
+  if (!fs::is_directory(run_dir + "/snapshots")) return steps;
+  for (const auto& e : fs::directory_iterator(run_dir + "/snapshots")) {
+    const std::string n = e.path().filename().string();
+    if (!e.is_directory() || n.empty() || n.find_first_not_of("0123456789") != std::string::npos) continue;
+    long long step = 0;
+    const auto res = std::from_chars(n.data(), n.data() + n.size(), step);
+    if (res.ec != std::errc() || res.ptr != n.data() + n.size())
+      throw Error("'" + e.path().string() + "' is no snapshot ovallab writes: its name is no step (past 64 bits); move it away");
+    steps.push_back(step);
+  }
+  std::sort(steps.begin(), steps.end());
+  return steps;
 }
 
 RunFiles read_run_files(const std::string& dir) {

@@ -15,6 +15,7 @@ namespace ovallab {
 
 const std::vector<SeriesColumn>& series_table() {
   using R = SeriesRow;
+  constexpr double kBig = std::numeric_limits<double>::max();
   static const std::vector<SeriesColumn> t = {
       {"step", "%lld", &R::step},
       {"time_s", "%.9g", &R::time_s},
@@ -48,33 +49,33 @@ const std::vector<SeriesColumn>& series_table() {
       {"global_damping_J", "%.10g", &R::global_damping_J},
       {"energy_residual", "%.6g", &R::energy_residual},
       // the fabric, appended: the columns before it keep their place
-      {"a_c", "%.6g", &R::a_c},
-      {"theta_c_deg", "%.5g", &R::theta_c_deg},
-      {"a_n", "%.6g", &R::a_n},
-      {"theta_n_deg", "%.5g", &R::theta_n_deg},
-      {"a_t", "%.6g", &R::a_t},
-      {"theta_t_deg", "%.5g", &R::theta_t_deg},
-      {"a_l", "%.6g", &R::a_l},
-      {"theta_l_deg", "%.5g", &R::theta_l_deg},
-      {"a_p", "%.6g", &R::a_p},
-      {"theta_p_deg", "%.5g", &R::theta_p_deg},
-      {"strong_fraction", "%.6g", &R::strong_fraction},
-      {"a_c_strong", "%.6g", &R::a_c_strong},
-      {"theta_c_strong_deg", "%.5g", &R::theta_c_strong_deg},
-      {"a_n_strong", "%.6g", &R::a_n_strong},
-      {"theta_n_strong_deg", "%.5g", &R::theta_n_strong_deg},
-      {"a_t_strong", "%.6g", &R::a_t_strong},
-      {"theta_t_strong_deg", "%.5g", &R::theta_t_strong_deg},
-      {"a_l_strong", "%.6g", &R::a_l_strong},
-      {"theta_l_strong_deg", "%.5g", &R::theta_l_strong_deg},
-      {"a_c_weak", "%.6g", &R::a_c_weak},
-      {"theta_c_weak_deg", "%.5g", &R::theta_c_weak_deg},
-      {"a_n_weak", "%.6g", &R::a_n_weak},
-      {"theta_n_weak_deg", "%.5g", &R::theta_n_weak_deg},
-      {"a_t_weak", "%.6g", &R::a_t_weak},
-      {"theta_t_weak_deg", "%.5g", &R::theta_t_weak_deg},
-      {"a_l_weak", "%.6g", &R::a_l_weak},
-      {"theta_l_weak_deg", "%.5g", &R::theta_l_weak_deg},
+      {"a_c", "%.6g", &R::a_c, 0, kBig},
+      {"theta_c_deg", "%.5g", &R::theta_c_deg, 0, 180},
+      {"a_n", "%.6g", &R::a_n, 0, kBig},
+      {"theta_n_deg", "%.5g", &R::theta_n_deg, 0, 180},
+      {"a_t", "%.6g", &R::a_t, 0, kBig},
+      {"theta_t_deg", "%.5g", &R::theta_t_deg, 0, 180},
+      {"a_l", "%.6g", &R::a_l, 0, kBig},
+      {"theta_l_deg", "%.5g", &R::theta_l_deg, 0, 180},
+      {"a_p", "%.6g", &R::a_p, 0, kBig},
+      {"theta_p_deg", "%.5g", &R::theta_p_deg, 0, 180},
+      {"strong_fraction", "%.6g", &R::strong_fraction, 0, 1},
+      {"a_c_strong", "%.6g", &R::a_c_strong, 0, kBig},
+      {"theta_c_strong_deg", "%.5g", &R::theta_c_strong_deg, 0, 180},
+      {"a_n_strong", "%.6g", &R::a_n_strong, 0, kBig},
+      {"theta_n_strong_deg", "%.5g", &R::theta_n_strong_deg, 0, 180},
+      {"a_t_strong", "%.6g", &R::a_t_strong, 0, kBig},
+      {"theta_t_strong_deg", "%.5g", &R::theta_t_strong_deg, 0, 180},
+      {"a_l_strong", "%.6g", &R::a_l_strong, 0, kBig},
+      {"theta_l_strong_deg", "%.5g", &R::theta_l_strong_deg, 0, 180},
+      {"a_c_weak", "%.6g", &R::a_c_weak, 0, kBig},
+      {"theta_c_weak_deg", "%.5g", &R::theta_c_weak_deg, 0, 180},
+      {"a_n_weak", "%.6g", &R::a_n_weak, 0, kBig},
+      {"theta_n_weak_deg", "%.5g", &R::theta_n_weak_deg, 0, 180},
+      {"a_t_weak", "%.6g", &R::a_t_weak, 0, kBig},
+      {"theta_t_weak_deg", "%.5g", &R::theta_t_weak_deg, 0, 180},
+      {"a_l_weak", "%.6g", &R::a_l_weak, 0, kBig},
+      {"theta_l_weak_deg", "%.5g", &R::theta_l_weak_deg, 0, 180},
   };
   return t;
 }
@@ -178,7 +179,7 @@ SeriesFile parse_series(const std::string& text, const std::string& path, const 
               if (!v.empty() && v != "loading" && v != "unloading")
                 t.fail(r, c, "= '" + v.substr(0, 40) + "' is not a phase (loading, unloading, or empty outside a cyclic stage)");
             } else if constexpr (std::is_same_v<T, double>) {
-              v = t.number(r, c);
+              v = t.number(r, c, table[c].lo, table[c].hi);
             } else if constexpr (std::is_same_v<T, int>) {
               v = static_cast<int>(t.integer(r, c, 0, kIntMax));
             } else {

@@ -23,6 +23,10 @@ struct RunFiles {
 // ovallab::Error naming the file (and line) that cannot be read.
 RunFiles read_run_files(const std::string& dir);
 
+// the steps of a run directory's snapshots (snapshots/<step>/), ascending; none when it has no
+// snapshots/. A directory named by digits that are no step (past 64 bits) is refused by name.
+std::vector<long long> snapshot_steps(const std::string& run_dir);
+
 // the index of the scene's first cyclic shear stage, or -1
 int first_shear_stage(const Scene& scene);
 

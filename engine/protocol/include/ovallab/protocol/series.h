@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <variant>
 #include <vector>
@@ -44,6 +45,9 @@ struct SeriesColumn {
   const char* name;
   const char* format;  // printf format of the value
   std::variant<std::int64_t SeriesRow::*, int SeriesRow::*, double SeriesRow::*, std::string SeriesRow::*> member;
+  // the range a double read back must lie in (a magnitude >= 0, a direction in [0, 180] as
+  // printed, a fraction in [0, 1]); any finite number when not set
+  double lo = -std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::max();
 };
 const std::vector<SeriesColumn>& series_table();
 
@@ -64,7 +68,8 @@ struct SeriesFile {
   int cut_line = 0;
 };
 // Reads and checks a series.csv: this version's header; every row whole; every value a finite
-// number, step, stage and cycle whole numbers read as 64 bits (never wrapped); phase loading,
+// number (the fabric's magnitudes >= 0, its directions in [0, 180], the strong fraction in
+// [0, 1]), step, stage and cycle whole numbers read as 64 bits (never wrapped); phase loading,
 // unloading or empty, and empty exactly when the cycle is 0; steps increasing, stages and time
 // never decreasing; with a scene, each row's stage one of its stages and its cycle and phase
 // those of that stage's kind. Throws ovallab::Error naming the file, the line and the column.
