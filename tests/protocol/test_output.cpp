@@ -184,8 +184,10 @@ TEST(Energy, BudgetOfAWholeRunCloses) {
   EXPECT_LT(std::fabs(end.energy_residual), 2e-3);                // 9.8e-4 measured
 }
 
-// Damaged checkpoints: single-byte flips and truncations are refused with a message (or, if
-// one should pass, resume to the same bits); none crashes.
+// Damaged checkpoints: every single-byte flip (the 120 header and first payload bytes, then
+// anywhere) and every truncation is refused with a message naming checkpoint.bin; none
+// crashes, none resumes (issue 21, item 5: all of them, not "more than 390": the CRC covers
+// the whole header and payload, so a damaged file that resumes is a reader's bug).
 TEST(Checkpoint, DamagedOnesAreRefusedNeverRun) {
   const fs::path good = ovallab::test::scratch("fuzz_good");
   fs::remove_all(good);
@@ -207,7 +209,7 @@ TEST(Checkpoint, DamagedOnesAreRefusedNeverRun) {
   fs::copy_file(good / "scene.toml", bad / "scene.toml");
   fs::copy_file(good / "series.csv", bad / "series.csv");
   std::mt19937_64 rng(11);
-  int refused = 0, same = 0;
+  int refused = 0;
   for (int trial = 0; trial < 400; ++trial) {
     std::string b = bytes;
     if (trial % 4 == 3) {
@@ -220,15 +222,15 @@ TEST(Checkpoint, DamagedOnesAreRefusedNeverRun) {
     try {
       auto r = ovallab::Run::resume(bad.string(), {1, false, {}});
       for (int k = 0; k < 50; ++k) r->step();
-      EXPECT_EQ(series_line(r->protocol().measure()), series_line(reference)) << "trial " << trial;
-      ++same;
+      ADD_FAILURE() << "trial " << trial << " (" << (trial % 4 == 3 ? "cut to " + std::to_string(b.size()) + " bytes" : "a byte flipped")
+                    << ") resumed" << (series_line(r->protocol().measure()) == series_line(reference) ? " to the same bits" : " to other bits");
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find("checkpoint.bin"), std::string::npos) << e.what();
       ++refused;
     }
   }
-  EXPECT_EQ(refused + same, 400);
-  EXPECT_GT(refused, 390);
+  std::printf("damaged checkpoints: %d of 400 refused\n", refused);
+  EXPECT_EQ(refused, 400);
 }
 
 // a checkpoint does not resume a scene whose sample or stages were edited
