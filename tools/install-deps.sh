@@ -11,7 +11,7 @@ pkgs=(build-essential cmake pkg-config libeigen3-dev
       libtomlplusplus-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
       python3-dev pybind11-dev python3-numpy)
 if [ "${1:-}" = "--test" ]; then
-  pkgs+=(libgtest-dev xvfb xauth python3-pytest python3-pandas python3-matplotlib snakemake)
+  pkgs+=(libgtest-dev xvfb xauth python3-pytest python3-pandas python3-matplotlib python3-meshio snakemake)
 elif [ -n "${1:-}" ]; then
   echo "install-deps.sh: unknown option '$1' (give nothing, or --test)" >&2
   exit 2

@@ -25,6 +25,8 @@ add_library(ovallab_protocol STATIC
   src/shear_measures.cpp
   src/snapshot.cpp
   src/sweep_file.cpp
+  src/snapshot_vtk.cpp
+  src/vtk_xml.cpp
 )
 add_dependencies(ovallab_protocol ovallab_version_header)
 target_include_directories(ovallab_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

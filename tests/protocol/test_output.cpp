@@ -123,12 +123,43 @@ TEST(Snapshot, RecomputedFromItsOwnGrainsAndCell) {
     for (int a = 0; a < 2; ++a)
       for (int b = 0; b < 2; ++b)
         EXPECT_NEAR(sigma(a, b), double(cell["stress_Pa"][a][b]), 1e-9 * std::max(1.0, sigma.norm())) << dir;
-    // the VTK holds every contact as a line
-    const std::string vtk = slurp(dir / "grains.vtk");
-    EXPECT_NE(vtk.find("LINES " + std::to_string(contacts.size()) + " "), std::string::npos) << dir;
-    EXPECT_NE(vtk.find("SCALARS crosses_boundary"), std::string::npos);
-    EXPECT_NE(vtk.find("SCALARS r_end"), std::string::npos);
+    // the VTK files hold every grain as a point and every contact as a line (their values are
+    // read back by meshio in tests/python/test_vtk_files.py)
+    const std::string vtu = slurp(dir / "grains.vtu"), lines = slurp(dir / "contacts.vtu");
+    EXPECT_NE(vtu.find("NumberOfPoints=\"" + std::to_string(x.size()) + "\" NumberOfCells=\"" +
+                          std::to_string(x.size()) + "\""), std::string::npos) << dir;
+    EXPECT_NE(vtu.find("Name=\"r_end\""), std::string::npos);
+    EXPECT_NE(lines.find("NumberOfCells=\"" + std::to_string(contacts.size()) + "\""), std::string::npos) << dir;
+    EXPECT_NE(lines.find("Name=\"crosses_boundary\""), std::string::npos);
+    EXPECT_TRUE(fs::exists(dir / "cell.vtu"));
+    EXPECT_FALSE(fs::exists(dir / "grains.vtk"));
   }
+  // the collection names each snapshot's three files at its time
+  const std::string pvd = slurp(tiny_run() / "snapshots.pvd");
+  std::size_t entries = 0;
+  for (std::size_t at = pvd.find("<DataSet "); at != std::string::npos; at = pvd.find("<DataSet ", at + 1)) ++entries;
+  EXPECT_EQ(entries, 3 * snapshots().size());
+  for (const auto& dir : snapshots())
+    EXPECT_NE(pvd.find("file=\"snapshots/" + dir.filename().string() + "/contacts.vtu\""), std::string::npos);
+}
+
+// vtk_format = "legacy": the ASCII grains.vtk instead, every contact a line, and no collection
+TEST(Snapshot, LegacyVtkHoldsEveryContactAsALine) {
+  const fs::path d = ovallab::test::scratch("output_legacy");
+  fs::remove_all(d);
+  ovallab::Run run(load_scene(OVALLAB_TESTDATA "/tiny.toml", {"output.vtk_format=\"legacy\""}), d.string());
+  while (run.sim().stress().n_contacts < 20 && !run.done()) run.step();
+  run.write_snapshot();
+  const fs::path snap = d / "snapshots" / std::to_string(run.sim().step_count());
+  const auto contacts = csv_numbers(snap / "contacts.csv");
+  ASSERT_GE(contacts.size(), 20u);
+  const std::string vtk = slurp(snap / "grains.vtk");
+  EXPECT_NE(vtk.find("LINES " + std::to_string(contacts.size()) + " "), std::string::npos) << snap;
+  EXPECT_NE(vtk.find("SCALARS crosses_boundary"), std::string::npos);
+  EXPECT_NE(vtk.find("SCALARS r_end"), std::string::npos);
+  EXPECT_FALSE(fs::exists(snap / "grains.vtu"));
+  EXPECT_FALSE(fs::exists(d / "snapshots.pvd"));
+  fs::remove_all(d);
 }
 
 // a snapshot is labelled with the phase it ends, and every snapshot has its row

@@ -255,7 +255,7 @@ void Run::write_checkpoint() {
 
 void Run::write_snapshot() {
   if (dir_.empty()) return;
-  ovallab::write_snapshot(dir_, *sim_, *protocol_, scene_->output.vtk);
+  ovallab::write_snapshot(dir_, *sim_, *protocol_, vtk_form(scene_->output));
 }
 
 void Run::save(const std::string& dir) const {

@@ -1,5 +1,5 @@
 // What a run writes: series.csv, snapshots/<step>/ (particles.csv, contacts.csv, cell.json,
-// grains.vtk), checkpoint.bin and manifest.json.
+// the VTK files), snapshots.pvd, checkpoint.bin and manifest.json.
 // - Every file but the series is written to a temporary name, synced and renamed, so a crash
 //   or a kill never leaves a truncated file.
 // - The series is appended one whole row per write: a killed run's series ends with a whole
@@ -20,9 +20,15 @@ namespace ovallab {
 // the file and the cause
 void write_file_atomic(const std::string& path, const std::string& text);
 
-// snapshots/<step>/ with particles.csv, contacts.csv, cell.json and (optionally) grains.vtk,
-// all of one instant, labelled with the step's stage, phase and cycle
-void write_snapshot(const std::string& run_dir, const Simulation& sim, const Protocol& protocol, bool vtk);
+// The snapshots' files for ParaView ([output] vtk and vtk_format): none; VTK XML with appended
+// raw binary data (grains.vtu, contacts.vtu, cell.vtu and the run's snapshots.pvd), the same
+// with zlib-compressed data, or the legacy ASCII grains.vtk
+enum class VtkForm { None, Xml, XmlZlib, Legacy };
+VtkForm vtk_form(const OutputSpec& output);
+
+// snapshots/<step>/ with particles.csv, contacts.csv, cell.json, fabric.json and the files of
+// `vtk`, all of one instant, labelled with the step's stage, phase and cycle
+void write_snapshot(const std::string& run_dir, const Simulation& sim, const Protocol& protocol, VtkForm vtk);
 
 // The process's own record for manifests: the command line (set once by main) and the start.
 void set_invocation(int argc, char** argv);

@@ -82,7 +82,8 @@ struct OutputSpec {
   std::int64_t series_every = 1000;      // steps between series rows
   std::int64_t snapshot_every = 0;       // steps between snapshots (0: stage and phase ends)
   std::int64_t checkpoint_every = 50000; // steps between checkpoints
-  bool vtk = true;                       // a VTK file with each snapshot, for ParaView
+  bool vtk = true;                       // VTK files with each snapshot, for ParaView
+  std::string vtk_format = "xml";        // "xml" (appended binary), "xml+zlib" or "legacy" (ASCII)
   std::int64_t frame_every = 0;          // steps between PNG frames (0: no frames)
   int frame_width = 1920, frame_height = 1080;
   std::string frame_layout = "scene+plots";  // or "scene"
