@@ -9,12 +9,18 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <thread>
 
 #include "commands.h"
+#include "frame_builder.h"
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/output.h"
 #include "ovallab/protocol/run.h"
+#ifdef OVALLAB_HAVE_RENDER
+#include "ovallab/render/osmesa_context.h"
+#include "ovallab/render/renderer.h"
+#endif
 
 namespace ovallab::cli {
 namespace {
@@ -58,6 +64,95 @@ Prepared prepare(const BenchOptions& o) {
   return p;
 }
 
+// the size of every file under dir (MB)
+double megabytes_under(const std::string& dir) {
+  std::uintmax_t b = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) b += e.file_size();
+  return static_cast<double>(b) / 1e6;
+}
+
+// one snapshot of the tiled state in every form, each timed (written, synced and renamed) into
+// a directory of its own under `dir`
+void time_snapshot_forms(const Simulation& sim, const std::string& name, const std::string& dir) {
+  struct Form {
+    const char* name;
+    const char* files;
+    std::function<void(const std::string&)> write;
+  };
+  const std::vector<Form> forms = {
+      {"csv", "particles.csv, contacts.csv", [&](const std::string& d) { write_snapshot_csv(d, sim); }},
+      {"xml", "grains.vtu, contacts.vtu, cell.vtu, snapshots.pvd", [&](const std::string& d) { write_snapshot_vtk(d, sim, VtkForm::Xml); }},
+      {"xml+zlib", "the same, zlib level 1", [&](const std::string& d) { write_snapshot_vtk(d, sim, VtkForm::XmlZlib); }},
+      {"legacy", "grains.vtk (ASCII)", [&](const std::string& d) { write_snapshot_vtk(d, sim, VtkForm::Legacy); }},
+  };
+  std::printf("\nsnapshot of %zu grains and %lld contacts (%s tiles), into %s:\n", sim.particles().size(),
+              static_cast<long long>(sim.stress().n_contacts), name.c_str(), dir.c_str());
+  std::printf("| form | files | MB | write (s) | bytes/grain |\n|---|---|---|---|---|\n");
+  for (const auto& f : forms) {
+    const std::string d = dir + "/tiles" + name + "-" + f.name;
+    std::filesystem::remove_all(d);
+    std::filesystem::create_directories(d);
+    const auto t0 = std::chrono::steady_clock::now();
+    f.write(d);
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double mb = megabytes_under(d);
+    std::printf("| %s | %s | %.1f | %.2f | %.0f |\n", f.name, f.files, mb, sec, 1e6 * mb / static_cast<double>(sim.particles().size()));
+    std::fflush(stdout);
+  }
+}
+
+// "K" or "KXxKY" as tile counts along x and y
+std::pair<int, int> tile_counts(const std::string& text) {
+  int kx = 0, ky = 0;
+  char sep = 0, extra = 0;
+  const int got = std::sscanf(text.c_str(), "%d%c%d%c", &kx, &sep, &ky, &extra);
+  if (got == 1) ky = kx;
+  else if (!(got == 3 && sep == 'x')) kx = 0;
+  if (kx < 1 || kx > 1024 || ky < 1 || ky > 1024)
+    throw Error("--tile '" + text + "': give K or KXxKY with counts 1 .. 1024 (e.g. --tile 8 or --tile 42x12)");
+  return {kx, ky};
+}
+
+// a frame of the tiled state, the grains alone at the given size, timed: the frame built from
+// the engine, drawn (GL finished), read back and encoded
+void time_frame(Simulation& sim, const Scene& scene, const Prepared& prep, const std::string& name,
+                const BenchOptions& o) {
+#ifdef OVALLAB_HAVE_RENDER
+  Protocol protocol(scene, sim);  // for the frame's labels
+  protocol.resume(prep.protocol);
+  using clock = std::chrono::steady_clock;
+  const auto seconds = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  const auto t0 = clock::now();
+  render::Frame frame = frame_from_simulation(sim, protocol, {}, scene_title(scene) + ", " + name + " tiles");
+  const auto t1 = clock::now();
+  render::RenderSettings rs;
+  rs.layout = render::Layout::Scene;
+  rs.strong_chains_only = o.frame_strong_only;
+  render::OsmesaContext context(o.frame_width, o.frame_height);
+  render::Renderer renderer(render::OsmesaContext::loader());
+  renderer.draw(frame, rs, o.frame_width, o.frame_height);  // the first draw compiles shaders and sizes buffers
+  renderer.finish();
+  const auto t2 = clock::now();
+  renderer.draw(frame, rs, o.frame_width, o.frame_height);
+  renderer.finish();
+  const auto t3 = clock::now();
+  const std::vector<std::uint8_t> rgba = renderer.read_pixels(o.frame_width, o.frame_height);
+  const auto t4 = clock::now();
+  std::filesystem::create_directories(o.frame_dir);
+  const std::string path = o.frame_dir + "/tiles" + name + ".png";
+  render::write_png(path, o.frame_width, o.frame_height, rgba);
+  const auto t5 = clock::now();
+  std::printf("frame %s (%dx%d, %zu ovals, %zu chains): build %.2f s, first draw %.2f s, draw %.2f s, read-back %.2f s, PNG %.2f s\n",
+              path.c_str(), o.frame_width, o.frame_height, frame.particles.size(), frame.contacts.size(), seconds(t0, t1),
+              seconds(t1, t2), seconds(t2, t3), seconds(t3, t4), seconds(t4, t5));
+  std::fflush(stdout);
+#else
+  (void)sim, (void)scene, (void)prep, (void)name, (void)o;
+  throw Error("bench --frame: this ovallab was built without the renderer (OVALLAB_RENDER=OFF)");
+#endif
+}
+
 double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -67,6 +162,9 @@ double peak_rss_mb() {
 }  // namespace
 
 int bench(const BenchOptions& o) {
+  std::vector<std::pair<int, int>> tiles;  // read before the preparation, which can take minutes
+  for (const auto& t : o.tiles) tiles.push_back(tile_counts(t));
+  if (tiles.empty()) tiles.push_back({1, 1});
   const Prepared prep = prepare(o);
   // the tile as the protocol left it: its control, friction and damping
   Scene one = prep.scene;
@@ -80,8 +178,8 @@ int bench(const BenchOptions& o) {
               coordination(tile.state(), tile.stress().n_contacts).Z, tile.pairs().size(), std::thread::hardware_concurrency());
   std::printf("| tiles | grains | pairs | contacts | engine bytes/grain | bytes/pair | threads | particle-steps/s (median) | min .. max | builds/1000 steps | peak RSS (MB) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
-  std::vector<int> tiles = o.tiles.empty() ? std::vector<int>{1} : o.tiles;
-  for (const int k : tiles) {
+  for (const auto& [kx, ky] : tiles) {
+    const std::string name = std::to_string(kx) + "x" + std::to_string(ky);
     for (const int threads : o.threads) {
       std::vector<double> rates;
       std::size_t grains = 0, pairs = 0, contacts = 0, bytes = 0;
@@ -90,7 +188,7 @@ int bench(const BenchOptions& o) {
         EngineOptions eo;
         eo.threads = threads;
         // 1 x 1 is the tile itself, rebuilt the same way, so every size is timed alike
-        Simulation sim = Simulation::tiled(tile, k, eo);
+        Simulation sim = Simulation::tiled(tile, kx, ky, eo);
         sim.evaluate();  // the tiled state's first evaluation is not timed
         const std::int64_t b0 = sim.neighbour_stats().builds;
         const auto t0 = std::chrono::steady_clock::now();
@@ -104,11 +202,19 @@ int bench(const BenchOptions& o) {
         builds = 1000.0 * static_cast<double>(sim.neighbour_stats().builds - b0) / o.steps;
       }
       std::sort(rates.begin(), rates.end());
-      std::printf("| %dx%d | %zu | %zu | %zu | %.0f | %.0f | %d | %.3g | %.3g .. %.3g | %.1f | %.0f |\n", k, k, grains, pairs,
+      std::printf("| %s | %zu | %zu | %zu | %.0f | %.0f | %d | %.3g | %.3g .. %.3g | %.1f | %.0f |\n", name.c_str(), grains, pairs,
                   contacts, static_cast<double>(bytes) / static_cast<double>(grains),
                   static_cast<double>(bytes) / static_cast<double>(std::max<std::size_t>(1, pairs)), threads,
                   rates[rates.size() / 2], rates.front(), rates.back(), builds, peak_rss_mb());
       std::fflush(stdout);
+    }
+    if (!o.snapshot_dir.empty() || !o.frame_dir.empty()) {
+      EngineOptions eo;
+      eo.threads = o.threads.back();
+      Simulation sim = Simulation::tiled(tile, kx, ky, eo);
+      sim.evaluate();
+      if (!o.snapshot_dir.empty()) time_snapshot_forms(sim, name, o.snapshot_dir);
+      if (!o.frame_dir.empty()) time_frame(sim, one, prep, name, o);
     }
   }
   std::printf("(%d runs of %d steps each; engine bytes by capacity of its arrays, pairs included, per grain and per pair)\n",

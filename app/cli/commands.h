@@ -46,9 +46,13 @@ struct BenchOptions {
   std::string scene_path;
   std::vector<std::string> set;  // KEY=VALUE overrides of the scene
   int steps = 2000, repeats = 5;
-  std::vector<int> tiles;        // K x K copies of the sheared state (empty: the scene itself)
+  std::vector<std::string> tiles;  // "K" (K x K) or "KXxKY" copies of the sheared state (empty: the scene itself)
   std::vector<int> threads{1, 2};
   std::string cache_dir;         // keeps the prepared state between runs
+  std::string snapshot_dir;      // times one snapshot of each size in every file form here
+  std::string frame_dir;         // renders a frame of each size here, timed
+  int frame_width = 3840, frame_height = 2160;
+  bool frame_strong_only = false;  // the frame's chains: the strong network only
 };
 int bench(const BenchOptions& o);
 int render_snapshots(const std::string& run_dir, const FrameSettings& settings, bool movie);

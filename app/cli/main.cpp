@@ -93,10 +93,16 @@ int main(int argc, char** argv) {
   b->add_option("scene", bench.scene_path, "scene file")->required();
   b->add_option("--steps", bench.steps, "steps per timed run")->check(CLI::Range(1, 100000000));
   b->add_option("--repeats", bench.repeats, "timed runs (the median is reported)")->check(CLI::Range(1, 1000));
-  b->add_option("--tile", bench.tiles, "K: also time K x K copies of the sheared state (repeatable: --tile 2 --tile 8)")
-      ->check(CLI::Range(1, 1024));
+  b->add_option("--tile", bench.tiles,
+                "K or KXxKY: also time K x K (KX x KY) copies of the sheared state (repeatable: --tile 2 --tile 42x12)");
   b->add_option("--threads", bench.threads, "thread counts to time (default 1 and 2)")->check(CLI::Range(1, 256));
   b->add_option("--set", bench.set, "KEY=VALUE: change a scene key, as ovallab run --set");
+  b->add_option("--snapshots", bench.snapshot_dir,
+                "DIR: also write one snapshot of each size as CSV, VTK XML (raw, zlib) and legacy VTK into DIR, timed");
+  b->add_option("--frame", bench.frame_dir, "DIR: also render a frame of each size into DIR (the scene layout), timed");
+  b->add_option("--frame-width", bench.frame_width, "pixels")->check(CLI::Range(16, 16384));
+  b->add_option("--frame-height", bench.frame_height, "pixels")->check(CLI::Range(16, 16384));
+  b->add_flag("--frame-strong", bench.frame_strong_only, "the frame's chains: the strong network only (fn > <fn>)");
   b->add_option("--cache", bench.cache_dir, "keep the prepared state in this directory and read it next time");
 
   std::string render_dir;

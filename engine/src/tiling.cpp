@@ -1,6 +1,6 @@
-// K x K copies of a periodic state: the scaling bench's large packings, made in seconds from a
+// KX x KY copies of a periodic state: the scaling bench's large packings, made in seconds from a
 // prepared one instead of hours of preparation. A periodic packing tiles without a seam: grain
-// p of tile (tx, ty) sits at (tx + s_p) / K in the large cell, every pair of the tile is a pair
+// p of tile (tx, ty) sits at ((tx + sx_p) / KX, (ty + sy_p) / KY) in the large cell, every pair of the tile is a pair
 // of each copy (its j in the tile the image shift points to), and each keeps the tile's contact
 // history, so the large state goes on as the tile does.
 #include <map>
@@ -11,9 +11,9 @@
 
 namespace ovallab {
 
-Simulation Simulation::tiled(const Simulation& tile, int k, const EngineOptions& options) {
-  if (k < 1 || k > 1024) throw Error("tiling: give 1 .. 1024 copies along each side");
-  const std::size_t n = tile.particles_.size(), kk = static_cast<std::size_t>(k) * static_cast<std::size_t>(k);
+Simulation Simulation::tiled(const Simulation& tile, int kx, int ky, const EngineOptions& options) {
+  if (kx < 1 || kx > 1024 || ky < 1 || ky > 1024) throw Error("tiling: give 1 .. 1024 copies along each side");
+  const std::size_t n = tile.particles_.size(), kk = static_cast<std::size_t>(kx) * static_cast<std::size_t>(ky);
   if (n * kk > (std::size_t{1} << 31) - 1) throw Error("tiling: more grains than a pair index can hold (2^31)");
   ParticleTable particles;
   for (auto* v : {&particles.mass_kg, &particles.inv_mass, &particles.inertia_kg_m2, &particles.inv_inertia}) v->reserve(n * kk);
@@ -23,7 +23,7 @@ Simulation Simulation::tiled(const Simulation& tile, int k, const EngineOptions&
   // tile-major order: a tile's grains keep their order, so a grain's neighbours stay near it in
   // memory except across the tiles' edges
   for (std::size_t t = 0; t < kk; ++t) {
-    const double tx = static_cast<double>(t % static_cast<std::size_t>(k)), ty = static_cast<double>(t / static_cast<std::size_t>(k));
+    const double tx = static_cast<double>(t % static_cast<std::size_t>(kx)), ty = static_cast<double>(t / static_cast<std::size_t>(kx));
     particles.shape.insert(particles.shape.end(), tile.particles_.shape.begin(), tile.particles_.shape.end());
     particles.geometry.insert(particles.geometry.end(), tile.particles_.geometry.begin(), tile.particles_.geometry.end());
     particles.mass_kg.insert(particles.mass_kg.end(), tile.particles_.mass_kg.begin(), tile.particles_.mass_kg.end());
@@ -33,8 +33,8 @@ Simulation Simulation::tiled(const Simulation& tile, int k, const EngineOptions&
     particles.inv_inertia.insert(particles.inv_inertia.end(), tile.particles_.inv_inertia.begin(), tile.particles_.inv_inertia.end());
     for (std::size_t p = 0; p < n; ++p) {
       const std::size_t g = t * n + p;
-      state.sx[g] = (tx + wrap_unit(s.sx[p])) / k;
-      state.sy[g] = (ty + wrap_unit(s.sy[p])) / k;
+      state.sx[g] = (tx + wrap_unit(s.sx[p])) / kx;
+      state.sy[g] = (ty + wrap_unit(s.sy[p])) / ky;
       state.theta[g] = s.theta[p];
       state.vx[g] = s.vx[p];
       state.vy[g] = s.vy[p];
@@ -42,7 +42,10 @@ Simulation Simulation::tiled(const Simulation& tile, int k, const EngineOptions&
     }
   }
   PeriodicCell cell = tile.cell_;
-  cell.set(tile.cell_.H * static_cast<double>(k));
+  Eigen::Matrix2d H = tile.cell_.H;
+  H.col(0) *= static_cast<double>(kx);
+  H.col(1) *= static_cast<double>(ky);
+  cell.set(H);
   EngineOptions o = options;
   o.dt_s = tile.dt_;
   o.force_unstable_dt = true;  // the tile's dt was checked against the same grains
@@ -66,14 +69,14 @@ Simulation Simulation::tiled(const Simulation& tile, int k, const EngineOptions&
   }
   big.rebuild_if_needed();
   PairList& bp = big.pairs_;
-  const auto ki = static_cast<std::int32_t>(k);
+  const auto kxi = static_cast<std::int32_t>(kx), kyi = static_cast<std::int32_t>(ky);
   for (std::size_t e = 0; e < bp.size(); ++e) {
     // the two grains in their tiles, and the shift of j's copy in tiles
     const std::int32_t gi = bp.i[e], gj = bp.j[e];
     const std::int32_t ti = gi / static_cast<std::int32_t>(n), tj = gj / static_cast<std::int32_t>(n);
     const std::int32_t pi = gi % static_cast<std::int32_t>(n), pj = gj % static_cast<std::int32_t>(n);
     // tile steps from i's tile to j's copy: (tile of j) + K (image shift) - (tile of i)
-    const std::int32_t dx = (tj % ki) + ki * bp.kx[e] - (ti % ki), dy = (tj / ki) + ki * bp.ky[e] - (ti / ki);
+    const std::int32_t dx = (tj % kxi) + kxi * bp.kx[e] - (ti % kxi), dy = (tj / kxi) + kyi * bp.ky[e] - (ti / kxi);
     if (pi < pj) {
       if (auto it = history.find({pi, pj, dx, dy}); it != history.end()) bp.set_history(e, it->second);
     } else if (auto it = history.find({pj, pi, -dx, -dy}); it != history.end()) {

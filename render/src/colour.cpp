@@ -96,4 +96,19 @@ Rgba grey(int level, std::uint8_t alpha) {
   return {l, l, l, alpha};
 }
 
+double grain_half_height_px(const Frame& frame, double px_per_m) {
+  if (frame.particles.empty()) return 10.0;
+  double b_sum = 0;
+  for (const auto& p : frame.particles) b_sum += p.b;
+  return px_per_m * b_sum / static_cast<double>(frame.particles.size());
+}
+
+bool dense_scene(const Frame& frame, double px_per_m) { return grain_half_height_px(frame, px_per_m) < 2.0; }
+
+Rgba faded(const Rgba& c, const std::array<float, 3>& background) {
+  Rgba o = c;
+  for (int k = 0; k < 3; ++k) o[k] = static_cast<std::uint8_t>(std::lround(0.5 * c[k] + 0.5 * 255.0 * background[k]));
+  return o;
+}
+
 }  // namespace ovallab::render::detail

@@ -20,4 +20,12 @@ ColourRange auto_range(std::vector<double> values);
 Rgba to_rgba(const std::array<std::uint8_t, 3>& rgb, std::uint8_t alpha = 255);
 Rgba grey(int level, std::uint8_t alpha = 255);
 
+// A dense scene: grains under 4 px thick (a million on a 4K frame). There the ovals' colours
+// (and the colour bar's) are faded halfway to the background and only the strong network's
+// chains are drawn, with width and opacity by force, so that the chains read over the grains.
+bool dense_scene(const Frame& frame, double px_per_m);
+// the mean half-height of the grains in pixels (10 for a frame without grains)
+double grain_half_height_px(const Frame& frame, double px_per_m);
+Rgba faded(const Rgba& c, const std::array<float, 3>& background);
+
 }  // namespace ovallab::render::detail

@@ -99,7 +99,7 @@ void draw_header(Canvas& canvas, const Frame& frame, const LayoutBoxes& b, float
 }
 
 void draw_colour_bar(Canvas& canvas, const Frame& frame, const RenderSettings& settings, const PixelRect& r,
-                     float fs) {
+                     float fs, bool dense) {
   if (r.w <= 0 || r.h <= 0) return;
   // the gradient in strips, bottom = range minimum
   const int strips = std::min(256, r.h);
@@ -107,7 +107,8 @@ void draw_colour_bar(Canvas& canvas, const Frame& frame, const RenderSettings& s
     const float y1 = r.y + r.h - static_cast<float>(k) * r.h / strips;
     const float y0 = r.y + r.h - static_cast<float>(k + 1) * r.h / strips;
     const double t = (k + 0.5) / strips;
-    canvas.rect(r.x, y0, r.w, y1 - y0 + 0.5f, to_rgba(colour_map_rgb(settings.colour_map, t)));
+    const Rgba c = to_rgba(colour_map_rgb(settings.colour_map, t));
+    canvas.rect(r.x, y0, r.w, y1 - y0 + 0.5f, dense ? faded(c, settings.background) : c);  // as the ovals are
   }
   canvas.rect_outline(r.x - 1, r.y - 1, r.w + 2, r.h + 2, 1.0f, grey(80));
   const ColourRange range = colour_range(frame, settings);
@@ -186,7 +187,8 @@ void draw_frame_overlay(Canvas& canvas, const Frame& frame, const RenderSettings
   const float fs = layout_font_px(settings, width, height);
   draw_cell(canvas, settings, boxes, cell);
   draw_header(canvas, frame, boxes, fs);
-  if (settings.colour_bar) draw_colour_bar(canvas, frame, settings, boxes.colour_bar, fs);
+  if (settings.colour_bar)
+    draw_colour_bar(canvas, frame, settings, boxes.colour_bar, fs, dense_scene(frame, boxes.view.scale_px_per_m));
   if (settings.layout == Layout::ScenePlots) draw_live_plots(canvas, frame, boxes, fs);
   for (std::size_t k = 0; k < boxes.roses.size() && k < frame.roses.size(); ++k)
     draw_rose(canvas, boxes.roses[k], frame.roses[k], fs * 0.9f);

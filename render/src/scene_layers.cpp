@@ -52,13 +52,14 @@ void SceneLayers::destroy(const Gl& gl) {
   }
 }
 
-void SceneLayers::build_ovals(const Frame& frame, const RenderSettings& settings, const Cell& cell) {
+void SceneLayers::build_ovals(const Frame& frame, const RenderSettings& settings, const Cell& cell, bool dense) {
   oval_instances_.clear();
   const ColourRange range = colour_range(frame, settings);
   const double span = range.max - range.min;
   for (const ParticleView& p : frame.particles) {
     const double t = span != 0.0 ? (quantity_value(p, settings.colour_by) - range.min) / span : 0.0;
-    const Rgba colour = to_rgba(colour_map_rgb(settings.colour_map, t));
+    Rgba colour = to_rgba(colour_map_rgb(settings.colour_map, t));
+    if (dense) colour = faded(colour, settings.background);
     // wrap the centre into the cell, then add the images of grains that cross a face
     auto s = cell.to_frac(p.x, p.y);
     const auto w = cell.to_world(s[0] - std::floor(s[0]), s[1] - std::floor(s[1]));
@@ -96,19 +97,25 @@ double SceneLayers::build_chains(const Frame& frame, const RenderSettings& setti
   const double fn_max = auto_range(fns).max;
   // widths follow the grains below ~12 px of grain thickness, and stay under 0.4 of it, so the
   // ovals under the chains stay visible when the scene is zoomed out
-  double b_sum = 0;
-  for (const auto& p : frame.particles) b_sum += p.b;
-  const double b_px = frame.particles.empty() ? 10.0 : px_per_m * b_sum / frame.particles.size();
+  const double b_px = grain_half_height_px(frame, px_per_m);
   const double max_w = std::max(1.0, std::min(settings.chain_max_width_px, 0.8 * b_px));
   const double w_mean = settings.chain_width_px * std::min(1.0, b_px / 6.0);
   const Rgba dark{25, 25, 30, 255};  // opaque: overlapping pieces at a centre do not darken
+  // a dense scene (colour.h): every chain at the least width would be one dark mesh over all
+  // the grains, and no chain would read. There only the strong network is drawn (fn > <fn>), its
+  // width and opacity growing with the force, so the strongest chains stand out as lines over
+  // the faded grains, as in a photoelastic picture.
+  const bool dense = dense_scene(frame, px_per_m);
   for (const ContactView& c : frame.contacts) {
     if (!(c.fn_N > 0)) continue;
-    if (settings.strong_chains_only && c.fn_N <= mean) continue;
-    const double width = std::clamp(w_mean * c.fn_N / mean, 0.6, max_w);
-    const Rgba colour = settings.chain_colour == ChainColour::Dark
-                            ? dark
-                            : to_rgba(colour_map_rgb(settings.chain_colour_map, c.fn_N / fn_max), 240);
+    if ((settings.strong_chains_only || dense) && c.fn_N <= mean) continue;
+    const double load = c.fn_N / mean;
+    const double width = dense ? std::clamp(0.5 * load, 0.75, std::max(1.5, 2.0 * b_px))
+                               : std::clamp(w_mean * load, 0.6, max_w);
+    Rgba colour = settings.chain_colour == ChainColour::Dark
+                      ? dark
+                      : to_rgba(colour_map_rgb(settings.chain_colour_map, c.fn_N / fn_max), 240);
+    if (dense) colour[3] = static_cast<std::uint8_t>(255.0 * std::clamp(0.15 + 0.85 * (load - 1.0) / 2.0, 0.15, 1.0));
     pieces_.clear();
     auto s = cell.to_frac(c.xi, c.yi);
     const auto w = cell.to_world(s[0] - std::floor(s[0]), s[1] - std::floor(s[1]));
@@ -149,7 +156,7 @@ SceneStats SceneLayers::draw(const Gl& gl, const Frame& frame, const RenderSetti
       }
   };
   if (settings.draw_ovals && !frame.particles.empty()) {
-    build_ovals(frame, settings, cell);
+    build_ovals(frame, settings, cell, dense_scene(frame, view.scale_px_per_m));
     set_common(gl, ovals_, cell, view, width, height, settings.periodic_images);
     oval_buffer_.upload(gl, oval_instances_.data(), oval_instances_.size() * sizeof(OvalInstance));
     each_image(ovals_, GL_TRIANGLE_STRIP, 4, static_cast<GLsizei>(oval_instances_.size()));

@@ -40,7 +40,7 @@ class SceneLayers {
     GLuint id = 0, vao = 0;
     GLint world_to_ndc = -1, m_per_px = -1, offset = -1, h_inv = -1, clip = -1, viewport = -1;
   };
-  void build_ovals(const Frame& frame, const RenderSettings& settings, const Cell& cell);
+  void build_ovals(const Frame& frame, const RenderSettings& settings, const Cell& cell, bool dense);
   double build_chains(const Frame& frame, const RenderSettings& settings, const Cell& cell, double px_per_m);
   void set_common(const Gl& gl, const Program& p, const Cell& cell, const SceneView& view, int width,
                   int height, bool images) const;

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <vector>
 #include "../common/test_files.h"
 #include "run_binary.h"
 
@@ -400,3 +401,46 @@ TEST(Cli, OverriddenKeysAreRecordedAndShown) {
 }
 
 }  // namespace
+
+// ovallab bench --tile KXxKY: the oblong copies are timed as the tile is (twice its grains,
+// pairs and contacts), one snapshot of each size is written in every file form and a frame
+// drawn; a tile count that is no count is named
+TEST(Cli, BenchTimesTiledCopiesAndWritesTheirFiles) {
+  const fs::path d = fresh("bench_tile");
+  std::string cmd = bin() + " bench " + tiny() + " --steps 20 --repeats 1 --threads 1 --threads 2 --tile 1 --tile 2x1" +
+                    " --snapshots " + (d / "s").string();
+  if (OVALLAB_HAS_RENDER) cmd += " --frame " + (d / "f").string() + " --frame-width 320 --frame-height 180";
+  const Output o = capture(cmd);
+  ASSERT_EQ(o.code, 0) << o.text;
+  // | tiles | grains | pairs | contacts | ... | threads | ...
+  const auto row = [&](const std::string& tiles, const std::string& threads) {
+    std::istringstream in(o.text);
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("| " + tiles + " |", 0) != 0) continue;
+      std::vector<std::string> cells;
+      std::istringstream cs(line.substr(1));
+      for (std::string c; std::getline(cs, c, '|');) cells.push_back(c);
+      if (cells.size() > 6 && std::stoi(cells[6]) == std::stoi(threads))
+        return std::vector<long>{std::stol(cells[1]), std::stol(cells[2]), std::stol(cells[3])};
+    }
+    ADD_FAILURE() << "no row " << tiles << " on " << threads << " threads in\n" << o.text;
+    return std::vector<long>{0, 0, 0};
+  };
+  const std::vector<long> one = row("1x1", "1"), two = row("2x1", "2");
+  ASSERT_GT(one[0], 0);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(two[k], 2 * one[k]) << "column " << k;
+  EXPECT_EQ(row("2x1", "1"), two);
+  // the snapshot of the 2x1 copies: a CSV row per grain, the XML files, the legacy file
+  const fs::path csv = d / "s/tiles2x1-csv/snapshots/0/particles.csv";
+  const std::string text = slurp(csv);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), two[0] + 1) << csv;
+  for (const char* f : {"tiles2x1-xml/snapshots/0/grains.vtu", "tiles2x1-xml+zlib/snapshots/0/contacts.vtu",
+                        "tiles2x1-xml/snapshots.pvd", "tiles2x1-legacy/snapshots/0/grains.vtk"})
+    EXPECT_TRUE(fs::exists(d / "s" / f)) << f;
+  if (OVALLAB_HAS_RENDER) EXPECT_GT(fs::file_size(d / "f/tiles2x1.png"), 1000u);
+  for (const char* bad : {"0", "3y2", "2x", "2x0", "2000"}) {
+    const Output b = capture(bin() + " bench " + tiny() + " --tile " + bad);
+    EXPECT_GT(b.code, 0) << bad << ": " << b.text;
+    EXPECT_NE(b.text.find("--tile '" + std::string(bad) + "'"), std::string::npos) << b.text;
+  }
+}

@@ -54,5 +54,36 @@ TEST(Tiling, EveryCopyFeelsTheTilesForcesAndKeepsItsHistory) {
   EXPECT_THROW(Simulation::tiled(tile, 0, o), Error);
 }
 
+// KX != KY (a frame's 16:9 cell from a tall tile): the copies are still the tile, their
+// histories found across both tile counts
+TEST(Tiling, AnOblongTilingIsTheTileToo) {
+  Simulation tile = test::dense_packing(8, 8, 1.43, 1e5);
+  PackingSpec spec;
+  start_biaxial_shear(tile, spec, 0.5, 2e-6);
+  tile.run(500);
+  ASSERT_GT(tile.stress().n_sliding, 0);
+  EngineOptions o;
+  o.threads = 2;
+  const int kx = 3, ky = 2;
+  Simulation big = Simulation::tiled(tile, kx, ky, o);
+  big.evaluate();
+  Simulation again = Simulation::tiled(tile, 1, 1, o);
+  again.evaluate();
+  const std::size_t n = tile.particles().size();
+  ASSERT_EQ(big.particles().size(), n * kx * ky);
+  EXPECT_EQ(big.stress().n_contacts, again.stress().n_contacts * kx * ky);
+  EXPECT_EQ(big.stress().n_sliding, again.stress().n_sliding * kx * ky);
+  double fmax = 0;
+  for (double f : again.state().fx) fmax = std::max(fmax, std::fabs(f));
+  for (std::size_t t = 0; t < static_cast<std::size_t>(kx * ky); ++t)
+    for (std::size_t p = 0; p < n; ++p) {
+      EXPECT_NEAR(big.state().fx[t * n + p], again.state().fx[p], 1e-9 * fmax) << "tile " << t << " grain " << p;
+      EXPECT_NEAR(big.state().fy[t * n + p], again.state().fy[p], 1e-9 * fmax) << "tile " << t << " grain " << p;
+    }
+  EXPECT_DOUBLE_EQ(big.cell().H(0, 0), kx * tile.cell().H(0, 0));
+  EXPECT_DOUBLE_EQ(big.cell().H(1, 1), ky * tile.cell().H(1, 1));
+  EXPECT_NEAR(big.stress().sigma(1, 1), again.stress().sigma(1, 1), 1e-9 * again.stress().sigma.norm());
+}
+
 }  // namespace
 }  // namespace ovallab

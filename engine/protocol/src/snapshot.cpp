@@ -11,16 +11,24 @@
 
 namespace ovallab {
 
-void write_snapshot(const std::string& run_dir, const Simulation& sim, const Protocol& protocol, VtkForm vtk) {
+namespace {
+
+std::string snapshot_dir(const std::string& run_dir, const Simulation& sim) {
   const std::string dir = run_dir + "/snapshots/" + std::to_string(sim.step_count());
   std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::vector<Eigen::Vector2d> wrapped_centres(const Simulation& sim) {
+  std::vector<Eigen::Vector2d> x(sim.particles().size());
+  for (std::size_t k = 0; k < x.size(); ++k) x[k] = sim.cell().wrapped_position(sim.state().sx[k], sim.state().sy[k]);
+  return x;
+}
+
+void write_csv(const std::string& dir, const Simulation& sim, const std::vector<Eigen::Vector2d>& x) {
   const auto& st = sim.state();
   const auto& pt = sim.particles();
-  const auto& cellm = sim.cell();
   const std::size_t n = pt.size();
-  std::vector<Eigen::Vector2d> x(n);
-  for (std::size_t k = 0; k < n; ++k) x[k] = cellm.wrapped_position(st.sx[k], st.sy[k]);
-
   std::ostringstream p;
   p.precision(17);
   p << "id,x,y,theta,a,b,r_end,vx,vy,omega,fx,fy,torque,n_contacts\n";
@@ -46,6 +54,26 @@ void write_snapshot(const std::string& run_dir, const Simulation& sim, const Pro
       << ',' << pr.ft[e] << ',' << int(pr.sliding[e]) << '\n';
   }
   write_file_atomic(dir + "/contacts.csv", c.str());
+}
+
+}  // namespace
+
+void write_snapshot_csv(const std::string& run_dir, const Simulation& sim) {
+  write_csv(snapshot_dir(run_dir, sim), sim, wrapped_centres(sim));
+}
+
+void write_snapshot_vtk(const std::string& run_dir, const Simulation& sim, VtkForm form) {
+  write_snapshot_vtk(run_dir, snapshot_dir(run_dir, sim), sim, wrapped_centres(sim), form);
+}
+
+void write_snapshot(const std::string& run_dir, const Simulation& sim, const Protocol& protocol, VtkForm vtk) {
+  const std::string dir = snapshot_dir(run_dir, sim);
+  const std::vector<Eigen::Vector2d> x = wrapped_centres(sim);
+  write_csv(dir, sim, x);
+  const auto& st = sim.state();
+  const auto& pt = sim.particles();
+  const auto& cellm = sim.cell();
+  const auto& pr = sim.pairs();
 
   // what the step belonged to: a reversal's snapshot is the end of the phase it ends
   const StepLabels& labels = protocol.step_labels();

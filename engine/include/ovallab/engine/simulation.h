@@ -151,11 +151,14 @@ class Simulation {
   Snapshot save() const;
   void restore(const Snapshot& s);
 
-  // K x K copies of `tile` in a cell K times as wide and high (tiling.cpp): every grain and
-  // contact history copied, so the large packing goes on as the tile does. For the scaling
-  // bench: a million-grain sheared state in seconds. Throws ovallab::Error for K < 1 or a
-  // sample too large to index.
-  static Simulation tiled(const Simulation& tile, int k, const EngineOptions& options);
+  // KX x KY copies of `tile` in a cell KX times as wide and KY times as high (tiling.cpp):
+  // every grain and contact history copied, so the large packing goes on as the tile does. For
+  // the scaling bench: a million-grain sheared state in seconds. Throws ovallab::Error for a
+  // count below 1 or a sample too large to index.
+  static Simulation tiled(const Simulation& tile, int kx, int ky, const EngineOptions& options);
+  static Simulation tiled(const Simulation& tile, int k, const EngineOptions& options) {
+    return tiled(tile, k, k, options);
+  }
   // bytes held by the engine's arrays (grains, pairs and scratch, by capacity)
   std::size_t memory_bytes() const;
 

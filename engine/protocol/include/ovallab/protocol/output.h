@@ -29,6 +29,9 @@ VtkForm vtk_form(const OutputSpec& output);
 // snapshots/<step>/ with particles.csv, contacts.csv, cell.json, fabric.json and the files of
 // `vtk`, all of one instant, labelled with the step's stage, phase and cycle
 void write_snapshot(const std::string& run_dir, const Simulation& sim, const Protocol& protocol, VtkForm vtk);
+// the two CSV files alone, and the VTK files alone, of snapshots/<step>/ (the bench times them)
+void write_snapshot_csv(const std::string& run_dir, const Simulation& sim);
+void write_snapshot_vtk(const std::string& run_dir, const Simulation& sim, VtkForm form);
 
 // The process's own record for manifests: the command line (set once by main) and the start.
 void set_invocation(int argc, char** argv);
