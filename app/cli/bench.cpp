@@ -102,18 +102,6 @@ void time_snapshot_forms(const Simulation& sim, const std::string& name, const s
   }
 }
 
-// "K" or "KXxKY" as tile counts along x and y
-std::pair<int, int> tile_counts(const std::string& text) {
-  int kx = 0, ky = 0;
-  char sep = 0, extra = 0;
-  const int got = std::sscanf(text.c_str(), "%d%c%d%c", &kx, &sep, &ky, &extra);
-  if (got == 1) ky = kx;
-  else if (!(got == 3 && sep == 'x')) kx = 0;
-  if (kx < 1 || kx > 1024 || ky < 1 || ky > 1024)
-    throw Error("--tile '" + text + "': give K or KXxKY with counts 1 .. 1024 (e.g. --tile 8 or --tile 42x12)");
-  return {kx, ky};
-}
-
 // a frame of the tiled state, the grains alone at the given size, timed: the frame built from
 // the engine, drawn (GL finished), read back and encoded
 void time_frame(Simulation& sim, const Scene& scene, const Prepared& prep, const std::string& name,

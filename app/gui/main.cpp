@@ -34,7 +34,7 @@ using namespace ovallab;
 namespace {
 
 struct Args {
-  std::string scene, screenshot;
+  std::string scene, screenshot, open_dir, tile;
   long long after_steps = -1;
   bool quit = false;
   int width = 1600, height = 900;
@@ -42,8 +42,8 @@ struct Args {
 };
 
 int usage(const char* why) {
-  std::fprintf(stderr, "ovallab-gui: %s\nusage: ovallab-gui [SCENE.toml] [--screenshot PATH --after-steps N --quit]"
-                       " [--size WxH] [--refresh HZ]\n", why);
+  std::fprintf(stderr, "ovallab-gui: %s\nusage: ovallab-gui [SCENE.toml] [--open RUN_DIR] [--tile K|KXxKY]"
+                       " [--screenshot PATH --after-steps N --quit] [--size WxH] [--refresh HZ]\n", why);
   return 2;
 }
 
@@ -98,6 +98,8 @@ int main(int argc, char** argv) {
     if (s == "--screenshot") { const char* v = next(); if (!v) return usage("--screenshot needs a path"); a.screenshot = v; }
     else if (s == "--after-steps") { const char* v = next(); if (!v) return usage("--after-steps needs N"); a.after_steps = std::atoll(v); }
     else if (s == "--quit") a.quit = true;
+    else if (s == "--open") { const char* v = next(); if (!v) return usage("--open needs a run directory"); a.open_dir = v; }
+    else if (s == "--tile") { const char* v = next(); if (!v) return usage("--tile needs K or KXxKY"); a.tile = v; }
     else if (s == "--refresh") { const char* v = next(); if (!v || std::atof(v) <= 0) return usage("--refresh HZ"); a.refresh_hz = std::atof(v); }
     else if (s == "--size") { const char* v = next(); if (!v || std::sscanf(v, "%dx%d", &a.width, &a.height) != 2) return usage("--size WxH"); }
     else if (s == "-h" || s == "--help") return usage("the ovallab lab window");
@@ -155,6 +157,9 @@ int main(int argc, char** argv) {
         ui.settings.layout = render::Layout::ScenePlots;
         ui.refresh_hz = float(a.refresh_hz);
         view.reset_zoom();
+        // a run directory to go on from, then copies of it (a large sample from a prepared one)
+        if (!a.open_dir.empty()) worker->send({gui::Command::Kind::OpenCheckpoint, 0, 0, a.open_dir});
+        if (!a.tile.empty()) worker->send({gui::Command::Kind::Tile, 0, 0, a.tile});
         if (automated && a.after_steps > 0) worker->send({gui::Command::Kind::Step, 0, a.after_steps, {}});
         load_error.clear();
       } catch (const std::exception& e) {
@@ -178,7 +183,25 @@ int main(int argc, char** argv) {
     const bool profile = std::getenv("OVALLAB_GUI_PROFILE") != nullptr;
     double ui_ms_total = 0, swap_ms_total = 0;
     std::string window_title;
+    // the wall time of a whole redraw (scene, panels, swap), smoothed: with software GL a frame
+    // of 1e5 grains takes both cores for a few hundred ms, so the idle redraw rate is also held
+    // to kWindowShare of the wall time, and the engine keeps the rest of the machine
+    constexpr double kWindowShare = 0.08;
+    double frame_s = 0;
     while (rc == 0 && !glfwWindowShouldClose(window)) {
+      const bool active = Clock::now() - g_last_input < std::chrono::milliseconds(400);
+      // A new snapshot is drawn at most refresh_hz times a second unless the user is busy with the
+      // window (then up to 60): on a software GL every frame costs the engine a share of the cores.
+      const auto since = Clock::now() - last_frame;
+      const bool busy = active || ui.settings_changed;
+      const auto min_gap = std::chrono::duration<double>(
+          busy ? 1.0 / 60 : std::max(1.0 / std::max(0.1f, ui.refresh_hz), frame_s / kWindowShare));
+      const bool settling = automated && frames_after_target > 0;  // frames around the final snapshot
+      if (since < min_gap && !(settling && since >= std::chrono::milliseconds(16))) {
+        glfwWaitEventsTimeout(0.01);  // wake on input, or soon for the next snapshot
+        continue;
+      }
+      // taken only when it may be drawn: the worker builds the next snapshot after this one is taken
       std::shared_ptr<const gui::Snapshot> snap = worker ? worker->latest() : nullptr;
       const bool fresh = snap && snap->serial != drawn_serial;
       // the title says which run this is: the scene's name and what was changed from its file
@@ -186,15 +209,9 @@ int main(int argc, char** argv) {
         window_title = snap->panel.scene_name;
         glfwSetWindowTitle(window, ("ovallab: " + window_title).c_str());
       }
-      const bool active = Clock::now() - g_last_input < std::chrono::milliseconds(400);
-      // A new snapshot is drawn at most refresh_hz times a second unless the user is busy with the
-      // window (then up to 60): on a software GL every frame costs the engine a share of the cores.
-      const auto since = Clock::now() - last_frame;
-      const auto min_gap = std::chrono::duration<double>(active || ui.settings_changed ? 1.0 / 60 : 1.0 / std::max(1.0f, ui.refresh_hz));
-      const bool settling = automated && frames_after_target > 0;  // frames around the final snapshot
-      const bool due = (fresh || active || ui.settings_changed || settling) && since >= min_gap;
+      const bool due = fresh || busy || settling;
       if (!due) {
-        glfwWaitEventsTimeout(0.01);  // wake on input, or soon for the next snapshot
+        glfwWaitEventsTimeout(0.01);
         continue;
       }
       last_frame = Clock::now();
@@ -290,6 +307,8 @@ int main(int argc, char** argv) {
       }
       const auto t_swap = Clock::now();
       glfwSwapBuffers(window);
+      const double took = std::chrono::duration<double>(Clock::now() - last_frame).count();
+      frame_s = frames == 0 ? took : 0.7 * frame_s + 0.3 * took;
       if (profile) swap_ms_total += std::chrono::duration<double, std::milli>(Clock::now() - t_swap).count();
       ++frames;
       const auto now = Clock::now();

@@ -86,6 +86,7 @@ void Worker::send(Command c) {
 
 std::shared_ptr<const Snapshot> Worker::latest() const {
   std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  taken_.store(true, std::memory_order_relaxed);
   return snapshot_;
 }
 
@@ -148,8 +149,11 @@ void Worker::loop() {
     if (stepping) e.stepping_seconds += std::chrono::duration<double>(now - last).count();
     last = now;
     if (now >= next_publish) {
-      if (dirty) publish();
-      dirty = false;
+      // while stepping, a snapshot nobody has taken yet is not replaced (taken_)
+      if (dirty && (!stepping || taken_.load(std::memory_order_relaxed))) {
+        publish();
+        dirty = false;
+      }
       steps_this_tick = 0;
       next_publish = now + tick;
       continue;
@@ -263,6 +267,14 @@ void Worker::apply(const Command& c) {
         post("opened " + c.path + " (" + e.run->scene().name + ") at step " + std::to_string(e.run->sim().step_count()));
         break;
       }
+      case K::Tile: {
+        const auto [kx, ky] = tile_counts(c.path);
+        e.run->tile(kx, ky);
+        e.error.clear();
+        post("tiled: " + std::to_string(kx) + " x " + std::to_string(ky) + " copies, " +
+             std::to_string(e.run->sim().particles().size()) + " grains (Restart goes back to the scene)");
+        break;
+      }
       case K::SetLateralStress:
       case K::SetStrainIncrement:
       case K::SetAmplitude:
@@ -360,6 +372,7 @@ void Worker::publish() {
     std::lock_guard<std::mutex> lock(snapshot_mutex_);
     old = std::move(snapshot_);
     snapshot_ = std::move(snap);
+    taken_.store(false, std::memory_order_relaxed);
   }
   // `old` is released here, outside the lock (the window may still hold it)
 }

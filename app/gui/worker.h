@@ -32,6 +32,7 @@ struct Command {
     Reload,             // read the scene file again, then restart; path = a preset, or empty
     SaveCheckpoint,     // path = run directory (checkpoint.bin, series.csv, manifest.json)
     OpenCheckpoint,     // path = run directory written by SaveCheckpoint or `ovallab run`
+    Tile,               // path = "K" or "KXxKY": that many copies of the state (Run::tile)
     // live parameters of the cyclic shear stage (safe: they only steer the boundary control)
     SetLateralStress,   // value = sigma_xx target (Pa)
     SetStrainIncrement, // value = axial strain per step
@@ -92,7 +93,8 @@ class Worker {
   Worker& operator=(const Worker&) = delete;
 
   void send(Command c);
-  // the latest published snapshot (never null); a short lock, then the caller owns a reference
+  // the latest published snapshot (never null); a short lock, then the caller owns a reference.
+  // Taking it lets the worker publish the next (see taken_): call it when about to draw.
   std::shared_ptr<const Snapshot> latest() const;
   // applies the queued commands, publishes once more and joins; idempotent
   void stop();
@@ -123,6 +125,10 @@ class Worker {
   // the published snapshot (worker -> window)
   mutable std::mutex snapshot_mutex_;
   std::shared_ptr<const Snapshot> snapshot_;
+  // a reader has taken the latest snapshot: while running, the next is built only then, so a
+  // window that redraws twice a second costs the engine two frame builds a second, not 30
+  // (at 1e5 grains a build, with its roses, takes tens of ms of the engine's thread)
+  mutable std::atomic<bool> taken_{true};
 
   std::atomic<std::int64_t> steps_done_{0};
 };

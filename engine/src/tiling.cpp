@@ -54,6 +54,8 @@ Simulation Simulation::tiled(const Simulation& tile, int kx, int ky, const Engin
   big.fast_paths_ = tile.fast_paths_;
   big.cell_.L = tile.cell_.L;
   big.strains_ = tile.strains_;
+  big.step_ = tile.step_;  // the copies go on from the tile's step and time
+  big.time_ = tile.time_;
 
   // the tile's contact history by (i, j, image shift of j in wrapped coordinates); a tile's
   // grains are wrapped above, so its pairs' shifts are taken relative to wrapped positions too

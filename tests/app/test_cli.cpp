@@ -431,12 +431,20 @@ TEST(Cli, BenchTimesTiledCopiesAndWritesTheirFiles) {
   for (int k = 0; k < 3; ++k) EXPECT_EQ(two[k], 2 * one[k]) << "column " << k;
   EXPECT_EQ(row("2x1", "1"), two);
   // the snapshot of the 2x1 copies: a CSV row per grain, the XML files, the legacy file
-  const fs::path csv = d / "s/tiles2x1-csv/snapshots/0/particles.csv";
+  // (snapshots/<step>: the copies go on from the tile's step, well into the shear)
+  std::vector<fs::path> steps;
+  for (const auto& e : fs::directory_iterator(d / "s/tiles2x1-csv/snapshots")) steps.push_back(e.path().filename());
+  ASSERT_EQ(steps.size(), 1u);
+  EXPECT_GT(std::stol(steps[0].string()), 1000);
+  const fs::path csv = d / "s/tiles2x1-csv/snapshots" / steps[0] / "particles.csv";
   const std::string text = slurp(csv);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), two[0] + 1) << csv;
-  for (const char* f : {"tiles2x1-xml/snapshots/0/grains.vtu", "tiles2x1-xml+zlib/snapshots/0/contacts.vtu",
-                        "tiles2x1-xml/snapshots.pvd", "tiles2x1-legacy/snapshots/0/grains.vtk"})
-    EXPECT_TRUE(fs::exists(d / "s" / f)) << f;
+  for (const std::string f : {"tiles2x1-xml/snapshots/STEP/grains.vtu", "tiles2x1-xml+zlib/snapshots/STEP/contacts.vtu",
+                              "tiles2x1-xml/snapshots.pvd", "tiles2x1-legacy/snapshots/STEP/grains.vtk"}) {
+    std::string g = f;
+    if (const auto at = g.find("STEP"); at != std::string::npos) g.replace(at, 4, steps[0].string());
+    EXPECT_TRUE(fs::exists(d / "s" / g)) << g;
+  }
   if (OVALLAB_HAS_RENDER) EXPECT_GT(fs::file_size(d / "f/tiles2x1.png"), 1000u);
   for (const char* bad : {"0", "3y2", "2x", "2x0", "2000"}) {
     const Output b = capture(bin() + " bench " + tiny() + " --tile " + bad);

@@ -262,3 +262,41 @@ TEST(Protocol, ResumedPreparationRestartsItsTrialsFromTheSameState) {
 
 }  // namespace
 }  // namespace ovallab
+
+namespace ovallab {
+namespace {
+
+// Run::tile (ovallab-gui --tile): the copies go on from the tile's step, stage, phase and
+// strains with the tile's stress (the protocol's control is intensive), and a tiled run, whose grains no scene builds, is never saved
+TEST(TiledRun, GoesOnAsTheTileAndIsNeverSaved) {
+  const Scene scene = load_scene(OVALLAB_TESTDATA "/tiny.toml");
+  ovallab::Run a(scene), b(scene);
+  const auto shearing = [](const ovallab::Run& r) {
+    const Stage* s = r.protocol().stage();
+    return s && s->is<CyclicShearStage>() && r.protocol().state().started;
+  };
+  while (!shearing(a)) a.step(), b.step();
+  for (int k = 0; k < 300; ++k) a.step(), b.step();
+  b.tile(2, 3);
+  EXPECT_TRUE(b.tiled());
+  ASSERT_EQ(b.sim().particles().size(), 6 * a.sim().particles().size());
+  // against the tile evaluated afresh at its own positions, as the copies are (Tiling tests)
+  a.tile(1, 1);
+  for (int k = 0; k < 100; ++k) a.step(), b.step();
+  EXPECT_EQ(b.sim().step_count(), a.sim().step_count());
+  EXPECT_EQ(b.protocol().phase_label(), a.protocol().phase_label());
+  const SeriesRow ra = a.protocol().measure(), rb = b.protocol().measure();
+  EXPECT_NEAR(rb.eps_1, ra.eps_1, 1e-12);
+  EXPECT_NEAR(rb.p_Pa, ra.p_Pa, 1e-6 * ra.p_Pa);
+  EXPECT_NEAR(rb.q_Pa, ra.q_Pa, 1e-6 * ra.p_Pa);
+  EXPECT_EQ(rb.n_contacts, 6 * ra.n_contacts);
+  const std::string dir = test::scratch("run_tiled_save").string();
+  EXPECT_THROW(b.save(dir), Error);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/checkpoint.bin"));
+  EXPECT_EQ(tile_counts("42x12"), std::make_pair(42, 12));
+  EXPECT_EQ(tile_counts("7"), std::make_pair(7, 7));
+  for (const char* bad : {"0", "3y2", "2x", "1025", "x3", "2x3x4"}) EXPECT_THROW(tile_counts(bad), Error) << bad;
+}
+
+}  // namespace
+}  // namespace ovallab

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -247,6 +248,31 @@ Checkpoint Run::checkpoint_now() const {
   return c;
 }
 
+std::pair<int, int> tile_counts(const std::string& text) {
+  int kx = 0, ky = 0;
+  char sep = 0, extra = 0;
+  const int got = std::sscanf(text.c_str(), "%d%c%d%c", &kx, &sep, &ky, &extra);
+  if (got == 1) ky = kx;
+  else if (!(got == 3 && sep == 'x')) kx = 0;
+  if (kx < 1 || kx > 1024 || ky < 1 || ky > 1024)
+    throw Error("--tile '" + text + "': give K or KXxKY with counts 1 .. 1024 (e.g. --tile 8 or --tile 42x12)");
+  return {kx, ky};
+}
+
+void Run::tile(int kx, int ky) {
+  if (!dir_.empty()) throw Error("a run that writes into '" + dir_ + "' cannot be tiled: tile a run held in memory");
+  EngineOptions o;
+  o.threads = scene_->threads;
+  auto big = std::make_unique<Simulation>(Simulation::tiled(*sim_, kx, ky, o));
+  const ProtocolState state = protocol_->state();
+  RestartPoints restart = protocol_->restart_points();
+  sim_ = std::move(big);
+  protocol_ = std::make_unique<Protocol>(*scene_, *sim_);
+  protocol_->resume(state, std::move(restart));
+  record_override(*scene_, "tiled=" + std::to_string(kx) + "x" + std::to_string(ky));
+  tiled_ = true;
+}
+
 void Run::write_checkpoint() {
   if (dir_.empty()) return;
   if (writer_) writer_->sync();  // the rows the checkpoint counts are on disk before it names them
@@ -259,6 +285,9 @@ void Run::write_snapshot() {
 }
 
 void Run::save(const std::string& dir) const {
+  if (tiled_)
+    throw Error("a tiled run cannot be saved to '" + dir + "': its " + std::to_string(sim_->particles().size()) +
+                " grains are copies, no scene builds them (save the run before tiling it)");
   fs::create_directories(dir);
   const RunLock lock(dir);
   // a directory that holds a run: only an earlier save of this run is replaced

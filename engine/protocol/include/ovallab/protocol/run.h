@@ -9,12 +9,17 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ovallab/protocol/output.h"
 #include "ovallab/protocol/protocol.h"
 
 namespace ovallab {
+
+// "K" or "KXxKY" as tile counts along x and y, 1 .. 1024 (--tile of ovallab bench and
+// ovallab-gui); anything else throws Error naming the text
+std::pair<int, int> tile_counts(const std::string& text);
 
 class Run {
  public:
@@ -46,6 +51,11 @@ class Run {
   const std::vector<ProtocolEvent>& events() const { return events_; }  // of the last step
   bool done() const { return protocol_->done(); }
 
+  // KX x KY copies of the run's state in one cell, the protocol going on where it was
+  // (Simulation::tiled): a large sample to look at and time (ovallab-gui --tile). Its grains
+  // are no scene's, so a tiled run writes no checkpoint and cannot be saved (Error).
+  void tile(int kx, int ky);
+  bool tiled() const { return tiled_; }
   // the end of a finished run: the last checkpoint and snapshot, and the manifest with what
   // the run took
   void finish();
@@ -88,6 +98,7 @@ class Run {
   std::vector<SeriesRow> series_;
   std::vector<ProtocolEvent> events_;
   std::int64_t frames_ = 0;
+  bool tiled_ = false;
   std::int64_t last_row_step_ = -1;
   std::int64_t first_step_ = 0;  // of this process, for the manifest
   RunRecord record_;
