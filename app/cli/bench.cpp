@@ -46,10 +46,10 @@ Prepared prepare(const BenchOptions& o) {
   std::fprintf(stderr, "preparing the sheared state of %s ...\n", scene_title(p.scene).c_str());
   const auto shearing = [&] {
     const Stage* s = run.protocol().stage();
-    return s && s->is<CyclicShearStage>() && run.protocol().state().started;
+    return s && !s->traits().preparation && run.protocol().state().started;
   };
   while (!run.done() && !shearing()) run.step();
-  if (run.done()) throw Error(p.scene.path + ": the scene has no cyclic_shear stage to benchmark");
+  if (run.done()) throw Error(p.scene.path + ": the scene has no stage after its preparation to benchmark");
   for (int k = 0; k < 1000 && !run.done(); ++k) run.step();  // into the shear
   p.snapshot = run.sim().save();
   p.protocol = run.protocol().state();

@@ -20,11 +20,8 @@ namespace ovallab::cli {
 
 double mean_grain_force_N(const Scene& scene, const ParticleTable& particles) {
   double p = 0.0;
-  for (const auto& st : scene.stages) {
-    if (const auto* c = st.as<CompressionStage>())
-      for (double v : c->pressures_Pa) p = std::max(p, v);
-    if (const auto* c = st.as<CyclicShearStage>()) p = std::max(p, c->lateral_stress_Pa / (1.0 - 0.7));
-  }
+  for (const auto& st : scene.stages)
+    p = std::max(p, std::visit([](const auto& k) { return k.peak_mean_stress_Pa(); }, st.params));
   const double n = static_cast<double>(particles.size());
   double branch = 0.0;
   for (const auto& s : particles.shape) branch += s.a + s.b;

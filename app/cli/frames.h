@@ -21,9 +21,8 @@ struct FrameSettings {
 
 // The mean sum of the normal forces on a grain at the largest mean stress p the scene reaches
 // (N): by Love-Weber, 2p = (1/(A t)) sum_c fn l, so the mean sum per grain is 4 p t (A/N) / l,
-// with the area per grain A/N at a void ratio of 0.2 and a branch l = a + b. A shear stage
-// holding sxx reaches p = sxx / (1 - q/p) at its peak, taken at q/p = 0.7 (granular materials
-// with friction 0.5 peak near 0.6-0.7). Measured on the quick scene: 1208 N at 100 kPa
+// with the area per grain A/N at a void ratio of 0.2 and a branch l = a + b; each stage kind
+// says the largest p it drives the sample to (peak_mean_stress_Pa). Measured on the quick scene: 1208 N at 100 kPa
 // (estimated 1224 N). The frames' colour scale is 1.5 times it.
 double mean_grain_force_N(const Scene& scene, const ParticleTable& particles);
 

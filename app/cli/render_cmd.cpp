@@ -16,11 +16,11 @@
 namespace ovallab::cli {
 namespace {
 
-// the rows of a run's cyclic stages, for the figures
+// the rows of a run's stages that draw the paper's figures (their kinds say so)
 std::vector<render::SeriesPoint> shear_points(const RunFiles& run) {
   std::vector<render::SeriesPoint> out;
   for (const auto& r : run.series)
-    if (run.scene.stages[static_cast<std::size_t>(r.stage)].is<CyclicShearStage>()) out.push_back(series_point(r));
+    if (run.scene.stages[static_cast<std::size_t>(r.stage)].traits().paper_figures) out.push_back(series_point(r));
   return out;
 }
 
@@ -81,11 +81,12 @@ int render_snapshots(const std::string& run_dir, const FrameSettings& settings, 
 
 int compare(const std::string& a, const std::string& b) {
   const RunFiles ra = read_run_files(a), rb = read_run_files(b);
-  const int shear = first_shear_stage(ra.scene);
-  if (shear < 0) throw Error(a + "/scene.toml has no cyclic_shear stage to compare");
-  if (static_cast<std::size_t>(shear) >= rb.scene.stages.size() || !rb.scene.stages[static_cast<std::size_t>(shear)].is<CyclicShearStage>())
-    throw Error(b + "/scene.toml has no cyclic_shear stage " + std::to_string(shear + 1) + " (the one of " + a +
-                "): the runs follow other protocols");
+  const int shear = first_test_stage(ra.scene);
+  if (shear < 0) throw Error(a + "/scene.toml has no stage after its preparation to compare");
+  const auto k = static_cast<std::size_t>(shear);
+  if (k >= rb.scene.stages.size() || rb.scene.stages[k].params.index() != ra.scene.stages[k].params.index())
+    throw Error(b + "/scene.toml has no " + ra.scene.stages[k].type() + " stage " + std::to_string(shear + 1) + " (the one of " +
+                a + "): the runs follow other protocols");
   CurveErrors e;
   try {
     e = compare_shear(ra.series, rb.series, shear, ra.complete, rb.complete);

@@ -132,7 +132,7 @@ int run(const RunOptions& o) {
       ++executed;
       const std::int64_t step = sim.step_count();
       const Stage* current = protocol.stage();
-      const bool shearing = current && current->is<CyclicShearStage>();
+      const bool shearing = current && !current->traits().preparation;
       if (shearing && shear_start < 0) {
         // the shear's first row (a resumed run started it before this process)
         shear_start = step;
@@ -179,7 +179,7 @@ int run(const RunOptions& o) {
     // the report figures of the cyclic stages
     std::vector<render::SeriesPoint> shear;
     for (const auto& r : run->series())
-      if (scene.stages[static_cast<std::size_t>(r.stage)].is<CyclicShearStage>()) shear.push_back(series_point(r));
+      if (scene.stages[static_cast<std::size_t>(r.stage)].traits().paper_figures) shear.push_back(series_point(r));
     for (const auto& f : draw_figures({scene_title(scene)}, {shear}, "each", dir + "/figures", 1600, 1200))
       progress.say("  figure: " + f);
     draw_energy_figure(run->series(), scene_title(scene), dir + "/figures/energy.png");

@@ -305,7 +305,7 @@ int summarize(const std::string& dir) {
     }
     const RunFiles& f = runs.at(id);
     const auto& series = f.series;
-    const int shear = first_shear_stage(f.scene);
+    const int shear = first_test_stage(f.scene);
     const SeriesRow* before = nullptr;
     for (const auto& s : series)
       if (s.stage < shear) before = &s;
@@ -352,7 +352,7 @@ int summarize(const std::string& dir) {
         const RunFiles& f = runs.at(id);
         std::vector<render::SeriesPoint> pts;
         for (const auto& s : f.series)
-          if (f.scene.stages[static_cast<std::size_t>(s.stage)].is<CyclicShearStage>()) pts.push_back(series_point(s));
+          if (f.scene.stages[static_cast<std::size_t>(s.stage)].traits().paper_figures) pts.push_back(series_point(s));
         labels.push_back(key + " = " + value);
         series.push_back(pts);
       }

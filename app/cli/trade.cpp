@@ -3,7 +3,7 @@
 //
 // Decisions where the issue is silent:
 // - each --vary is tried on its own, one setting at a time (no grid of combinations);
-// - keys of a cyclic_shear stage, [time], the damping mode and coefficient and [output] are
+// - keys of a stage after the preparation (the test), [time], the damping mode and coefficient and [output] are
 //   shear settings: their variants resume the reference's prepared packing, so they differ only
 //   in the shear. Every other key (the sample, contact stiffness, density, the compression
 //   stages, the seed) changes the preparation: those variants are run whole, and the prepared
@@ -70,8 +70,8 @@ Entry entry(std::string name, std::string kind, std::string key = {}, std::strin
 }
 
 int shear_stage_of(const Scene& s) {
-  const int k = first_shear_stage(s);
-  if (k < 0) throw Error(s.path + ": the scene has no cyclic_shear stage, so there is no shear to trade");
+  const int k = first_test_stage(s);
+  if (k < 0) throw Error(s.path + ": the scene has no stage after its preparation, so there is no shear to trade");
   return k;
 }
 
@@ -85,16 +85,17 @@ bool is_shear_key(const Scene& s, const std::string& key) {
   if (table == "stage") {
     const auto second = key.find('.', dot + 1);
     const std::size_t n = std::stoul(key.substr(dot + 1, second - dot - 1));
-    return n >= 1 && n <= s.stages.size() && s.stages[n - 1].is<CyclicShearStage>();
+    return n >= 1 && n <= s.stages.size() && !s.stages[n - 1].traits().preparation;
   }
   return false;
 }
 
 // ~200 rows per half cycle of the (first) shear stage
 std::string sampling_override(const Scene& s) {
-  const auto& c = *s.stages[static_cast<std::size_t>(shear_stage_of(s))].as<CyclicShearStage>();
-  if (!(c.amplitude > 0)) return "output.series_every=" + std::to_string(s.output.series_every);
-  const auto every = std::max<std::int64_t>(1, static_cast<std::int64_t>(2 * c.amplitude / (c.strain_increment * 200)));
+  const Stage& st = s.stages[static_cast<std::size_t>(shear_stage_of(s))];
+  const std::int64_t half = std::visit([](const auto& k) { return k.half_cycle_steps(); }, st.params);
+  if (half <= 0) return "output.series_every=" + std::to_string(s.output.series_every);
+  const auto every = std::max<std::int64_t>(1, half / 200);
   return "output.series_every=" + std::to_string(every);
 }
 
@@ -103,7 +104,7 @@ bool prepared(const Run& r, int shear) { return r.protocol().state().stage >= sh
 double stress_error(const Run& r, const Scene& s) {
   double P = 0;
   for (const auto& st : s.stages)
-    if (const auto* c = st.as<CompressionStage>()) P = c->pressures_Pa.back();
+    if (const double p = std::visit([](const auto& k) { return k.prepared_stress_Pa(); }, st.params); p > 0) P = p;
   if (!(P > 0)) return 0.0;
   const auto& sg = r.sim().stress().sigma;
   return std::max(std::fabs(sg(0, 0) / P - 1), std::fabs(sg(1, 1) / P - 1));

@@ -142,21 +142,20 @@ void draw_controls(UiState& ui, Worker& worker, const Snapshot& snap) {
   }
   // --- live parameters
   if (ImGui::CollapsingHeader("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) {
-    if (ui.params_from_worker && p.lateral_stress_Pa > 0) {
-      ui.lateral_kPa = float(p.lateral_stress_Pa / 1e3);
-      ui.strain_increment = float(p.strain_increment);
-      ui.amplitude = float(p.amplitude);
+    // the live keys of the stage kind under way (or the next one that has some), from the worker
+    if (!p.live.empty()) ImGui::TextDisabled("%s, applied between steps:", p.live_kind.c_str());
+    for (const auto& l : p.live) {
+      // stresses in kPa, the rest in the key's unit
+      const bool pa = l.unit == "Pa";
+      const double scale = pa ? 1e-3 : 1.0;
+      float& v = ui.live[p.live_kind + "." + l.key];
+      if (ui.params_from_worker) v = float(l.value * scale);
+      const std::string label = l.key + (pa ? " (kPa)" : l.unit.empty() ? "" : " (" + l.unit + ")");
+      ImGui::SetNextItemWidth(140);
+      if (ImGui::InputFloat(label.c_str(), &v, 0, 0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue))
+        worker.send(cmd(K::SetStageKey, double(v) / scale, 0, l.key));
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", l.doc.c_str());
     }
-    ImGui::TextDisabled("cyclic shear, applied between steps:");
-    ImGui::SetNextItemWidth(140);
-    if (ImGui::InputFloat("lateral stress (kPa)", &ui.lateral_kPa, 0, 0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue))
-      worker.send(cmd(K::SetLateralStress, double(ui.lateral_kPa) * 1e3));
-    ImGui::SetNextItemWidth(140);
-    if (ImGui::InputFloat("strain / step", &ui.strain_increment, 0, 0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue))
-      worker.send(cmd(K::SetStrainIncrement, ui.strain_increment));
-    ImGui::SetNextItemWidth(140);
-    if (ImGui::InputFloat("amplitude eps_1", &ui.amplitude, 0, 0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue))
-      worker.send(cmd(K::SetAmplitude, ui.amplitude));
     ui.params_from_worker = !ImGui::IsAnyItemActive();
     ImGui::TextDisabled("not live (refused, or checked against the critical step):");
     ImGui::SetNextItemWidth(140);
@@ -204,7 +203,7 @@ void draw_numbers(const Snapshot& snap, double window_fps) {
   ImGui::Text("%s%s", p.done ? "done" : p.running ? "running" : "paused",
               p.steps_left > 0 ? "  (stepping)" : "");
   ImGui::Text("stage %d/%d  %s", p.stage_index + 1, p.n_stages, p.stage.c_str());
-  if (p.in_shear) ImGui::Text("cycle %d/%d  %s", p.cycle, p.cycles, p.phase.c_str());
+  if (p.cyclic) ImGui::Text("cycle %d/%d  %s", p.cycle, p.cycles, p.phase.c_str());
   row("step", "%.0f", double(r.step));
   row("time (s)", "%.5f", r.time_s);
   row("eps_1 (%)", "%+.4f", 100 * r.eps_1);

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <string>
 
 #include "ovallab/render/renderer.h"
@@ -20,8 +21,8 @@ struct UiState {
   float refresh_hz = 10;  // window redraws per second while the engine runs and the user is idle
   char out_dir[512] = "ovallab-gui-out";
   char open_dir[512] = "ovallab-gui-out/checkpoint";
-  // live parameters being edited (taken from the worker's values until the user edits them)
-  float lateral_kPa = 100, strain_increment = 2e-7f, amplitude = 0.004f;
+  // live keys being edited, by "kind.key" (taken from the worker's values until the user edits them)
+  std::map<std::string, float> live;
   bool params_from_worker = true;
   int grain_count = 0;
   float kn = 1e8f, dt = 1e-6f;

@@ -1,5 +1,6 @@
 #include "worker.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,12 @@
 #include "ovallab/protocol/schema.h"
 
 namespace ovallab::gui {
+
+double PanelNumbers::live_value(const std::string& key) const {
+  for (const auto& l : live)
+    if (l.key == key) return l.value;
+  return std::nan("");
+}
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -44,12 +51,20 @@ struct Worker::Engine {
   double rate = 0;
   double stepping_seconds = 0;  // wall time spent stepping (and publishing) since the restart
 
-  const CyclicShearStage* shear() const {
-    const Stage* s = run->protocol().stage();
-    if (s && s->is<CyclicShearStage>()) return s->as<CyclicShearStage>();
-    for (const auto& st : run->scene().stages)
-      if (const auto* c = st.as<CyclicShearStage>()) return c;
+  // the stage the panel speaks of: the one under way when it has `what`, else the first later
+  // one that has, else (after the protocol) the first that has
+  template <class Has> const Stage* stage_with(Has&& has) const {
+    const auto& stages = run->scene().stages;
+    const auto now = static_cast<std::size_t>(std::max(0, run->protocol().state().stage));
+    for (std::size_t k = now; k < stages.size(); ++k)
+      if (has(stages[k])) return &stages[k];
+    for (std::size_t k = 0; k < std::min(now, stages.size()); ++k)
+      if (has(stages[k])) return &stages[k];
     return nullptr;
+  }
+  // the stage whose live keys the panel shows
+  const Stage* live_stage() const {
+    return stage_with([](const Stage& s) { return !std::visit([](const auto& k) { return k.live_keys(); }, s.params).empty(); });
   }
 };
 
@@ -172,44 +187,39 @@ void Worker::loop() {
   publish();  // the final state, e.g. after a last queued save
 }
 
-void Worker::set_shear_parameter(Command::Kind kind, double value) {
+void Worker::set_stage_key(const std::string& key, double value) {
   Engine& e = *engine_;
+  const Stage* live = e.live_stage();
+  const std::vector<std::string> keys =
+      live ? std::visit([](const auto& kind) { return kind.live_keys(); }, live->params) : std::vector<std::string>{};
+  if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+    post("refused: " + key + " is not a live key of " + (live ? std::string(live->type()) + " stages" : "any stage left") +
+         " (edit the scene file and press Reload)");
+    return;
+  }
   // the live edits take the scene file's ranges, from the one schema
-  const char* key = kind == Command::Kind::SetLateralStress ? "lateral_stress_Pa"
-                    : kind == Command::Kind::SetStrainIncrement ? "strain_increment"
-                                                                  : "amplitude";
-  const std::string name = kind == Command::Kind::SetLateralStress ? "lateral stress"
-                           : kind == Command::Kind::SetStrainIncrement ? "strain increment"
-                                                                         : "cycle amplitude";
-  const schema::Key& k = *schema::find(CyclicShearStage::kType, key);
-  if (!(value >= k.lo && value <= k.hi) || (kind == Command::Kind::SetAmplitude && !(value > 0))) {
-    post("refused: " + name + fmt(" = %g is out of range", value) + " (" + k.name + " allows " + k.range_text() +
-         ", as in a scene file)");
+  const schema::Key& k = *schema::find(live->type(), key);
+  if (k.type != schema::Type::Number) {
+    post("refused: " + key + " is not a number key");
     return;
   }
-  int changed = 0;
-  Scene& live = e.run->live_scene();
-  for (std::size_t n = 0; n < live.stages.size(); ++n) {
-    auto* c = live.stages[n].as<CyclicShearStage>();
-    if (!c) continue;
-    record_override(live, "stage." + std::to_string(n + 1) + "." + key + "=" + schema::toml_literal(value));
-    if (kind == Command::Kind::SetLateralStress) c->lateral_stress_Pa = value;
-    else if (kind == Command::Kind::SetStrainIncrement) c->strain_increment = value;
-    else {
-      c->amplitude = value;
-      c->q_over_p_limit = 0;  // the amplitude now decides the reversals
-    }
-    ++changed;
-  }
-  if (changed == 0) {
-    post("refused: the scene has no cyclic shear stage to take a " + name);
+  if (!(value >= k.lo && value <= k.hi) || (key == "amplitude" && !(value > 0))) {
+    post("refused: " + key + fmt(" = %g is out of range", value) + " (allowed " + k.range_text() + ", as in a scene file)");
     return;
   }
-  // a running shear stage takes the new settings now: resume() rebuilds its boundary control
+  // every stage of the kind takes it, as a scene file's edit would
+  Scene& scene = e.run->live_scene();
+  for (std::size_t n = 0; n < scene.stages.size(); ++n) {
+    if (std::string(scene.stages[n].type()) != live->type()) continue;
+    record_override(scene, "stage." + std::to_string(n + 1) + "." + key + "=" + schema::toml_literal(value));
+    k.set(scene, &scene.stages[n], schema::Value(value));
+  }
+  // a running stage of the kind takes the new settings now: resume() rebuilds its boundary control
   Protocol& protocol = e.run->protocol();
   const Stage* s = protocol.stage();
-  if (s && s->is<CyclicShearStage>() && protocol.state().started) protocol.resume(protocol.state(), protocol.restart_points());
-  post("set " + name + fmt(" = %g", value));
+  if (s && std::string(s->type()) == live->type() && protocol.state().started)
+    protocol.resume(protocol.state(), protocol.restart_points());
+  post("set " + key + fmt(" = %g", value));
 }
 
 void Worker::apply(const Command& c) {
@@ -275,10 +285,8 @@ void Worker::apply(const Command& c) {
              std::to_string(e.run->sim().particles().size()) + " grains (Restart goes back to the scene)");
         break;
       }
-      case K::SetLateralStress:
-      case K::SetStrainIncrement:
-      case K::SetAmplitude:
-        set_shear_parameter(c.kind, c.value);
+      case K::SetStageKey:
+        set_stage_key(c.path, c.value);
         break;
       case K::SetGrainCount:
         post("refused: the grain count fixes the sample and every contact; edit [sample] in " + e.path +
@@ -328,13 +336,19 @@ void Worker::publish() {
   p.n_stages = static_cast<int>(run.scene().stages.size());
   p.cycle = protocol.cycle_number();
   const Stage* st = protocol.stage();
-  p.in_shear = st && st->is<CyclicShearStage>();
-  if (const CyclicShearStage* sh = e.shear()) {
-    p.cycles = sh->cycles;
-    p.lateral_stress_Pa = sh->lateral_stress_Pa;
-    p.strain_increment = sh->strain_increment;
-    p.amplitude = sh->amplitude;
+  p.cyclic = st && st->traits().cyclic;
+  if (const Stage* live = e.live_stage()) {
+    p.live_kind = live->type();
+    for (const auto& key : std::visit([](const auto& kind) { return kind.live_keys(); }, live->params)) {
+      const schema::Key& k = *schema::find(live->type(), key);
+      const schema::Value v = k.get(run.scene(), live);
+      p.live.push_back({key, k.doc, k.unit, std::holds_alternative<double>(v) ? std::get<double>(v) : 0.0});
+    }
   }
+  // the cycles of the stage under way, or of the next cyclic one
+  if (const Stage* s = e.stage_with([](const Stage& s) { return s.traits().cyclic; }))
+    if (const schema::Key* c = schema::find(s->type(), "cycles"))
+      p.cycles = static_cast<int>(std::get<std::int64_t>(c->get(run.scene(), s)));
   p.row = protocol.measure();
   p.n_particles = static_cast<std::int64_t>(run.sim().particles().size());
   p.threads = run.sim().threads();

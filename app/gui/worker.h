@@ -33,10 +33,9 @@ struct Command {
     SaveCheckpoint,     // path = run directory (checkpoint.bin, series.csv, manifest.json)
     OpenCheckpoint,     // path = run directory written by SaveCheckpoint or `ovallab run`
     Tile,               // path = "K" or "KXxKY": that many copies of the state (Run::tile)
-    // live parameters of the cyclic shear stage (safe: they only steer the boundary control)
-    SetLateralStress,   // value = sigma_xx target (Pa)
-    SetStrainIncrement, // value = axial strain per step
-    SetAmplitude,       // value = reversal amplitude of eps_1
+    // a live key of the stage kind under way (or the next test stage's): path = the key (one of
+    // the kind's live_keys, safe: they only steer the boundary control), value = its value
+    SetStageKey,
     // edits that are not safe live: refused with a message, or checked against the critical step
     SetGrainCount,
     SetStiffness,
@@ -53,8 +52,8 @@ struct PanelNumbers {
   std::string scene_name, scene_path;
   std::string stage, phase;
   int stage_index = 0, n_stages = 0;
-  int cycle = 0, cycles = 0;   // Protocol::cycle_number(); cycles of the current (or next) cyclic shear stage
-  bool in_shear = false;
+  int cycle = 0, cycles = 0;   // Protocol::cycle_number(); cycles of the current (or next) cyclic stage
+  bool cyclic = false;         // the stage under way counts cycles
   SeriesRow row;               // step, strains, p, q/p, e, Z, contacts, sliding, inertial number
   std::int64_t n_particles = 0;
   int threads = 1;
@@ -65,8 +64,15 @@ struct PanelNumbers {
   double mean_particle_steps_per_s = 0;  // over all stepping time since the (re)start
   std::int64_t steps_done = 0;      // steps taken since the (re)start
   double dt_s = 0, dt_critical_s = 0;
-  // live parameters as the worker holds them (the UI shows these, not its own guesses)
-  double lateral_stress_Pa = 0, strain_increment = 0, amplitude = 0;
+  // live keys of the stage kind under way (or the next test stage's) as the worker holds them
+  // (the UI shows these, not its own guesses)
+  struct LiveKey {
+    std::string key, doc, unit;
+    double value = 0;
+  };
+  std::string live_kind;  // the kind's type name, "" when no stage has live keys
+  std::vector<LiveKey> live;
+  double live_value(const std::string& key) const;  // NaN if the kind has no such live key
   std::int64_t speed = 0;           // steps per tick, 0 = as fast as possible
   bool running = false, done = false;
   std::int64_t steps_left = -1;     // of a Step command, -1 when playing freely
@@ -110,7 +116,7 @@ class Worker {
   void publish();
   void post(std::string message);
   void restart_engine(const Scene& scene);
-  void set_shear_parameter(Command::Kind kind, double value);
+  void set_stage_key(const std::string& key, double value);
 
   std::unique_ptr<Engine> engine_;
   std::thread thread_;

@@ -6,7 +6,10 @@ add_custom_target(ovallab_version_header
           "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}" -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
   BYPRODUCTS ${OVALLAB_VERSION_H}
   COMMENT "ovallab version header")
+# the stage kinds, one source each (stages.h lists them)
+file(GLOB OVALLAB_STAGE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/stages/*.cpp)
 add_library(ovallab_protocol STATIC
+  ${OVALLAB_STAGE_SOURCES}
   src/checkpoint.cpp
   src/compare.cpp
   src/csv.cpp

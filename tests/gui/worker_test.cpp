@@ -118,13 +118,14 @@ TEST(GuiWorker, ReadersAndCommandsWhileRunning) {
       for (const auto& c : s->frame->contacts) sum += c.fn_N;
       EXPECT_TRUE(sum == sum);
       if (++k % 7 == 0) w.send(cmd(Command::Kind::Speed, 0, (k / 7) % 2 ? 20 : 0));
-      if (k % 150 == 0) w.send(cmd(Command::Kind::SetLateralStress, 1e5));  // few: messages are a ring
+      if (k % 150 == 0) w.send(cmd(Command::Kind::SetStageKey, 1e5, 0, "lateral_stress_Pa"));  // few: messages are a ring
       ++taken;
       std::this_thread::sleep_for(1ms);
     }
   });
-  w.send(cmd(Command::Kind::SetAmplitude, 0.003));
-  w.send(cmd(Command::Kind::SetStrainIncrement, 3e-7));
+  w.send(cmd(Command::Kind::SetStageKey, 0.003, 0, "amplitude"));
+  w.send(cmd(Command::Kind::SetStageKey, 3e-7, 0, "strain_increment"));
+  w.send(cmd(Command::Kind::SetStageKey, 0.5, 0, "friction"));  // not live: it changes the contacts' history
   w.send(cmd(Command::Kind::SetGrainCount, 1000));
   w.send(cmd(Command::Kind::SetStiffness, 1e9));
   w.send(cmd(Command::Kind::SetTimeStep, 1.0));
@@ -139,13 +140,15 @@ TEST(GuiWorker, ReadersAndCommandsWhileRunning) {
   const auto s = w.latest();
   EXPECT_GT(taken.load(), 10);
   EXPECT_GT(w.steps_done(), 50);
-  EXPECT_TRUE(has_message(*s, "set cycle amplitude"));
-  EXPECT_TRUE(has_message(*s, "set strain increment"));
+  EXPECT_TRUE(has_message(*s, "set amplitude"));
+  EXPECT_TRUE(has_message(*s, "set strain_increment"));
+  EXPECT_TRUE(has_message(*s, "refused: friction is not a live key of cyclic_shear stages"));
   EXPECT_TRUE(has_message(*s, "refused: the grain count"));
   EXPECT_TRUE(has_message(*s, "refused: kn and kt"));
   EXPECT_TRUE(has_message(*s, "refused: dt = 1 s"));
-  EXPECT_DOUBLE_EQ(s->panel.amplitude, 0.003);
-  EXPECT_DOUBLE_EQ(s->panel.strain_increment, 3e-7);
+  EXPECT_EQ(s->panel.live_kind, "cyclic_shear");
+  EXPECT_DOUBLE_EQ(s->panel.live_value("amplitude"), 0.003);
+  EXPECT_DOUBLE_EQ(s->panel.live_value("strain_increment"), 3e-7);
   w.stop();
   w.stop();  // idempotent
 }

@@ -188,7 +188,7 @@ TEST(Protocol, TrialRestartedBeforeTheFirstContactHasTheBitsOfARunFromTheGrid) {
       events.clear();
       protocol.step(events);
       for (const auto& e : events)
-        if (e.kind == ProtocolEvent::Kind::Restart) restart_step = protocol.restart_step(), mu = protocol.state().trial_friction;
+        if (e.kind == ProtocolEvent::Kind::Restart) restart_step = protocol.restart_step(), mu = state_of<CompressionStage>(protocol.state().kind).trial_friction;
     }
   } catch (const Error& e) {
     ASSERT_NE(std::string(e.what()).find("not reached within 2 trials"), std::string::npos) << e.what();

@@ -100,7 +100,7 @@ TEST(SeriesReader, RefusesEveryDamageByName) {
   // a row of the shear with the cycles the shear does not have
   const auto last_shear_row = static_cast<int>(read_series_file((tiny_run() / "series.csv").string()).size());
   const std::string m = error_of([&] { parse_series(with_cell(good, last_shear_row, "cycle", "5"), path, check); });
-  EXPECT_NE(m.find("a cyclic shear of 1 cycle"), std::string::npos) << m;
+  EXPECT_NE(m.find("a cyclic_shear stage of 1 cycle"), std::string::npos) << m;
 }
 
 // A series cut mid-row is read up to its last whole row and said to be cut; a run directory says

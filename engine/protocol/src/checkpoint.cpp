@@ -19,8 +19,10 @@
 namespace ovallab {
 namespace {
 
-constexpr char kMagic[8] = {'O', 'V', 'L', 'C', 'K', 'P', 'T', '6'};
-constexpr std::uint32_t kFormat = 6;
+// format 7 (issue 20): the protocol's state field by field, the stage kind's own state after
+// it, and the contact law's springs counted
+constexpr char kMagic[8] = {'O', 'V', 'L', 'C', 'K', 'P', 'T', '7'};
+constexpr std::uint32_t kFormat = 7;
 
 struct Header {
   char magic[8];
@@ -37,6 +39,7 @@ constexpr std::size_t kCheckedFrom = 16;  // the header's bytes after the CRC, w
 
 struct BinOut {
   std::string buf;
+  std::string path;  // for messages, as BinIn's
   template <class T> void pod(const T& v) { buf.append(reinterpret_cast<const char*>(&v), sizeof v); }
   template <class T> void vec(const std::vector<T>& v) {
     pod<std::uint64_t>(v.size());
@@ -97,6 +100,11 @@ void visit_snapshot(IO& io, E& e) {
     io.vec(*v);
   io.vec(s.n_contacts);
   PairList::for_each_index_array(e.pairs, [&](auto& v) { io.vec(v); });
+  // the history: the springs the contact law keeps, counted (a law with more history is no new
+  // format), then the contact flags
+  std::uint32_t springs = 1;
+  io.pod(springs);
+  if (springs != 1) throw Error(io.path + " is damaged: its contact history has " + std::to_string(springs) + " springs");
   PairList::for_each_history_array(e.pairs, [&](auto& v, auto) { io.vec(v); });
   PairList::for_each_result_array(e.pairs, [&](auto& v) { io.vec(v); });
   io.pod(e.cell.H);
@@ -127,13 +135,26 @@ void visit_optional(IO& io, O& o) {
   if (present) visit_snapshot(io, *o);
 }
 
+// the protocol's fields, then the index of the stage kind whose state follows, then its fields
+template <class IO, class P>
+void visit_protocol(IO& io, P& p) {
+  ProtocolCommon::fields(p, [&](auto& v) { io.pod(v); });
+  auto kind = static_cast<std::uint32_t>(p.kind.index());
+  io.pod(kind);
+  if constexpr (!std::is_const_v<P>) {
+    if (!stage_state_at(kind, p.kind))
+      throw Error(io.path + " is damaged: it names stage kind " + std::to_string(kind) + ", which this version has not");
+  }
+  std::visit([&](auto& s) { std::decay_t<decltype(s)>::fields(s, [&](auto& v) { io.pod(v); }); }, p.kind);
+}
+
 template <class IO, class C>
 void visit_checkpoint(IO& io, C& c) {
   visit_snapshot(io, c.engine);
   // a preparation trial restarts from these: without them a resumed run would restart elsewhere
   visit_optional(io, c.restart.before_contact);
   visit_optional(io, c.restart.before_network);
-  io.pod(c.protocol);
+  visit_protocol(io, c.protocol);
   io.pod(c.series_bytes);
   io.pod(c.series_crc32);
   io.pod(c.frames_written);
@@ -208,18 +229,14 @@ void check_protocol(const ProtocolState& p, const Scene& scene, const std::strin
   const auto stages = static_cast<std::int32_t>(scene.stages.size());
   if (p.stage < 0 || p.stage > stages || (p.stage == stages && !p.done) || (p.done && p.stage != stages))
     bad("it is at stage " + std::to_string(p.stage + 1) + " of " + std::to_string(stages) + (p.done ? ", finished" : ""));
-  if (p.phase < 0 || p.phase > 1 || p.cycle < 0 || p.level < 0 || p.trial < 0 || p.started < 0 || p.started > 1 ||
-      p.done < 0 || p.done > 1)
+  if (p.phase < 0 || p.phase > 1 || p.cycle < 0 || p.started < 0 || p.started > 1 || p.done < 0 || p.done > 1)
     bad("a negative or impossible index");
   if (p.stage == stages) return;
   const Stage& s = scene.stages[static_cast<std::size_t>(p.stage)];
-  if (const auto* c = s.as<CompressionStage>()) {
-    if (p.level >= static_cast<std::int32_t>(c->pressures_Pa.size()))
-      bad("pressure " + std::to_string(p.level + 1) + " of a stage with " + std::to_string(c->pressures_Pa.size()));
-  }
-  if (const auto* c = s.as<CyclicShearStage>()) {
-    if (p.cycle >= c->cycles) bad("cycle " + std::to_string(p.cycle + 1) + " of " + std::to_string(c->cycles));
-  }
+  if (p.kind.index() != s.params.index()) bad(std::string("its stage state is not of a ") + s.type() + " stage");
+  const std::string why = std::visit(
+      [&](const auto& k) { return k.check_state(p, state_of<std::decay_t<decltype(k)>>(p.kind)); }, s.params);
+  if (!why.empty()) bad(why);
 }
 
 }  // namespace

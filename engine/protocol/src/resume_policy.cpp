@@ -40,8 +40,8 @@ std::string resume_refusal(const SceneChange& c, const Scene& scene, const Proto
     if (dot == std::string::npos) return "the stages of a run cannot change" + at;
     const int index = std::stoi(c.key.substr(6, dot - 6)) - 1;
     if (index > state.stage) return "";
-    const bool first_step = index == state.stage && (!state.started || (scene.stages[static_cast<std::size_t>(index)].is<CyclicShearStage>() &&
-                                                                         state.level_start_step == step));
+    // the stage not begun, or begun at this step with none of its steps taken yet
+    const bool first_step = index == state.stage && (!state.started || state.start_step == step);
     if (first_step && !state.done) return "";
     return "stage " + std::to_string(index + 1) + " has begun" + at +
            ": the run would be neither the old setting nor the new one (start a new run, or resume with it from "

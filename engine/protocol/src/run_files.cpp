@@ -11,7 +11,7 @@ namespace ovallab {
 
 int first_shear_stage(const Scene& scene) {
   for (std::size_t k = 0; k < scene.stages.size(); ++k)
-    if (scene.stages[k].is<CyclicShearStage>()) return static_cast<int>(k);
+    if (scene.stages[k].traits().paper_figures) return static_cast<int>(k);
   return -1;
 }
 

@@ -17,6 +17,16 @@ const char* Stage::type() const {
   return std::visit([](const auto& k) { return std::decay_t<decltype(k)>::kType; }, params);
 }
 
+const StageTraits& Stage::traits() const {
+  return std::visit([](const auto& k) -> const StageTraits& { return std::decay_t<decltype(k)>::kTraits; }, params);
+}
+
+int first_test_stage(const Scene& scene) {
+  for (std::size_t k = 0; k < scene.stages.size(); ++k)
+    if (!scene.stages[k].traits().preparation) return static_cast<int>(k);
+  return -1;
+}
+
 namespace {
 
 using schema::Key;
@@ -52,22 +62,15 @@ Stage read_stage(const toml::table& t, Scene& scene, const std::string& path, in
     fail_at(path, t, where + " needs type = " + kinds);
   }
   Stage s;
-  if (type == CyclicShearStage::kType) s.params = CyclicShearStage{};
+  make_stage_params(type, s.params);
   read_table(r, "stage", scene, &s);
   read_table(r, type, scene, &s);
   r.finish();
   if (s.name.empty()) s.name = std::visit([](const auto& k) { return std::string(std::decay_t<decltype(k)>::kDefaultName); }, s.params);
-  if (const auto* c = s.as<CompressionStage>()) {
-    if (c->target_void_ratio > 0 && index != 0)
-      fail_at(path, t, where + ": target_void_ratio is only possible in the first stage (it restarts from the initial sample)");
-  }
-  if (auto* c = s.as<CyclicShearStage>()) {
-    // a q/p limit without an amplitude replaces the default amplitude
-    if (r.has("q_over_p_limit") && !r.has("amplitude")) c->amplitude = 0.0;
-    if ((c->amplitude > 0) == (c->q_over_p_limit > 0))
-      fail_at(path, t, where + " (cyclic_shear) needs exactly one reversal rule: amplitude (axial strain) or "
-                               "q_over_p_limit (stress ratio)");
-  }
+  // the kind's checks between its keys
+  const auto has = [&](const std::string& key) { return r.has(key); };
+  const std::string why = std::visit([&](auto& k) { return k.validate(has, index); }, s.params);
+  if (!why.empty()) fail_at(path, t, where + " (" + type + "): " + why);
   return s;
 }
 
@@ -113,8 +116,12 @@ void apply_override(toml::table& root, const std::string& o, const std::string& 
       throw Error("override '" + o + "': '" + parts.back() + "' is not a known key of " +
                   (table.empty() ? std::string("the top level") : "[" + table + "]") + " (known: " + known + ")");
     }
-    // a key with an alternative replaces it: dt_fraction for dt_s, a q/p limit for an amplitude
-    for (const auto& [one, other] : {std::pair{"dt_s", "dt_fraction"}, std::pair{"amplitude", "q_over_p_limit"}}) {
+    // a key with an alternative replaces it: dt_fraction for dt_s, and a stage kind's own
+    // (a reversal at a stress for one at a strain)
+    std::vector<std::pair<std::string, std::string>> alternatives = {{"dt_s", "dt_fraction"}};
+    if (StageParams kind; make_stage_params(table, kind))
+      for (const auto& a : std::visit([](const auto& k) { return k.alternatives(); }, kind)) alternatives.push_back(a);
+    for (const auto& [one, other] : alternatives) {
       if (parts.back() == one) target->erase(other);
       if (parts.back() == other) target->erase(one);
     }
@@ -155,7 +162,7 @@ void apply_preset(toml::table& root, const std::vector<std::string>& overrides, 
     if (over || !t.contains(s.key)) t.insert_or_assign(s.key, *toml::parse("v = " + s.value).get("v"));
   };
   for (const auto& s : p->settings) {
-    if (schema::find(s.table, s.key) && s.table != "compression" && s.table != "cyclic_shear" && s.table != "stage") {
+    if (schema::find(s.table, s.key) && !schema::is_stage_table(s.table)) {
       if (!root.contains(s.table)) root.insert(s.table, toml::table{});
       if (auto* t = root[s.table].as_table()) set(*t, s);
       continue;
@@ -325,11 +332,8 @@ std::string scene_to_toml(const Scene& s) {
 std::int64_t estimated_steps(const Scene& scene, std::int64_t open_ended_guess) {
   std::int64_t n = 0;
   for (const auto& st : scene.stages) {
-    const auto* c = st.as<CyclicShearStage>();
-    if (c && c->amplitude > 0)
-      n += static_cast<std::int64_t>(std::llround(c->amplitude * (4.0 * c->cycles - 1.0) / c->strain_increment));
-    else
-      n += open_ended_guess;
+    const std::int64_t k = std::visit([](const auto& kind) { return kind.estimated_steps(); }, st.params);
+    n += k >= 0 ? k : open_ended_guess;
   }
   return n;
 }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "ovallab/protocol/scene.h"
+#include "ovallab/protocol/stage_keys.h"
 
 namespace ovallab::schema {
 namespace {
@@ -21,28 +22,8 @@ template <> GridSampleSpec& owner<GridSampleSpec>(Scene& s, Stage*) { return s.s
 template <> Material& owner<Material>(Scene& s, Stage*) { return s.material; }
 template <> OutputSpec& owner<OutputSpec>(Scene& s, Stage*) { return s.output; }
 template <> Stage& owner<Stage>(Scene&, Stage* st) { return *st; }
-template <> CompressionStage& owner<CompressionStage>(Scene&, Stage* st) { return std::get<CompressionStage>(st->params); }
-template <> CyclicShearStage& owner<CyclicShearStage>(Scene&, Stage* st) { return std::get<CyclicShearStage>(st->params); }
 template <class Owner> const Owner& owner(const Scene& s, const Stage* st) {
   return owner<Owner>(const_cast<Scene&>(s), const_cast<Stage*>(st));
-}
-
-template <class T> constexpr Type type_of() {
-  if constexpr (std::is_same_v<T, double>) return Type::Number;
-  else if constexpr (std::is_same_v<T, bool>) return Type::Boolean;
-  else if constexpr (std::is_same_v<T, std::string>) return Type::Text;
-  else if constexpr (std::is_same_v<T, std::vector<double>>) return Type::Numbers;
-  else return Type::Integer;
-}
-
-template <class T> Value to_value(const T& v) {
-  if constexpr (type_of<T>() == Type::Integer) return static_cast<std::int64_t>(v);
-  else return v;
-}
-
-template <class T> void from_value(T& m, const Value& v) {
-  if constexpr (type_of<T>() == Type::Integer) m = static_cast<T>(std::get<std::int64_t>(v));
-  else m = std::get<T>(v);
 }
 
 template <class Owner, class T>
@@ -99,9 +80,6 @@ std::vector<Key> make_keys() {
   using S = Scene;
   using G = GridSampleSpec;
   using M = Material;
-  using O = OutputSpec;
-  using C = CompressionStage;
-  using Y = CyclicShearStage;
   return {
       text("", "name", &S::name, {}, "shown in frames, figures and the manifest"),
       integer("", "seed", &S::seed, 0, std::int64_t{1} << 62, "the sample's sizes and orientations"),
@@ -138,43 +116,12 @@ std::vector<Key> make_keys() {
       text("stage", "name", &Stage::name, {}, "shown in the progress, frames and series"),
       number("stage", "damping_coefficient", &Stage::damping_coefficient, -1.0, 0.99, "",
              "this stage's damping coefficient; < 0: the material's"),
+  };
+}
 
-      number("compression", "pressures_Pa", &C::pressures_Pa, 1.0, 1e9, "Pa", "servo targets, in turn"),
-      number("compression", "friction", &C::friction, 0.0, 10.0, "", "Coulomb friction while compressing"),
-      number("compression", "stress_tolerance", &C::stress_tolerance, 1e-6, 0.5, "",
-             "equilibrium: relative error of sxx and syy"),
-      number("compression", "unbalanced_tolerance", &C::unbalanced_tolerance, 1e-6, 1.0, "",
-             "equilibrium: unbalanced-force ratio"),
-      text("compression", "equilibrium", &C::equilibrium, {"each", "last"},
-           "wait for equilibrium at each pressure, or only at the last one"),
-      number("compression", "max_strain_increment", &C::max_strain_increment, 1e-9, 1e-3, "", "servo cap per step"),
-      number("compression", "gas_strain_increment", &C::gas_strain_increment, 0.0, 1e-3, "",
-             "servo cap in a gas: Z < 1, or the stress below 1 % of the target (0: max_strain_increment)"),
-      number("compression", "gas_damping_coefficient", &C::gas_damping_coefficient, -1.0, 0.99, "",
-             "damping coefficient in a gas (< 0: the stage's)"),
-      number("compression", "servo_gain", &C::servo_gain, 1e-3, 1.0, "", "beta: stress error closed per step"),
-      integer("compression", "max_steps", &C::max_steps, 1, kMaxSteps, "steps per pressure; reaching it is an error"),
-      number("compression", "target_void_ratio", &C::target_void_ratio, 0.0, 10.0, "",
-             "first stage only: e reached by a preparation friction (0: off)"),
-      number("compression", "void_ratio_tolerance", &C::void_ratio_tolerance, 1e-6, 1.0, "", "of the target"),
-      number("compression", "max_preparation_friction", &C::max_preparation_friction, 1e-3, 10.0, "",
-             "the loose end of the search"),
-      integer("compression", "max_trials", &C::max_trials, 2, 100, "preparation trials at the most"),
-      text("compression", "restart", &C::restart, {"first_contact", "network"},
-           "a trial restarts before the first contact (exact) or before the contact network forms"),
-      text("compression", "unreachable", &C::unreachable, {"stop", "closest"},
-           "a target out of reach stops the run, or takes the closest packing (say, frictionless)"),
-
-      number("cyclic_shear", "friction", &Y::friction, 0.0, 10.0, "", "Coulomb friction while shearing"),
-      number("cyclic_shear", "strain_increment", &Y::strain_increment, 1e-10, 1e-3, "", "axial (y) strain per step"),
-      number("cyclic_shear", "lateral_stress_Pa", &Y::lateral_stress_Pa, 1.0, 1e9, "Pa", "sxx held by the servo"),
-      number("cyclic_shear", "amplitude", &Y::amplitude, 0.0, 0.5, "", "reversal at eps_1 = +-amplitude, or"),
-      number("cyclic_shear", "q_over_p_limit", &Y::q_over_p_limit, 0.0, 0.99, "",
-             "reversal at q/p = +-limit (exactly one of the two)"),
-      integer("cyclic_shear", "cycles", &Y::cycles, 1, 100000, "loading then unloading, each"),
-      number("cyclic_shear", "max_strain_increment", &Y::max_strain_increment, 1e-9, 1e-3, "", "servo cap on x"),
-      number("cyclic_shear", "servo_gain", &Y::servo_gain, 1e-3, 1.0, "", "beta of the x servo"),
-
+std::vector<Key> output_keys() {
+  using O = OutputSpec;
+  return {
       integer("output", "series_every", &O::series_every, 1, kMaxSteps, "steps between series rows"),
       integer("output", "snapshot_every", &O::snapshot_every, 0, kMaxSteps,
               "steps between snapshots; 0: at reversals and stage ends"),
@@ -189,6 +136,17 @@ std::vector<Key> make_keys() {
       number("output", "frame_force_max_N", &O::frame_force_max_N, 0.0, 1e15, "N",
              "top of the frames' force colour range, one for the whole movie; 0: 1.5 x the mean at the largest mean stress"),
   };
+}
+
+// every key: the scene's, each stage kind's (declared in its own file), then the output's
+std::vector<Key> make_all_keys() {
+  std::vector<Key> k = make_keys();
+  StageKinds::for_each([&](auto kind) {
+    KindKeys<decltype(kind)> keys(k);
+    decltype(kind)::keys(keys);
+  });
+  for (auto& o : output_keys()) k.push_back(std::move(o));
+  return k;
 }
 
 bool is_stage_kind(std::string_view table) {
@@ -207,13 +165,14 @@ std::string number_text(double v) {
 
 }  // namespace
 
-bool Key::in_stage() const { return table == "stage" || is_stage_kind(table); }
+bool is_stage_table(std::string_view table) { return table == "stage" || is_stage_kind(table); }
+
+bool Key::in_stage() const { return is_stage_table(table); }
 
 Value Key::fallback(const std::string& stage_kind) const {
   const Scene scene;
   Stage stage;
-  const std::string kind = stage_kind.empty() ? table : stage_kind;
-  if (kind == CyclicShearStage::kType) stage.params = CyclicShearStage{};
+  make_stage_params(stage_kind.empty() ? table : stage_kind, stage.params);
   return get(scene, &stage);
 }
 
@@ -237,12 +196,16 @@ std::string Key::range_text() const {
 }
 
 const std::vector<Key>& keys() {
-  static const std::vector<Key> k = make_keys();
+  static const std::vector<Key> k = make_all_keys();
   return k;
 }
 
 const std::vector<std::string>& stage_kinds() {
-  static const std::vector<std::string> k = {CompressionStage::kType, CyclicShearStage::kType};
+  static const std::vector<std::string> k = [] {
+    std::vector<std::string> names;
+    StageKinds::for_each([&](auto kind) { names.push_back(decltype(kind)::kType); });
+    return names;
+  }();
   return k;
 }
 

@@ -138,11 +138,17 @@ void check_stage(const CsvTable& t, std::size_t r, const SeriesRow& row, const S
     t.fail(r, 2, "= " + std::to_string(row.stage) + ", but the run's scene has " + std::to_string(n) +
                      (n == 1 ? " stage" : " stages") + " (the series numbers them 0 .. " + std::to_string(n - 1) + ")");
   const Stage& st = scene.stages[static_cast<std::size_t>(row.stage)];
-  if (const auto* c = st.as<CyclicShearStage>()) {
-    if (row.phase.empty() || row.cycle < 1 || row.cycle > c->cycles)
+  if (st.traits().cyclic) {
+    const int cycles = std::visit(
+        [](const auto& k) {
+          if constexpr (requires { k.cycles; }) return static_cast<int>(k.cycles);
+          else return 0;
+        },
+        st.params);
+    if (row.phase.empty() || row.cycle < 1 || row.cycle > cycles)
       t.fail_row(r, "cycle " + std::to_string(row.cycle) + ", phase '" + row.phase + "' in stage " + std::to_string(row.stage) +
-                        ", a cyclic shear of " + std::to_string(c->cycles) + (c->cycles == 1 ? " cycle" : " cycles") +
-                        " (its rows have cycle 1 .. " + std::to_string(c->cycles) + ", phase loading or unloading)");
+                        ", a " + st.type() + " stage of " + std::to_string(cycles) + (cycles == 1 ? " cycle" : " cycles") +
+                        " (its rows have cycle 1 .. " + std::to_string(cycles) + ", phase loading or unloading)");
   } else if (!row.phase.empty() || row.cycle != 0) {
     t.fail_row(r, "cycle " + std::to_string(row.cycle) + ", phase '" + row.phase + "' in stage " + std::to_string(row.stage) +
                       ", a " + st.type() + " stage (its rows have cycle 0 and no phase)");

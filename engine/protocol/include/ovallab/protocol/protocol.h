@@ -1,6 +1,7 @@
-// The paper's protocol as a state machine over the engine: isotropic compression in stages
-// to equilibrium, then cyclic biaxial shear with reversals. The CLI, the GUI and the tests
-// advance it one step at a time.
+// The protocol as a state machine over the engine: the scene's stages in turn (the paper's:
+// isotropic compression in stages to equilibrium, then cyclic biaxial shear with reversals),
+// each run by its kind (stage_kind.h, stages.h). The CLI, the GUI and the tests advance it one
+// step at a time.
 #pragma once
 
 #include <cstdint>
@@ -13,25 +14,11 @@
 
 namespace ovallab {
 
-struct ProtocolState {
-  std::int32_t stage = 0;     // index into scene.stages
-  std::int32_t level = 0;     // compression: index into pressures_Pa
-  std::int32_t cycle = 0;     // cyclic shear: completed cycles
-  std::int32_t phase = 0;     // cyclic shear: 0 loading, 1 unloading
-  std::int32_t started = 0;   // the stage's settings are applied
-  std::int32_t done = 0;
-  std::int64_t level_start_step = 0;
-  double eps0_xx = 0, eps0_yy = 0;  // cell strains at the start of the stage
-  // preparation to a target void ratio: trial number, friction of this trial, bracket
-  std::int32_t trial = 0;
-  std::int32_t last_moved = 0;  // the bracket end moved last (-1 low, 1 high); it also fills the
-                                // padding, so raw-byte checkpoints are deterministic
-  double trial_friction = 0;
-  double mu_lo = 0, e_lo = 0, mu_hi = 0, e_hi = 0;  // e > 0: that end of the bracket is known
-  double slope = 0;  // de/dmu learnt from two trials below the target (0: not yet)
+// The protocol's checkpointed state: where it is (ProtocolCommon) and the current stage's own
+// state, of its kind (stages.h).
+struct ProtocolState : ProtocolCommon {
+  StageState kind;
 };
-// checkpoints write it as raw bytes: no padding allowed
-static_assert(sizeof(ProtocolState) == 6 * 4 + 8 + 2 * 8 + 2 * 4 + 6 * 8);
 
 // What a step belonged to: the stage, phase and cycle it ran in (a reversal or a stage end at
 // that step switches the protocol only after it), and the strains that stage counts from.
@@ -43,29 +30,16 @@ struct StepLabels {
   double eps0_xx = 0, eps0_yy = 0;
 };
 
-struct ProtocolEvent {
-  // Restart: a target-void-ratio trial starts again from the last state before the first
-  // contact (Protocol::restart_step); what was recorded after it belongs to a discarded trial
-  enum class Kind { StageStart, LevelReached, Reversal, CycleEnd, StageEnd, Done, Restart };
-  Kind kind;
-  std::string text;
-};
-
-// The states a target-void-ratio trial restarts from (none outside such a stage)
-struct RestartPoints {
-  std::optional<Simulation::Snapshot> before_contact;  // the last state before the first contact
-  std::optional<Simulation::Snapshot> before_network;  // a late gas state of the first trial
-};
-
 class Protocol {
  public:
   // sim must be in its initial state (target void ratio trials restart from it)
-  Protocol(const Scene& scene, Simulation& sim)
-      : scene_(scene), sim_(sim), initial_(sim.save()), labels_(current_labels()) {}
+  Protocol(const Scene& scene, Simulation& sim);
 
   // one engine step, then the protocol's checks; events are appended
   void step(std::vector<ProtocolEvent>& events);
   bool done() const { return state_.done != 0; }
+  // the current stage's kind traits (of the last stage after the protocol ends)
+  const StageTraits& traits() const;
 
   const ProtocolState& state() const { return state_; }
   // restores a checkpointed state and re-applies its stage's friction and boundary control
@@ -90,17 +64,11 @@ class Protocol {
   SeriesRow measure() const;
 
  private:
+  friend class StageRun;
   void begin_stage(std::vector<ProtocolEvent>& events);
-  void apply_compression_level();
-  void apply_stage_settings();  // friction and boundary control of the current stage and phase
-  // one handler per stage kind: its settings, and its checks after each step
-  void apply(const CompressionStage& c);
-  void apply(const CyclicShearStage& c);
-  void check(const CompressionStage& c, std::vector<ProtocolEvent>& events);
-  void check(const CyclicShearStage& c, std::vector<ProtocolEvent>& events);
   void end_stage(std::vector<ProtocolEvent>& events);
-  // after the last pressure of a stage with a target void ratio: accept, or start a trial
-  bool next_trial(std::vector<ProtocolEvent>& events);
+  // f(kind, state, run) with the current stage's kind and its state
+  template <class F> void with_kind(std::vector<ProtocolEvent>& events, F&& f);
   std::string summary() const;
   StepLabels current_labels() const;
 
@@ -109,8 +77,6 @@ class Protocol {
   ProtocolState state_;
   Simulation::Snapshot initial_;
   RestartPoints restart_;
-  bool gas_ = false;                                    // the servo runs at the gas cap
-  bool gas_now() const;                                 // the state is a gas (stress < 1 % of the target)
   std::int64_t restart_step_ = 0;
   StepLabels labels_;
 };

@@ -27,7 +27,7 @@ RunFiles read_run_files(const std::string& dir);
 // snapshots/. A directory named by digits that are no step (past 64 bits) is refused by name.
 std::vector<long long> snapshot_steps(const std::string& run_dir);
 
-// the index of the scene's first cyclic shear stage, or -1
+// the index of the scene's first stage that draws the paper's figures (its cyclic shear), or -1
 int first_shear_stage(const Scene& scene);
 
 }  // namespace ovallab

@@ -10,62 +10,12 @@
 
 #include "ovallab/engine/sample.h"
 #include "ovallab/engine/simulation.h"
+#include "ovallab/protocol/stages.h"
 
 namespace ovallab {
 
-// The stage kinds. A new kind (constant-volume cyclic shear, stress-controlled cycles, a
-// general stress path) is one struct here, its keys in schema.cpp and one handler in the
-// protocol.
-
-struct CompressionStage {
-  static constexpr const char* kType = "compression";  // in scene files
-  static constexpr const char* kDefaultName = "compression";
-  std::vector<double> pressures_Pa{15e3, 25e3, 50e3, 100e3};  // isotropic targets, in turn
-  double friction = 0.0;               // frictionless preparation, as in the paper
-  double stress_tolerance = 0.01;      // relative error of sxx and syy at equilibrium
-  double unbalanced_tolerance = 0.01;  // unbalanced-force ratio at equilibrium
-  // "each": equilibrium (stress and unbalanced force) at every pressure; "last": the earlier
-  // pressures need only their stress, equilibrium is waited for at the last one
-  std::string equilibrium = "each";
-  double max_strain_increment = 2e-5;  // servo cap (per step)
-  // the cap in a gas of grains (fewer contacts than one per grain, or a stress below 1 % of
-  // the target), far from jamming (0: the same cap)
-  double gas_strain_increment = 0.0;
-  double gas_damping_coefficient = -1.0;  // the damping coefficient in a gas (< 0: the stage's)
-  double servo_gain = 0.2;
-  std::int64_t max_steps = 2000000;    // per pressure; reaching it is an error
-  // preparation to a target void ratio at the last pressure (0: off), first stage only: the
-  // compression is repeated from the initial sample with a preparation friction found by
-  // secant steps in [0, max_preparation_friction] (friction makes looser packings); a target
-  // outside [e(0), e(max)] stops the run with the reachable range
-  double target_void_ratio = 0.0;
-  double void_ratio_tolerance = 5e-4;
-  double max_preparation_friction = 0.5;
-  int max_trials = 10;
-  // where a trial restarts: "first_contact", the last state before any contact (the bits of a
-  // run from the initial sample), or "network", the last gas state before the contact network
-  // forms (the last gas state, saved every 500 steps; its collisions had the first trial's friction)
-  std::string restart = "first_contact";
-  // a target out of reach: "stop" the run with the reachable range, or take the "closest"
-  // packing (the frictionless one when even it is looser: disks at the ovals' void ratio)
-  std::string unreachable = "stop";
-};
-
-struct CyclicShearStage {
-  static constexpr const char* kType = "cyclic_shear";
-  static constexpr const char* kDefaultName = "cyclic shear";
-  double friction = 0.5;
-  double strain_increment = 2e-7;      // axial (y) strain per step, the paper's 0.00002 %
-  double lateral_stress_Pa = 1e5;      // sxx held by the servo
-  double amplitude = 0.01;             // reversal at |eps_1| = amplitude (0: use the q/p limit)
-  double q_over_p_limit = 0.0;         // reversal at |q/p| = limit (0: use the amplitude)
-  int cycles = 2;
-  double max_strain_increment = 2e-5;  // servo cap on x
-  double servo_gain = 0.2;
-};
-
 struct Stage {
-  using Params = std::variant<CompressionStage, CyclicShearStage>;
+  using Params = StageParams;  // the kind and its parameters (stages.h)
   std::string name;
   // the stage's damping coefficient (same mode as [material]); < 0: the material's. A
   // preparation can settle faster with more damping than the test itself uses
@@ -76,6 +26,7 @@ struct Stage {
   template <class K> const K* as() const { return std::get_if<K>(&params); }
   template <class K> K* as() { return std::get_if<K>(&params); }
   const char* type() const;  // the kind's name in scene files
+  const StageTraits& traits() const;
 };
 
 struct OutputSpec {
@@ -113,6 +64,10 @@ struct Scene {
   OutputSpec output;
 };
 
+// The first stage that is not a preparation (the test: what trade, compare, sweep and the
+// figures read), or -1.
+int first_test_stage(const Scene& scene);
+
 // Reads and checks a scene file. Throws ovallab::Error with "file:line: ..." messages.
 // overrides: "key=value" pairs applied to the file's text before it is checked, with keys as
 // `table.key` (`material.kn_N_m`, `time.dt_fraction`) or `stage.N.key` (N from 1), values
@@ -133,9 +88,9 @@ std::vector<std::string> overridden_keys(const Scene& scene);
 // "quick [sample.aspect_ratio=1.25; seed=2]"
 std::string scene_title(const Scene& scene);
 
-// Steps of the cyclic stages with an amplitude rule: a first loading 0 -> +A, then 2A per
-// half cycle, A (4 cycles - 1) / increment. Stages that end at equilibrium or at a q/p limit
-// are open-ended and count `open_ended_guess` each.
+// Steps of the stages that know them in advance (each kind's estimated_steps: a cyclic stage
+// with an amplitude rule); the others (ending at equilibrium or at a stress) are open-ended and
+// count `open_ended_guess` each.
 std::int64_t estimated_steps(const Scene& scene, std::int64_t open_ended_guess);
 
 // The scene's time step for these grains: dt_s, or dt_fraction of their critical step.

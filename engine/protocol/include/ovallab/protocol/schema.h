@@ -9,6 +9,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -43,6 +44,26 @@ struct Key {
   std::string range_text() const;      // e.g. "1e-09 .. 0.001", "local, dashpot, ..."
 };
 
+// the C++ type of a key's member, as the schema's Type and Value
+template <class T> constexpr Type type_of() {
+  if constexpr (std::is_same_v<T, double>) return Type::Number;
+  else if constexpr (std::is_same_v<T, bool>) return Type::Boolean;
+  else if constexpr (std::is_same_v<T, std::string>) return Type::Text;
+  else if constexpr (std::is_same_v<T, std::vector<double>>) return Type::Numbers;
+  else return Type::Integer;
+}
+template <class T> Value to_value(const T& v) {
+  if constexpr (type_of<T>() == Type::Integer) return static_cast<std::int64_t>(v);
+  else return v;
+}
+template <class T> void from_value(T& m, const Value& v) {
+  if constexpr (type_of<T>() == Type::Integer) m = static_cast<T>(std::get<std::int64_t>(v));
+  else m = std::get<T>(v);
+}
+
+// A stage kind's keys, declared in the kind's own file (stage_keys.h)
+template <class Kind> class KindKeys;
+
 const std::vector<Key>& keys();
 // the key `name` of `table` (a stage kind finds its own keys and the common stage keys)
 const Key* find(std::string_view table, std::string_view name);
@@ -50,6 +71,8 @@ std::vector<const Key*> keys_of(std::string_view table);
 
 // stage kinds by their scene-file type name, in the order of Stage::Params
 const std::vector<std::string>& stage_kinds();
+// "stage" (the keys of every [[stage]]) or a stage kind's table
+bool is_stage_table(std::string_view table);
 
 // a value as a TOML literal (17 significant digits for numbers: a resolved scene reads back
 // to the same bits)

@@ -1,0 +1,146 @@
+// The stage-kind seam. A kind of protocol stage (a compression, cyclic shear, ...) is one
+// struct in its own header and source under stages/, listed once in stages.h. It owns:
+// - its parameters (the struct's members) and their scene keys (`keys`, through the schema),
+//   with the checks between keys (`validate`);
+// - its control law (`apply`: friction, damping and the boundary control) and what it checks
+//   after each step (`check`: its levels, reversals and end);
+// - its checkpointed state (`State`, whose fields it lists once in `State::fields`);
+// - its labels and what it reports: traits, a description, plots, live keys, estimates.
+// The protocol, the scene reader, the checkpoint and the apps ask the kind through these
+// (std::visit over the variant of kinds), never by testing its name.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ovallab/engine/simulation.h"
+
+namespace ovallab {
+
+struct Scene;
+namespace schema {
+template <class Kind> class KindKeys;  // stage_keys.h
+}
+
+struct ProtocolEvent {
+  // Restart: a target-void-ratio trial starts again from the last state before the first
+  // contact (Protocol::restart_step); what was recorded after it belongs to a discarded trial
+  enum class Kind { StageStart, LevelReached, Reversal, CycleEnd, StageEnd, Done, Restart };
+  Kind kind;
+  std::string text;
+};
+
+// The states a target-void-ratio trial restarts from (none outside such a stage)
+struct RestartPoints {
+  std::optional<Simulation::Snapshot> before_contact;  // the last state before the first contact
+  std::optional<Simulation::Snapshot> before_network;  // a late gas state of the first trial
+};
+
+// What the apps ask of a kind instead of its name.
+struct StageTraits {
+  // counts cycles, each a loading then an unloading (the phase and cycle labels, the
+  // reversal rows that trade, compare and sweep read)
+  bool cyclic = false;
+  // prepares the sample: the test (what trade, compare, sweep and the figures read) is the
+  // first stage after the preparations
+  bool preparation = false;
+  // its rows are the paper's Figs. 2-5 (q/p, Z and eps_v against eps_1)
+  bool paper_figures = false;
+};
+
+// The protocol's own state, checkpointed: where it is, and what every stage counts from.
+struct ProtocolCommon {
+  std::int32_t stage = 0;    // index into scene.stages
+  std::int32_t started = 0;  // the stage's settings are applied
+  std::int32_t done = 0;
+  std::int32_t cycle = 0;    // a cyclic stage: completed cycles
+  std::int32_t phase = 0;    // a cyclic stage: 0 loading, 1 unloading
+  double eps0_xx = 0, eps0_yy = 0;  // cell strains at the start of the stage
+  std::int64_t start_step = 0;      // the step the stage began at (its settings applied)
+
+  // every checkpointed field once, for writing and reading
+  template <class S, class F> static void fields(S& s, F&& f) {
+    f(s.stage), f(s.started), f(s.done), f(s.cycle), f(s.phase), f(s.eps0_xx), f(s.eps0_yy), f(s.start_step);
+  }
+};
+
+// What a preparation stage adds to a run's cost estimate (estimate.cpp)
+struct StageEstimate {
+  double e0 = 0;       // the void ratio the stage starts from
+  bool disks = false;  // the sample is all disks
+  double steps = 0, low = 0, high = 0;  // preparation steps: expected, and the range seen
+  double trials = 1;   // expected preparation trials
+};
+
+// What a kind's handlers see of the protocol while its stage runs.
+class Protocol;
+
+class StageRun {
+ public:
+  StageRun(Protocol& protocol, std::vector<ProtocolEvent>& events);  // by the protocol, for one check
+
+  const Scene& scene;
+  Simulation& sim;
+  ProtocolCommon& common;
+  std::vector<ProtocolEvent>& events;
+  // preparation trials: where they restart from, the initial state, the step of the last restart
+  RestartPoints& restart;
+  const Simulation::Snapshot& initial;
+  std::int64_t& restart_step;
+
+  void event(ProtocolEvent::Kind kind, std::string text) { events.push_back({kind, std::move(text)}); }
+  // the stage ends at this step; the protocol starts the next one after the check returns
+  void end_stage() { end_ = true; }
+  bool ended() const { return end_; }
+  // e, Z, Z_mech, q/p, p and eps_1 of the current state, for event texts
+  std::string summary() const;
+  // strains of the current stage (compression positive): eps_1 axial (y), eps_2 lateral (x)
+  double eps_1() const { return sim.strains().eps_yy - common.eps0_yy; }
+  double eps_2() const { return sim.strains().eps_xx - common.eps0_xx; }
+  // the stage's damping coefficient (or `alpha` when >= 0) in the material's mode
+  void set_damping(double alpha = -1.0);
+  // A reversal of a cyclic stage at this step: the events, then the next phase; at the end of
+  // an unloading the cycle is counted, and the stage ends after `cycles` of them. Returns
+  // true when the stage ended.
+  bool reverse(int cycles);
+
+ private:
+  const Protocol& protocol_;
+  bool end_ = false;
+};
+
+// Defaults for what a kind need not say; a kind derives from it and hides what it owns.
+struct StageKindDefaults {
+  static constexpr StageTraits kTraits{};
+  // the stage's label (e.g. "compression 25 kPa"); `name` is the stage's name
+  template <class State> std::string label(const std::string& name, const ProtocolCommon&, const State&) const {
+    return name;
+  }
+  // what a fresh stage sets up before its first apply
+  template <class State> void begin(StageRun&, State&) const {}
+  // the kind's parameters read from one [[stage]]; `has(key)` says whether the file gave it,
+  // `index` is the stage's position. Returns "" or what is wrong, with the fix
+  template <class Has> std::string validate(const Has&, int) { return {}; }
+  // after a checkpoint is read: "" or what in its state this stage cannot be in
+  template <class State> std::string check_state(const ProtocolCommon&, const State&) const { return {}; }
+  // steps of the stage when they are known in advance (-1: it ends at a state, open-ended)
+  std::int64_t estimated_steps() const { return -1; }
+  // a preparation: its expected steps (estimate.cpp)
+  void estimate_preparation(StageEstimate&) const {}
+  // the largest mean stress the stage drives the sample to (Pa), 0 if it does not say
+  double peak_mean_stress_Pa() const { return 0.0; }
+  // a preparation: the isotropic stress it leaves the sample at (Pa), 0 if it is none
+  double prepared_stress_Pa() const { return 0.0; }
+  // the steps of one half cycle, for sampling (0: not known)
+  std::int64_t half_cycle_steps() const { return 0; }
+  // pairs of keys that stand for each other (a reversal at a strain or at a stress): an
+  // override of one removes the other from the stage
+  std::vector<std::pair<std::string, std::string>> alternatives() const { return {}; }
+  // scene keys that only steer the boundary control, safe to change between steps (the GUI)
+  std::vector<std::string> live_keys() const { return {}; }
+};
+
+}  // namespace ovallab
