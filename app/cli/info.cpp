@@ -90,19 +90,12 @@ int info(const std::string& path) {
   std::printf("grains          %zu %s\n", sample.particles.size(), disks ? "disks (disk contact path)" : "ovals (four-arc contact)");
   std::printf("damping         %s, coefficient %g\n", damping_info(scene.material.damping).description,
               scene.material.damping_coefficient);
-  for (const auto& st : scene.stages) {
-    if (const auto* c = st.as<CompressionStage>()) {
-      std::printf("stage           %s: servo to", st.name.c_str());
-      for (double p : c->pressures_Pa) std::printf(" %g", p / 1e3);
-      std::printf(" kPa, friction %g%s\n", c->friction, c->friction == 0 ? " (no tangential history carried)" : "");
-    } else if (const auto* cs = st.as<CyclicShearStage>()) {
-      const auto& c = *cs;
-      std::printf("stage           %s: friction %g, d eps_1 = %g per step, sxx = %g kPa, %d cycles, reversal at %s\n",
-                  st.name.c_str(), c.friction, c.strain_increment, c.lateral_stress_Pa / 1e3, c.cycles,
-                  c.amplitude > 0 ? ("|eps_1| = " + std::to_string(c.amplitude)).c_str()
-                                  : ("|q/p| = " + std::to_string(c.q_over_p_limit)).c_str());
-    }
-  }
+  std::printf("contact law     %s", contact_law_info(scene.material.contact_law).description);
+  if (scene.material.contact_law == ContactLawKind::RollingResistance)
+    std::printf(": mu_r = %g, eta_r = %g", scene.material.rolling_friction, scene.material.rolling_damping);
+  std::printf("\n");
+  for (const auto& st : scene.stages)
+    std::printf("stage           %s\n", std::visit([&](const auto& k) { return k.describe(st.name); }, st.params).c_str());
   const auto& o = scene.output;
   std::printf("output          series every %lld steps; snapshots %s%s; checkpoints every %lld steps; frames %s\n",
               static_cast<long long>(o.series_every),

@@ -1,4 +1,5 @@
-// The pair loop of a step: narrow phase, contact law and the stress, in one pass.
+// The pair loop of a step: narrow phase, contact law and the stress, in one pass. The law is a
+// compile-time policy (contact_law.h): one loop per law, no call per pair.
 #include <algorithm>
 #include <sstream>
 #include <type_traits>
@@ -23,17 +24,25 @@ namespace {
 constexpr std::size_t kBlock = 64;  // pairs per block of the two loops below (L1-resident)
 }
 
+// the rolling radius of a grain at a contact: the radius of the arc that touches (a disk's
+// radius; the end arc before any arc pair is known)
+inline double arc_radius(const GrainGeometry& g, int arc) { return g.radius[arc & 1]; }
+
 void Simulation::contact_pass() {
+  if (law_.kind == ContactLawKind::RollingResistance) contact_pass_with(law_.law);
+  else contact_pass_with(static_cast<const LinearSpringSlider&>(law_.law));
+}
+
+template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
   if (hot_stale_) gather_hot();
   const Eigen::Matrix2d H = cell_.H, L = cell_.L;
   const std::size_t m = pairs_.size();
   pair_force_.resize(m);
   const std::size_t chunks = (m + kStressChunk - 1) / kStressChunk;
   stress_chunks_.assign(chunks, StressSum{});
-  const double dt = dt_, kn = law_.kn;
-  const ContactLaw law = law_;
-  // the energy of a tangential spring is ft^2 / (2 kt)
-  const double inv_kt = law.kt > 0.0 ? 1.0 / law.kt : 0.0, half_inv_kt = 0.5 * inv_kt;
+  const Law law = law_in;
+  const double dt = dt_, kn = law.normal_stiffness();
+  const double inv_kt = law.inv_kt(), half_inv_kt = 0.5 * inv_kt;
   contact_energy_.assign(chunks, ContactEnergy{});
   chunk_deep_.assign(chunks, -1);
   // raw pointers: a store through a byte pointer (touching, sliding) may alias anything, so
@@ -46,6 +55,9 @@ void Simulation::contact_pass() {
   std::uint8_t* __restrict touching = pairs_.touching.data();
   std::uint8_t* __restrict sliding = pairs_.sliding.data();
   double* __restrict ft_of = pairs_.ft.data();
+  double* __restrict mr_of = Law::kRolling ? pairs_.mr.data() : nullptr;
+  const double* __restrict mass_of = particles_.mass_kg.data();
+  const double* __restrict inertia_of = particles_.inertia_kg_m2.data();
   double* __restrict fn_of = pairs_.fn.data();
   double* __restrict overlap_of = pairs_.overlap.data();
   double* __restrict nx_of = pairs_.nx.data();
@@ -103,8 +115,16 @@ void Simulation::contact_pass() {
       for (std::size_t e = e0; e < e1; ++e) {
         const double overlap = overlap_of[e];
         if (!(overlap > 0.0)) {
-          // an open contact forgets its history; a tangential spring still loaded is released
-          if (touching[e]) energy.friction += ft_of[e] * ft_of[e] * half_inv_kt;
+          // an open contact forgets its history; a spring still loaded is released
+          if (touching[e]) {
+            law.released(energy, ft_of[e], half_inv_kt);
+            if constexpr (Law::kRolling) {
+              const int ia = arcs[e] == kNoArcs ? 0 : arcs[e] >> 2, ib = arcs[e] == kNoArcs ? 0 : arcs[e] & 3;
+              const double ri = arc_radius(geometry[pi[e]], ia), rj = arc_radius(geometry[pj[e]], ib);
+              law.released_rolling(energy, mr_of[e], ri * rj / (ri + rj));
+            }
+          }
+          if constexpr (Law::kRolling) mr_of[e] = 0.0;
           touching[e] = 0;
           sliding[e] = 0;
           ft_of[e] = 0.0;
@@ -129,14 +149,20 @@ void Simulation::contact_pass() {
         double m_eff = 0.0;
         if (law.dashpot_ratio > 0.0) m_eff = hi.mass * hj.mass / (hi.mass + hj.mass);
         const double ft_old = touching[e] ? ft_of[e] : 0.0;
-        const ContactForce f = linear_spring_slider(law, overlap, vn, vt, ft_old, m_eff, dt);
-        // energy: what the springs hold; the cap's force times the plastic slip (|ft*| - cap) / kt,
-        // as Yade counts it (a frictionless law releases the spring instead); the dashpot's share
-        energy.elastic += 0.5 * kn * overlap * overlap + f.ft * f.ft * half_inv_kt;
-        const double cap = std::fabs(f.ft);
-        energy.friction += law.friction > 0.0 ? std::max(0.0, std::fabs(f.ft_trial) - cap) * cap * inv_kt
-                                              : ft_old * ft_old * half_inv_kt;
-        if (law.dashpot_ratio > 0.0) energy.dashpot += (kn * overlap - f.fn) * vn * dt;
+        const ContactForce f = law.force(overlap, vn, vt, ft_old, m_eff, dt);
+        law.account(energy, overlap, f, ft_old, vn, dt, half_inv_kt, inv_kt);
+        // a law's moment between the grains (on i; on j minus it)
+        double moment = 0.0;
+        if constexpr (Law::kRolling) {
+          const int i = pi[e], j = pj[e];
+          const int ia = arcs[e] == kNoArcs ? 0 : arcs[e] >> 2, ib = arcs[e] == kNoArcs ? 0 : arcs[e] & 3;
+          const double ri = arc_radius(geometry[i], ia), rj = arc_radius(geometry[j], ib);
+          const double Ii = inertia_of[i] + mass_of[i] * (cx * cx + cy * cy);
+          const double Ij = inertia_of[j] + mass_of[j] * (rjx * rjx + rjy * rjy);
+          double mr = touching[e] ? mr_of[e] : 0.0;
+          moment = law.rolling_moment(f.fn, (hi.omega - hj.omega) * dt, dt, ri * rj / (ri + rj), Ii * Ij / (Ii + Ij), mr, energy);
+          mr_of[e] = mr;
+        }
         touching[e] = 1;
         sliding[e] = f.sliding ? 1 : 0;
         fn_of[e] = f.fn;
@@ -144,7 +170,8 @@ void Simulation::contact_pass() {
         stress.add(f.fn, f.ft, nx, ny, lx, ly, f.sliding, kn);
         // force on j; forces act at the contact point, so normal forces turn ovals
         const double fx = f.fn * nx - f.ft * ny, fy = f.fn * ny + f.ft * nx;
-        force_of[e] = {fx, fy, -(cx * fy - cy * fx), rjx * fy - rjy * fx};
+        if constexpr (Law::kRolling) force_of[e] = {fx, fy, -(cx * fy - cy * fx) + moment, rjx * fy - rjy * fx - moment};
+        else force_of[e] = {fx, fy, -(cx * fy - cy * fx), rjx * fy - rjy * fx};
       }
     }
     stress_chunks_[c] = stress;
@@ -177,8 +204,12 @@ void Simulation::contact_pass() {
     elastic += ce.elastic;
     energy_.friction_J += ce.friction;
     energy_.dashpot_J += ce.dashpot;
+    if constexpr (Law::kRolling) energy_.rolling_J += ce.rolling;
   }
   energy_.elastic_J = elastic;
 }
+
+template void Simulation::contact_pass_with(const LinearSpringSlider&);
+template void Simulation::contact_pass_with(const RollingResistance&);
 
 }  // namespace ovallab

@@ -116,6 +116,7 @@ void build_pairs(const ParticleTable& particles, ParticleState& state, const Per
     }
   }
   const std::size_t m = next.i.size();
+  next.rolling = pairs.rolling;  // the law's springs
   next.resize(m);  // keeps the identities, sizes the history and result arrays
 
   // carry the history of pairs that stay: both lists are sorted by (i, j)

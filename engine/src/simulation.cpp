@@ -15,14 +15,26 @@ constexpr std::size_t kChunk = 1024;  // fixed chunks for reductions over grains
 
 }  // namespace
 
-CriticalStep critical_time_step(const ParticleTable& particles, const Material& material) {
+ContactLawParams contact_law_of(const Material& m) {
+  ContactLawParams l;
+  l.kind = m.contact_law;
+  l.law.kn = m.kn_N_m;
+  l.law.kt = m.kt_N_m;
+  l.law.friction = m.friction;
+  l.law.rolling_friction = m.rolling_friction;
+  l.law.rolling_damping = m.rolling_damping;
+  return l;
+}
+
+namespace {
+template <class Law> CriticalStep critical_step_of(const ParticleTable& particles, const Law& law) {
   CriticalStep c;
   c.dt_s = c.translation_s = c.rotation_s = std::numeric_limits<double>::infinity();
-  const double k = std::max(material.kn_N_m, material.kt_N_m);
+  const double k = law.translation_stiffness();
   for (std::size_t p = 0; p < particles.size(); ++p) {
     const double a = particles.geometry[p].bounding_radius;
     const double t = std::sqrt(particles.mass_kg[p] / k);
-    const double r = std::sqrt(particles.inertia_kg_m2[p] / (k * a * a));
+    const double r = std::sqrt(particles.inertia_kg_m2[p] / law.rotation_stiffness(a));
     c.translation_s = std::min(c.translation_s, t);
     c.rotation_s = std::min(c.rotation_s, r);
     if (std::min(t, r) < c.dt_s) {
@@ -31,6 +43,13 @@ CriticalStep critical_time_step(const ParticleTable& particles, const Material& 
     }
   }
   return c;
+}
+}  // namespace
+
+CriticalStep critical_time_step(const ParticleTable& particles, const Material& material) {
+  const ContactLawParams l = contact_law_of(material);
+  if (l.kind == ContactLawKind::RollingResistance) return critical_step_of(particles, l.law);
+  return critical_step_of(particles, static_cast<const LinearSpringSlider&>(l.law));
 }
 
 Simulation::Simulation(ParticleTable particles, ParticleState state, const PeriodicCell& cell,
@@ -46,9 +65,8 @@ Simulation::Simulation(ParticleTable particles, ParticleState state, const Perio
   fast_paths_ = options.fast_paths;
   if (!fast_paths_)  // a disk as a four-arc oval whose end arc is the whole circle
     for (auto& g : particles_.geometry) g.kind = ShapeKind::Oval;
-  law_.kn = material_.kn_N_m;
-  law_.kt = material_.kt_N_m;
-  law_.friction = material_.friction;
+  law_ = contact_law_of(material_);
+  pairs_.rolling = law_.kind == ContactLawKind::RollingResistance;
   set_damping(material_.damping, material_.damping_coefficient);
   cell_.thickness_m = material_.thickness_m;
   cell_.set(cell_.H);
@@ -92,7 +110,7 @@ void Simulation::set_time_step(double dt_s, bool force_unstable) {
 
 void Simulation::set_friction(double mu) {
   // a frictionless stage carries no tangential history: its contact passes write ft = 0
-  law_.friction = mu;
+  law_.law.friction = mu;
   material_.friction = mu;
 }
 
@@ -102,8 +120,8 @@ void Simulation::set_damping(DampingMode mode, double coefficient) {
   double mean_mass = 0.0;
   for (double m : particles_.mass_kg) mean_mass += m;
   mean_mass /= static_cast<double>(std::max<std::size_t>(1, particles_.size()));
-  damping_ = DampingTerms::of(mode, coefficient, law_.kn, mean_mass);
-  law_.dashpot_ratio = damping_.dashpot_ratio;
+  damping_ = DampingTerms::of(mode, coefficient, law_.law.normal_stiffness(), mean_mass);
+  law_.law.dashpot_ratio = damping_.dashpot_ratio;
 }
 
 void Simulation::rebuild_if_needed() {
@@ -430,6 +448,10 @@ Simulation::Snapshot Simulation::save() const {
 }
 
 void Simulation::restore(const Snapshot& s) {
+  if (s.pairs.rolling != pairs_.rolling)
+    throw Error(std::string("the saved contacts keep ") + (s.pairs.rolling ? "a rolling spring" : "no rolling spring") +
+                ", this scene's contact law " + (pairs_.rolling ? "does" : "does not") +
+                ": resume with the scene the state was saved with (material.contact_law)");
   state_ = s.state;
   cell_ = s.cell;
   pairs_ = s.pairs;

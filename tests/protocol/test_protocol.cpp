@@ -5,9 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <unistd.h>
 
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/protocol.h"
+#include "ovallab/protocol/output.h"
 #include "ovallab/protocol/run.h"
 #include "../common/scratch.h"
 
@@ -296,6 +298,76 @@ TEST(TiledRun, GoesOnAsTheTileAndIsNeverSaved) {
   EXPECT_EQ(tile_counts("42x12"), std::make_pair(42, 12));
   EXPECT_EQ(tile_counts("7"), std::make_pair(7, 7));
   for (const char* bad : {"0", "3y2", "2x", "1025", "x3", "2x3x4"}) EXPECT_THROW(tile_counts(bad), Error) << bad;
+}
+
+// The shear of disks with rolling resistance (and its dashpot): over the shear stage the
+// boundary work is what the springs gained, the motion, friction, local damping and the
+// rolling law took (cap times plastic rotation, its dashpot, released springs), and without the
+// rolling term the budget would be off by far more than it is.
+TEST(Energy, BudgetWithRollingResistanceCloses) {
+  const Scene scene = load_scene(OVALLAB_TESTDATA "/tiny.toml",
+                                 {"sample.aspect_ratio=1", "material.contact_law=\"rolling\"", "material.rolling_friction=0.3",
+                                  "material.rolling_damping=0.3", "stage.2.amplitude=0.004"});
+  ovallab::Run run(scene);
+  while (run.protocol().state().stage == 0) run.step();
+  const EnergyBudget a = run.sim().energy();
+  // the residual over the work so far, sampled every 100 steps once the shear did a tenth of its
+  // first thousand steps' work (before, a ratio of small numbers)
+  std::vector<std::pair<double, double>> so_far;  // work, residual
+  EnergyBudget b = a;
+  while (!run.done()) {
+    run.step();
+    if (run.sim().step_count() % 100 != 0 && !run.done()) continue;
+    b = run.sim().energy();
+    const double work = b.boundary_work_J - a.boundary_work_J;
+    so_far.emplace_back(work, work - (b.elastic_J - a.elastic_J) - (b.kinetic_J - a.kinetic_J) - (b.dissipated_J() - a.dissipated_J()));
+  }
+  double worst = 0;
+  for (const auto& [w, r] : so_far)
+    if (w > 0.1 * so_far.back().first) worst = std::max(worst, std::fabs(r / w));
+  const double work = b.boundary_work_J - a.boundary_work_J, rolled = b.rolling_J - a.rolling_J;
+  ASSERT_GT(work, 0.0);
+  EXPECT_GT(rolled, 0.05 * (b.dissipated_J() - a.dissipated_J())) << "the shear rolls";
+  // measured: work 0.21 J, rolling 0.053 of 0.255 J dissipated, residual at most 2.6e-4
+  EXPECT_LT(worst, 2e-3) << "the shear's residual over its work";
+  EXPECT_GT(rolled / work, 5 * worst) << "without the rolling term the budget would not close";
+}
+
+// A rolling law's checkpoint carries its rolling springs and its dissipation: a run stopped in
+// the shear and resumed has the bits of one that never stopped; a scene of another law is refused.
+TEST(Protocol, RollingCheckpointResumesToTheSameBits) {
+  const Scene scene = load_scene(OVALLAB_TESTDATA "/tiny.toml",
+                                 {"sample.aspect_ratio=1", "material.contact_law=\"rolling\"", "material.rolling_friction=0.2"});
+  const auto base = std::filesystem::temp_directory_path() / ("ovallab_rolling_resume_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(base);
+  std::int64_t stop = 0;
+  {
+    ovallab::Run a(scene, (base / "a").string());
+    while (a.protocol().state().stage == 0) a.step();
+    for (int k = 0; k < 500; ++k) a.step();
+    stop = a.sim().step_count();
+    a.write_checkpoint();
+  }
+  ovallab::Run whole(scene);
+  while (whole.sim().step_count() < stop + 700) whole.step();
+  std::unique_ptr<ovallab::Run> b = ovallab::Run::resume((base / "a").string());
+  ASSERT_TRUE(b->sim().pairs().rolling);
+  while (b->sim().step_count() < stop + 700) b->step();
+  EXPECT_EQ(state_hash(b->sim()), state_hash(whole.sim()));
+  EXPECT_EQ(b->sim().pairs().mr, whole.sim().pairs().mr);
+  EXPECT_EQ(b->sim().energy().rolling_J, whole.sim().energy().rolling_J);
+  EXPECT_GT(whole.sim().energy().rolling_J, 0.0);
+  b.reset();
+  // restored into an engine of the linear law, the saved state is refused with the cause
+  Simulation linear = build_simulation(load_scene(OVALLAB_TESTDATA "/tiny.toml", {"sample.aspect_ratio=1"}));
+  const Checkpoint c = read_checkpoint((base / "a").string(), linear.particles(), nullptr);
+  try {
+    linear.restore(c.engine);
+    ADD_FAILURE() << "a rolling state restored under the linear law";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("keep a rolling spring"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(base);
 }
 
 }  // namespace

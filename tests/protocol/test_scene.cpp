@@ -54,6 +54,22 @@ TEST(Scene, OutOfRangeIsAnError) {
   EXPECT_NE(d.find("not one of"), std::string::npos) << d;
 }
 
+// the rolling law's coefficient: in range, and only with the rolling law
+TEST(Scene, RollingCoefficientOutOfRangeOrWithoutItsLawIsRefused) {
+  const std::string r = error_of(std::string("[material]\ncontact_law = \"rolling\"\nrolling_friction = 1.5\n") + kStages);
+  EXPECT_NE(r.find("bad.toml:3"), std::string::npos) << r;
+  EXPECT_NE(r.find("'rolling_friction' = 1.5 is out of range; allowed 0 .. 1"), std::string::npos) << r;
+  const std::string w = error_of(std::string("[material]\nrolling_friction = 0.1\n") + kStages);
+  EXPECT_NE(w.find("belongs to the rolling law; add contact_law = \"rolling\""), std::string::npos) << w;
+  const Scene ok = parse_scene(std::string("[material]\ncontact_law = \"rolling\"\nrolling_friction = 0.1\n") + kStages, "ok.toml");
+  EXPECT_EQ(ok.material.contact_law, ContactLawKind::RollingResistance);
+  EXPECT_EQ(ok.material.rolling_friction, 0.1);
+  // the resolved scene names the law's keys, and reads back to the same law
+  const Scene again = parse_scene(scene_to_toml(ok), "again.toml");
+  EXPECT_EQ(again.material.rolling_friction, 0.1);
+  EXPECT_EQ(scene_to_toml(parse_scene(kStages, "linear.toml")).find("rolling_friction = "), std::string::npos);
+}
+
 TEST(Scene, MalformedTomlAndMissingFile) {
   const std::string m = error_of("name = \n");
   EXPECT_NE(m.find("bad.toml:1"), std::string::npos) << m;

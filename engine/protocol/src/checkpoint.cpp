@@ -102,9 +102,10 @@ void visit_snapshot(IO& io, E& e) {
   PairList::for_each_index_array(e.pairs, [&](auto& v) { io.vec(v); });
   // the history: the springs the contact law keeps, counted (a law with more history is no new
   // format), then the contact flags
-  std::uint32_t springs = 1;
+  auto springs = static_cast<std::uint32_t>(e.pairs.springs());
   io.pod(springs);
-  if (springs != 1) throw Error(io.path + " is damaged: its contact history has " + std::to_string(springs) + " springs");
+  if (springs < 1 || springs > 2) throw Error(io.path + " is damaged: its contact history has " + std::to_string(springs) + " springs");
+  if constexpr (!std::is_const_v<E>) e.pairs.rolling = springs == 2;
   PairList::for_each_history_array(e.pairs, [&](auto& v, auto) { io.vec(v); });
   PairList::for_each_result_array(e.pairs, [&](auto& v) { io.vec(v); });
   io.pod(e.cell.H);
@@ -120,7 +121,8 @@ void visit_snapshot(IO& io, E& e) {
   io.pod(e.time);
   io.pod(e.need_build);
   io.pod(e.evaluated);
-  io.pod(e.energy);  // plain doubles
+  EnergyBudget::fields(e.energy, [&](auto& v) { io.pod(v); });
+  if (e.pairs.rolling) io.pod(e.energy.rolling_J);  // the rolling law's own term
 }
 
 // a snapshot that may be absent: a flag byte, then the snapshot

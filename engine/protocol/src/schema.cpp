@@ -64,15 +64,25 @@ Key text(const char* table, const char* name, T Owner::*member, std::vector<std:
   return k;
 }
 
-Key damping_mode_key() {
+// a [material] key whose value is one of a table's names (kDampingModes, kContactLaws), held
+// as the enum the table maps it to
+template <class Enum, class Info, std::size_t N, class Of>
+Key named_key(const char* name, Enum Material::*member, const Info (&table)[N], Of enum_of, const char* doc) {
   Key k;
   k.table = "material";
-  k.name = "damping";
+  k.name = name;
   k.type = Type::Text;
-  for (const auto& d : kDampingModes) k.choices.push_back(d.name);
-  k.doc = "local (Cundall), dashpot (contact), global (mass-proportional) or none";
-  k.get = [](const Scene& s, const Stage*) { return Value(std::string(damping_name(s.material.damping))); };
-  k.set = [](Scene& s, Stage*, const Value& v) { s.material.damping = *damping_from_name(std::get<std::string>(v)); };
+  for (const auto& i : table) k.choices.push_back(i.name);
+  k.doc = doc;
+  k.get = [member, &table, enum_of](const Scene& s, const Stage*) {
+    for (const auto& i : table)
+      if (enum_of(i) == s.material.*member) return Value(std::string(i.name));
+    return Value(std::string(table[0].name));
+  };
+  k.set = [member, &table, enum_of](Scene& s, Stage*, const Value& v) {
+    for (const auto& i : table)
+      if (std::get<std::string>(v) == i.name) s.material.*member = enum_of(i);
+  };
   return k;
 }
 
@@ -105,9 +115,16 @@ std::vector<Key> make_keys() {
       number("material", "kt_N_m", &M::kt_N_m, 0.0, 1e15, "N/m", "tangential contact stiffness"),
       number("material", "density_kg_m3", &M::density_kg_m3, 1e-6, 1e6, "kg/m^3", "grain density"),
       number("material", "thickness_m", &M::thickness_m, 1e-9, 1e6, "m", "out-of-plane thickness"),
-      damping_mode_key(),
+      named_key("damping", &M::damping, kDampingModes, [](const DampingModeInfo& d) { return d.mode; },
+                "local (Cundall), dashpot (contact), global (mass-proportional) or none"),
       number("material", "damping_coefficient", &M::damping_coefficient, 0.0, 0.99, "",
              "alpha (local) or damping ratio zeta (dashpot, global)"),
+      named_key("contact_law", &M::contact_law, kContactLaws, [](const ContactLawInfo& l) { return l.kind; },
+                "linear (spring and Coulomb slider) or rolling (with rolling resistance: rolling_friction, rolling_damping)"),
+      number("material", "rolling_friction", &M::rolling_friction, 0.0, 1.0, "",
+             "rolling law: mu_r, the rolling moment's cap over R_r fn (rolling stiffness 2.25 kn mu_r^2 R_r^2)"),
+      number("material", "rolling_damping", &M::rolling_damping, 0.0, 1.0, "",
+             "rolling law: eta_r, the rolling dashpot as a fraction of its critical damping"),
 
       number("time", "dt_s", &S::dt_s, 1e-15, 1.0, "s", "time step"),
       number("time", "dt_fraction", &S::dt_fraction, 0.0, 10.0, "", "or dt as a fraction of the critical step"),

@@ -1,11 +1,10 @@
-// Narrow phase and contact law: small pure functions, inlined into the force loop.
+// Narrow phase: small pure functions, inlined into the force loop (the contact law: contact_law.h).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
-#include "ovallab/engine/damping.h"
 #include "ovallab/engine/pairs.h"
 #include "ovallab/engine/particles.h"
 
@@ -216,42 +215,6 @@ template <bool Exhaustive = false>
                                                             double lx, double ly, std::uint8_t* arc_hint) {
   if (A.kind == ShapeKind::Disk && B.kind == ShapeKind::Disk) return disk_contact(A, B, lx, ly);
   return oval_contact(A, ca, sa, B, cb, sb, lx, ly, arc_hint);
-}
-
-// The contact law's parameters; of the damping modes only the dashpot acts here (the local
-// and global modes act on the grains, see damping.h).
-struct ContactLaw {
-  double kn = 1e8;          // normal stiffness (N/m)
-  double kt = 1e8;          // tangential stiffness (N/m)
-  double friction = 0.5;    // Coulomb coefficient mu
-  double dashpot_ratio = 0; // normal viscous damping ratio zeta (0 = none)
-};
-
-struct ContactForce {
-  double fn = 0;  // normal force on B, >= 0 (N)
-  double ft = 0;  // tangential force on B along t = (-ny, nx) (N)
-  double ft_trial = 0;  // the tangential spring's force before the Coulomb cap (N)
-  bool sliding = false;
-};
-
-// Cundall-Strack: linear normal spring (no tension), incremental tangential spring along
-// the current tangent, capped at mu fn. vn, vt: relative velocity of B's material point
-// with respect to A's along n and t; m_eff: reduced mass (for the dashpot).
-inline ContactForce linear_spring_slider(const ContactLaw& law, double overlap, double vn,
-                                         double vt, double ft_old, double m_eff, double dt) {
-  ContactForce f;
-  double fn = law.kn * overlap;
-  if (law.dashpot_ratio > 0.0) fn -= damping::dashpot(law.dashpot_ratio, m_eff, law.kn, vn);
-  f.fn = fn > 0.0 ? fn : 0.0;
-  if (law.friction > 0.0) {
-    const double ft = ft_old - law.kt * vt * dt;
-    f.ft_trial = ft;
-    const double cap = law.friction * f.fn;
-    // the cap as a clamp, not a branch: which contacts slide is not predictable
-    f.sliding = std::fabs(ft) > cap;
-    f.ft = std::min(std::max(ft, -cap), cap);
-  }
-  return f;
 }
 
 }  // namespace ovallab

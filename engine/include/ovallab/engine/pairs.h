@@ -14,6 +14,7 @@ constexpr std::uint8_t kNoArcs = 0xFF;  // no remembered arc pair
 // loop streams each array); for_each_history_array lists them once.
 struct PairHistory {
   double ft = 0;               // tangential force along the current tangent (N)
+  double mr = 0;               // a rolling law's spring: the rolling moment on i (N m)
   std::uint8_t touching = 0;   // in contact at the last evaluation
   std::uint8_t sliding = 0;
   std::uint8_t arcs = kNoArcs; // the arc pair of the last contact (4 * arc of i + arc of j)
@@ -25,6 +26,10 @@ struct PairList {
   std::vector<std::int32_t> i, j, kx, ky;
   // contact history: it survives rebuilds by pair id; a contact that opens forgets it
   std::vector<double> ft;              // tangential force along the current tangent (N)
+  // the contact law's own springs (contact_law.h: kSprings): a rolling law's moment on i (N m),
+  // empty for a law without it
+  std::vector<double> mr;
+  bool rolling = false;                // the law keeps mr
   std::vector<std::uint8_t> touching;  // in contact at the last evaluation
   std::vector<std::uint8_t> sliding;
   // the arc pair of the last contact (4 * arc of i + arc of j), a hint that saves the
@@ -43,18 +48,22 @@ struct PairList {
   std::size_t size() const { return i.size(); }
   void resize(std::size_t n);
 
-  PairHistory history(std::size_t e) const { return {ft[e], touching[e], sliding[e], arcs[e]}; }
+  PairHistory history(std::size_t e) const { return {ft[e], rolling ? mr[e] : 0.0, touching[e], sliding[e], arcs[e]}; }
   void set_history(std::size_t e, const PairHistory& h) {
     ft[e] = h.ft;
+    if (rolling) mr[e] = h.mr;
     touching[e] = h.touching;
     sliding[e] = h.sliding;
     arcs[e] = h.arcs;
   }
+  // the springs a law keeps: the tangential force, and the rolling moment for a rolling law
+  int springs() const { return rolling ? 2 : 1; }
   // f(array, value a new entry starts with) for each array of the history, in record order;
   // static so that one list serves a const list (writing) and a mutable one (reading)
   template <class List, class F> static void for_each_history_array(List& l, F&& f) {
     const PairHistory fresh;
     f(l.ft, fresh.ft);
+    if (l.rolling) f(l.mr, fresh.mr);
     f(l.touching, fresh.touching);
     f(l.sliding, fresh.sliding);
     f(l.arcs, fresh.arcs);

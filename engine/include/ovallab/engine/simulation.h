@@ -8,6 +8,7 @@
 
 #include "ovallab/engine/cell.h"
 #include "ovallab/engine/contact.h"
+#include "ovallab/engine/contact_law.h"
 #include "ovallab/engine/control.h"
 #include "ovallab/engine/damping.h"
 #include "ovallab/engine/energy.h"
@@ -28,7 +29,13 @@ struct Material {
   double thickness_m = 1.0;        // out-of-plane thickness t
   DampingMode damping = DampingMode::Local;  // see damping.h
   double damping_coefficient = 0.05;  // alpha (local) or zeta (dashpot, global)
+  ContactLawKind contact_law = ContactLawKind::LinearSpringSlider;  // see contact_law.h
+  double rolling_friction = 0.0;   // mu_r of the rolling law: moment cap mu_r R_r fn
+  double rolling_damping = 0.0;    // eta_r of the rolling law: of its critical damping
 };
+
+// the contact law a material names, with its parameters
+ContactLawParams contact_law_of(const Material& material);
 
 struct EngineOptions {
   double dt_s = 1e-6;
@@ -42,7 +49,8 @@ struct EngineOptions {
 };
 
 // Critical time step of the leapfrog: min over grains of sqrt(m / k) (translation) and
-// sqrt(I / (k a^2)) (rotation: a contact force at the tip of the grain), k = max(kn, kt).
+// sqrt(I / k_rot) (rotation: a contact force at the tip of the grain, k_rot = k a^2, plus a
+// rolling law's rolling spring), k = max(kn, kt): the stiffnesses the material's law gives.
 struct CriticalStep {
   double dt_s = 0;
   double translation_s = 0, rotation_s = 0;
@@ -165,7 +173,8 @@ class Simulation {
  private:
   void rebuild_if_needed();
   void gather_hot();        // hot_ from the state, after a build or an edit
-  void contact_pass();      // every pair's contact and force, and the stress, at time t
+  void contact_pass();      // every pair's contact and force, and the stress, at time t, by the law
+  template <class Law> void contact_pass_with(const Law& law);  // contact_pass.cpp
   void sum_grain_forces();  // each grain's net force and torque, from the pair forces
   // grain p's pairs summed in increasing pair order: the same bits for any thread count
   void net_force(std::size_t p, double& fx, double& fy, double& tq, std::int32_t& touching) const;
@@ -178,7 +187,7 @@ class Simulation {
   ParticleState state_;
   PeriodicCell cell_;
   Material material_;
-  ContactLaw law_;
+  ContactLawParams law_;
   BoundaryControl control_;
   PairList pairs_;
   NeighbourStats neighbour_stats_;
@@ -205,9 +214,6 @@ class Simulation {
   };
   std::vector<PairForce> pair_force_;
   std::vector<StressSum> stress_chunks_;
-  struct ContactEnergy {
-    double elastic = 0, friction = 0, dashpot = 0;  // (J)
-  };
   std::vector<ContactEnergy> contact_energy_;  // the contact pass's, per chunk
   std::vector<double> chunk_damping_;          // the grain pass's, per chunk
   std::vector<std::int32_t> chunk_deep_;       // the contact pass's first too deep contact, per chunk
