@@ -57,7 +57,7 @@ struct BenchOptions {
 int bench(const BenchOptions& o);
 int render_snapshots(const std::string& run_dir, const FrameSettings& settings, bool movie);
 int figure(const std::vector<std::string>& run_dirs, const std::vector<std::string>& labels,
-           const std::string& out, const std::string& kind, int width, int height);
+           const std::string& out, const std::string& kind, int width, int height, int stage = 0);
 // rose diagrams of runs' snapshots: one row per run, the moments `at` ("start", reversal
 // numbers; empty: the start and every reversal), two roses each (normals, long axes)
 int rose_figure(const std::vector<std::string>& run_dirs, const std::vector<std::string>& labels,

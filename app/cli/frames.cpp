@@ -244,4 +244,24 @@ std::vector<std::string> draw_figures(const std::vector<std::string>&, const std
 }
 #endif
 
+std::vector<std::string> draw_stage_figures(const Scene& scene, const std::vector<SeriesRow>& rows, const std::string& stem,
+                                            int only_stage, int width, int height) {
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < scene.stages.size(); ++k) {
+    const Stage& st = scene.stages[k];
+    if (only_stage >= 0 && static_cast<int>(k) != only_stage) continue;
+    if (only_stage < 0 && st.traits().paper_figures) continue;
+    const std::vector<SeriesRow> stage_rows = rows_of_stage(rows, static_cast<int>(k));
+    if (stage_rows.empty()) continue;
+    const bool one_file = only_stage >= 0 && stem.size() > 4 && stem.compare(stem.size() - 4, 4, ".png") == 0;
+    const std::string path = one_file ? stem : stem + "stage" + std::to_string(k + 1) + "_" + st.type() + ".png";
+    std::vector<render::ChartPanel> panels =
+        stage_panels(stage_plots(scene, static_cast<int>(k), stage_rows), stage_rows, st.traits().cyclic, false);
+    if (!panels.empty()) panels.front().title = scene_title(scene) + ", stage " + std::to_string(k + 1) + ": " + panels.front().title;
+    draw_chart(panels, 2, width, height, path);
+    out.push_back(path);
+  }
+  return out;
+}
+
 }  // namespace ovallab::cli

@@ -50,6 +50,11 @@ void draw_chart(const std::vector<render::ChartPanel>& panels, int columns, int 
 // rose diagrams as a PNG, `columns` roses a row, under a title
 void draw_roses(const std::vector<render::RoseView>& roses, int columns, const std::string& title, int width, int height,
                 const std::string& path);
+// Each stage's own figure, its kind's plots over its rows, as "<stem>stageK_<type>.png" (K from
+// 1); the stages whose kind draws the paper's Figs. 2-5 are left to draw_figures. only_stage >= 0:
+// that stage alone, into "<stem>.png" when stem ends in ".png". Returns the paths written.
+std::vector<std::string> draw_stage_figures(const Scene& scene, const std::vector<SeriesRow>& rows, const std::string& stem,
+                                            int only_stage, int width, int height);
 
 // The energy budget of a run against time: boundary work, stored, kinetic, dissipated by friction
 // and by damping, and what they leave unaccounted (the residual), into path (PNG)

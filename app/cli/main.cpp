@@ -127,8 +127,8 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> fig_dirs, fig_labels;
   std::string fig_out, fig_kind = "all";
-  int fw = 1600, fh = 1200;
-  auto* f = app.add_subcommand("figure", "the paper's Figs. 2-5 overlaying several runs");
+  int fw = 1600, fh = 1200, fig_stage = 0;
+  auto* f = app.add_subcommand("figure", "the paper's Figs. 2-5 overlaying several runs, or one run's stage as its kind plots it");
   f->add_option("run_dirs", fig_dirs, "run directories")->required();
   f->add_option("--out", fig_out, "PNG file (figures are written as PNG only)")
       ->required()
@@ -140,11 +140,14 @@ int main(int argc, char** argv) {
           },
           "FILE.png"));
   f->add_option("--kind", fig_kind, "all, 2 (q/p-eps1), 3 (q/p-gamma), 4 (q/p-epsv), 5 (Z-eps1), rose (rose diagrams "
-                                    "of the snapshots), fabric (q/p against (a_c + a_n + a_t + a_l)_yy / 2)")
-      ->check(CLI::IsMember({"all", "2", "3", "4", "5", "rose", "fabric"}));
+                                    "of the snapshots), fabric (q/p against (a_c + a_n + a_t + a_l)_yy / 2), stage (one run's "
+                                    "stage as its kind plots it: a compression's p, e, Z; the stress path, r_u ...)")
+      ->check(CLI::IsMember({"all", "2", "3", "4", "5", "rose", "fabric", "stage"}));
   std::vector<std::string> fig_at;
   f->add_option("--at", fig_at, "--kind rose: the moments, start and reversal numbers (default: start and every reversal)")
       ->delimiter(',');
+  f->add_option("--stage", fig_stage, "--kind stage: the stage, from 1 (default: the test, the first after the preparations)")
+      ->check(CLI::Range(1, 1000));
   f->add_option("--label", fig_labels, "legend label per run (default: the scene name)");
   f->add_option("--width", fw)->check(CLI::Range(16, 8192));
   f->add_option("--height", fh)->check(CLI::Range(16, 8192));
@@ -193,7 +196,7 @@ int main(int argc, char** argv) {
       return ovallab::cli::render_snapshots(render_dir, rs, render_movie);
     }
     if (*f && fig_kind == "rose") return ovallab::cli::rose_figure(fig_dirs, fig_labels, fig_at, fig_out, fw, fh);
-    if (*f) return ovallab::cli::figure(fig_dirs, fig_labels, fig_out, fig_kind, fw, fh);
+    if (*f) return ovallab::cli::figure(fig_dirs, fig_labels, fig_out, fig_kind, fw, fh, fig_stage);
   } catch (const ovallab::Error& e) {
     std::fprintf(stderr, "ovallab %s: error: %s\n", command(app).c_str(), e.what());
     return 1;

@@ -48,12 +48,18 @@ int render_snapshots(const std::string& run_dir, const FrameSettings& settings, 
   const RunFiles run = read_run_files(run_dir);
   const std::string name = scene_title(run.scene);
   const std::vector<SeriesRow>& rows = run.series;
+  const Scene& scene = run.scene;
   const auto frame_at = [&](long long step) {
     std::vector<SeriesRow> upto;
     for (const auto& r : rows)
       if (r.step <= step) upto.push_back(r);
-    const int stage = upto.empty() ? 0 : upto.back().stage;
-    return frame_from_snapshot((snaps / std::to_string(step)).string(), stage_points(series_points(upto), stage), name);
+    const int stage = upto.empty() ? 0 : std::min<int>(upto.back().stage, static_cast<int>(scene.stages.size()) - 1);
+    render::Frame f = frame_from_snapshot((snaps / std::to_string(step)).string(), stage_points(series_points(upto), stage), name);
+    // the stage kind's own plots, up to the snapshot
+    const Stage& st = scene.stages[static_cast<std::size_t>(stage)];
+    const std::vector<SeriesRow> stage_rows = rows_of_stage(upto, stage);
+    if (!st.traits().paper_figures) f.panels = stage_panels(stage_plots(scene, stage, stage_rows), stage_rows, st.traits().cyclic, true);
+    return f;
   };
   // one colour range for the whole movie, so that its colours compare from frame to frame
   if (!s.fixed_range && s.colour == "force") {
@@ -212,8 +218,22 @@ int fabric_figure(const std::vector<std::string>& run_dirs, const std::vector<st
 }
 
 int figure(const std::vector<std::string>& run_dirs, const std::vector<std::string>& labels, const std::string& out,
-           const std::string& kind, int width, int height) {
+           const std::string& kind, int width, int height, int stage) {
   if (kind == "fabric") return fabric_figure(run_dirs, labels, out, width, height);
+  if (kind == "stage") {
+    // one run's stage, drawn as its kind asks (the compression's p, e and Z, the stress path...)
+    if (run_dirs.size() != 1) throw Error("--kind stage draws one run's stage: give one run directory");
+    const RunFiles run = read_run_files(run_dirs[0]);
+    const Scene& scene = run.scene;
+    const int n = static_cast<int>(scene.stages.size());
+    if (stage == 0) stage = first_test_stage(scene) + 1;
+    if (stage < 1 || stage > n)
+      throw Error("--stage " + std::to_string(stage) + ": run '" + run_dirs[0] + "' has stages 1 .. " + std::to_string(n));
+    const auto files = draw_stage_figures(scene, run.series, out, stage - 1, width, height);
+    if (files.empty()) throw Error("run '" + run_dirs[0] + "' has no rows of stage " + std::to_string(stage) + " yet: nothing to plot");
+    for (const auto& f : files) std::printf("figure: %s\n", f.c_str());
+    return 0;
+  }
   std::vector<std::string> names;
   std::vector<std::vector<render::SeriesPoint>> series;
   for (std::size_t k = 0; k < run_dirs.size(); ++k) {

@@ -180,8 +180,11 @@ int run(const RunOptions& o) {
     std::vector<render::SeriesPoint> shear;
     for (const auto& r : run->series())
       if (scene.stages[static_cast<std::size_t>(r.stage)].traits().paper_figures) shear.push_back(series_point(r));
-    for (const auto& f : draw_figures({scene_title(scene)}, {shear}, "each", dir + "/figures", 1600, 1200))
-      progress.say("  figure: " + f);
+    if (!shear.empty())
+      for (const auto& f : draw_figures({scene_title(scene)}, {shear}, "each", dir + "/figures", 1600, 1200))
+        progress.say("  figure: " + f);
+    // each other stage's own figure: its kind's plots over its rows
+    for (const auto& f : draw_stage_figures(scene, run->series(), dir + "/figures/", -1, 1600, 1200)) progress.say("  figure: " + f);
     draw_energy_figure(run->series(), scene_title(scene), dir + "/figures/energy.png");
     progress.say("  figure: " + dir + "/figures/energy.png");
     // the fabric: roses at the start of the shear and at each reversal, and the stress-force-

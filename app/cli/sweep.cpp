@@ -104,6 +104,94 @@ rule summary:
     shell: "{BIN} summarize ."
 )";
 
+// results.csv: what each point's test stage found (its kind's results: the cycles to
+// liquefaction N_L, ...), and for each result and each numeric grid key a chart of the key
+// against the result, one line per value of the other keys (a CSR-N_L curve per aspect ratio)
+void write_results(const std::string& dir, const std::vector<std::string>& keys,
+                   const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::string> names;
+  std::vector<std::map<std::string, double>> found(rows.size());
+  for (std::size_t n = 0; n < rows.size(); ++n) {
+    const std::string run = dir + "/runs/" + rows[n][0];
+    std::ifstream sj(run + "/status.json");
+    if (!sj) continue;
+    try {
+      if (!nlohmann::json::parse(sj).value("ok", false)) continue;
+    } catch (const std::exception&) {
+      continue;
+    }
+    try {
+      const RunFiles f = read_run_files(run);
+      const int stage = first_test_stage(f.scene);
+      if (stage < 0) continue;
+      for (const auto& [name, value] : stage_results(f.scene, stage, rows_of_stage(f.series, stage))) {
+        if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+        found[n][name] = value;
+      }
+    } catch (const Error&) {
+      continue;  // a damaged point: failures.csv names it
+    }
+  }
+  if (names.empty()) return;
+  std::ostringstream csv;
+  csv << "id";
+  for (const auto& k : keys) csv << ',' << k;
+  for (const auto& m : names) csv << ',' << m;
+  csv << '\n';
+  for (std::size_t n = 0; n < rows.size(); ++n) {
+    csv << rows[n][0];
+    for (std::size_t k = 0; k < keys.size(); ++k) csv << ',' << rows[n][k + 1];
+    for (const auto& m : names) csv << ',' << (found[n].count(m) ? std::to_string(found[n][m]) : "");
+    csv << '\n';
+  }
+  write_file_atomic(dir + "/results.csv", csv.str());
+  if (!FrameRecorder::available()) return;
+  fs::create_directories(dir + "/figures");
+  const auto number = [](const std::string& s, double& v) {
+    char* end = nullptr;
+    v = std::strtod(s.c_str(), &end);
+    return !s.empty() && *end == '\0';
+  };
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    double v = 0;
+    bool numeric = true;
+    for (const auto& r : rows) numeric = numeric && number(r[k + 1], v);
+    if (!numeric) continue;
+    for (const auto& m : names) {
+      render::ChartPanel panel;
+      panel.title = keys[k] + " against " + m;
+      panel.x_label = m == "N_L" ? "cycles to liquefaction N_L" : m;
+      panel.y_label = keys[k];
+      panel.log_x = m == "N_L";
+      // one line per value of the other keys
+      std::map<std::string, std::vector<std::pair<double, double>>> lines;
+      for (std::size_t n = 0; n < rows.size(); ++n) {
+        if (!found[n].count(m)) continue;
+        std::string other;
+        for (std::size_t o = 0; o < keys.size(); ++o)
+          if (o != k) other += (other.empty() ? "" : "; ") + keys[o] + " = " + rows[n][o + 1];
+        number(rows[n][k + 1], v);
+        lines[other].emplace_back(v, found[n][m]);
+      }
+      if (lines.empty()) continue;
+      int colour = 0;
+      for (auto& [label, pts] : lines) {
+        std::sort(pts.begin(), pts.end());
+        render::ChartLine l;
+        l.label = label;
+        l.colour = colour++;
+        for (const auto& [key_value, result] : pts) {
+          l.x.push_back(result);
+          l.y.push_back(key_value);
+          panel.points.push_back({result, key_value, "", l.colour});
+        }
+        panel.lines.push_back(std::move(l));
+      }
+      draw_chart({panel}, 1, 1400, 1000, dir + "/figures/" + file_name(m + "_" + keys[k]) + ".png");
+    }
+  }
+}
+
 }  // namespace
 
 int sweep(const std::string& sweep_path, const std::string& out, const std::string& mode) {
@@ -356,9 +444,14 @@ int summarize(const std::string& dir) {
         labels.push_back(key + " = " + value);
         series.push_back(pts);
       }
+      // a stage that is not the paper's draws no Figs. 2-5 (results.csv has what it found)
+      bool any = false;
+      for (const auto& s : series) any = any || !s.empty();
+      if (!any) continue;
       draw_figures(labels, series, "all", dir + "/figures/" + file_name(key) + ".png", 1600, 1200);
     }
   }
+  write_results(dir, keys, points.rows);
   std::printf("%s/summary.csv: %zu points (%d not run yet), %s/failures.csv\n", dir.c_str(), points.rows.size(), not_run,
               dir.c_str());
   if (damaged > 0)

@@ -9,6 +9,7 @@
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/csv.h"
 #include "ovallab/protocol/fabric_io.h"
+#include "ovallab/protocol/plots.h"
 
 namespace ovallab {
 
@@ -77,10 +78,82 @@ std::vector<render::RoseView> rose_views(const Rose& r) {
   return {normals, axes};
 }
 
+std::vector<render::ChartPanel> stage_panels(const std::vector<StagePlot>& plots, const std::vector<SeriesRow>& all,
+                                             bool cyclic, bool now) {
+  // a cyclic stage's rows of a grain gas are noise, as in stage_points
+  std::vector<SeriesRow> rows;
+  double p_max = 0.0;
+  for (const auto& r : all) p_max = std::max(p_max, r.p_Pa);
+  for (const auto& r : all)
+    if (!cyclic || r.p_Pa >= 0.01 * p_max) rows.push_back(r);
+  std::vector<render::ChartPanel> out;
+  for (const StagePlot& sp : plots) {
+    render::ChartPanel panel;
+    const PlotQuantity* qx = plot_quantity(sp.x);
+    const PlotQuantity* qy = plot_quantity(sp.y);
+    panel.x_label = qx ? qx->label : sp.x;
+    panel.y_label = qy ? qy->label : sp.y;
+    panel.title = sp.title.empty() ? panel.y_label + " against " + panel.x_label : sp.title;
+    panel.log_x = sp.log_x;
+    const std::vector<double> x = plot_values(sp.x, rows), y = plot_values(sp.y, rows);
+    const int last_cycle = rows.empty() ? 0 : rows.back().cycle, first_coloured = std::max(0, last_cycle - 4);
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (std::size_t i = 0; i < rows.size();) {
+      // one line a cycle, with the next cycle's first point so that the curve has no gap
+      const int cycle = cyclic ? rows[i].cycle : 0;
+      render::ChartLine line;
+      std::size_t j = i;
+      while (j < rows.size() && (!cyclic || rows[j].cycle == cycle)) {
+        line.x.push_back(x[j]), line.y.push_back(y[j]);
+        x0 = std::min(x0, x[j]), x1 = std::max(x1, x[j]), y0 = std::min(y0, y[j]), y1 = std::max(y1, y[j]);
+        ++j;
+      }
+      if (j < rows.size()) line.x.push_back(x[j]), line.y.push_back(y[j]);
+      line.muted = cyclic && cycle < first_coloured;
+      line.colour = cyclic ? cycle - first_coloured : 0;
+      if (cyclic && !line.muted) line.label = "cycle " + std::to_string(cycle);
+      panel.lines.push_back(std::move(line));
+      i = j;
+    }
+    // the levels across the data (or across the level itself when there is no data yet)
+    for (const PlotLevel& l : sp.levels) {
+      render::ChartLine line;
+      line.dashed = true;
+      line.colour = 5;
+      if (l.vertical) {
+        line.x = {l.value, l.value};
+        line.y = {y0 <= y1 ? y0 : l.value, y0 <= y1 ? y1 : l.value};
+      } else {
+        line.x = {x0 <= x1 ? x0 : 0.0, x0 <= x1 ? x1 : 1.0};
+        line.y = {l.value, l.value};
+      }
+      panel.lines.push_back(std::move(line));
+    }
+    for (const PlotMarkAt& m : sp.marks) panel.points.push_back({m.x, m.y, m.label, 6});
+    if (now && !rows.empty()) {
+      panel.has_now = true;
+      panel.now_x = x.back();
+      panel.now_y = y.back();
+    }
+    panel.legend = out.empty();  // one legend: the cycles have the same colours in every panel
+    out.push_back(std::move(panel));
+  }
+  return out;
+}
+
+std::vector<render::ChartPanel> run_panels(const Run& run) {
+  const Protocol& p = run.protocol();
+  if (p.traits().paper_figures) return {};
+  const int last = static_cast<int>(run.scene().stages.size()) - 1;
+  return stage_panels(p.plots(), rows_of_stage(run.series(), std::min(p.state().stage, last)), p.traits().cyclic, true);
+}
+
 render::Frame frame_from_run(const Run& run) {
-  return frame_from_simulation(run.sim(), run.protocol(),
-                               stage_points(series_points(run.series()), run.protocol().state().stage),
-                               scene_title(run.scene()));
+  render::Frame f = frame_from_simulation(run.sim(), run.protocol(),
+                                          stage_points(series_points(run.series()), run.protocol().state().stage),
+                                          scene_title(run.scene()));
+  f.panels = run_panels(run);
+  return f;
 }
 
 render::Frame frame_from_simulation(const Simulation& sim, const Protocol& protocol,

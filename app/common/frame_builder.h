@@ -22,6 +22,13 @@ std::vector<render::SeriesPoint> stage_points(const std::vector<render::SeriesPo
 // The two roses of a fabric: contact normals (by count, and the mean normal force per
 // direction) with the fit of a_c, and the grains' long axes with the fit of a_p.
 std::vector<render::RoseView> rose_views(const Rose& rose);
+// A stage kind's plots over the stage's rows as chart panels: one line per cycle (the last five
+// in colour, earlier ones grey) or one line, its levels dashed, its marks, and "now" at the
+// last row when `now`. A cyclic stage leaves out the rows of a grain gas, as stage_points.
+std::vector<render::ChartPanel> stage_panels(const std::vector<StagePlot>& plots, const std::vector<SeriesRow>& stage_rows,
+                                             bool cyclic, bool now);
+// the panels of the stage under way of a run (none for a kind that draws the paper's figures)
+std::vector<render::ChartPanel> run_panels(const Run& run);
 
 // A frame of the current state (grains wrapped into the cell, chains as branch vectors).
 render::Frame frame_from_simulation(const Simulation& sim, const Protocol& protocol,

@@ -82,7 +82,9 @@ void save_figure(render::Renderer& r, const render::Frame& f, const std::string&
   gui::Offscreen target;  // the figure at report size, independent of the window
   const int w = 1600, h = 1200;
   target.bind(w, h);
-  r.draw_figure({render::RunSeries{f.title, f.series}}, render::FigureKind::AllFour, w, h);
+  // the stage kind's own plots, or the paper's four
+  if (!f.panels.empty()) r.draw_chart(f.panels, 2, w, h);
+  else r.draw_figure({render::RunSeries{f.title, f.series}}, render::FigureKind::AllFour, w, h);
   render::write_png(path, w, h, r.read_pixels(w, h));
   gui::Offscreen::bind_window();
   ui.note("figure " + path);

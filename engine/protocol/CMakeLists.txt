@@ -17,6 +17,7 @@ add_library(ovallab_protocol STATIC
   src/fabric_io.cpp
   src/import.cpp
   src/output.cpp
+  src/plots.cpp
   src/presets.cpp
   src/protocol.cpp
   src/resume_policy.cpp

@@ -397,6 +397,7 @@ void Simulation::step() {
   Eigen::Matrix2d E = Eigen::Matrix2d::Zero();
   E(0, 0) = dex;
   E(1, 1) = dey;
+  if (control_.shear_increment != 0.0) E(0, 1) = -control_.shear_increment;  // H_new = (I - E) H: H_xy += it H_yy
   const Eigen::Matrix2d H_new = (Eigen::Matrix2d::Identity() - E) * cell_.H;
   // S = sum f (x) l = V sigma, before and after the step: the boundary work by the trapezoid
   const Eigen::Matrix2d S0 = stress_.sigma * (cell_.area() * cell_.thickness_m);

@@ -65,6 +65,34 @@ void draw_one(Canvas& canvas, const std::vector<RunSeries>& runs, FigureKind kin
 
 }  // namespace
 
+PlotSpec chart_plot(const ChartPanel& panel, float fs) {
+  PlotSpec spec;
+  spec.font_px = fs;
+  spec.x_label = panel.x_label;
+  spec.y_label = panel.y_label;
+  spec.log_y = panel.log_y;
+  spec.log_x = panel.log_x;
+  spec.legend = panel.legend;
+  for (std::size_t l = 0; l < panel.lines.size(); ++l) {
+    const ChartLine& c = panel.lines[l];
+    PlotLine line;
+    line.colour = c.muted ? grey(175) : to_rgba(run_colour(c.colour >= 0 ? c.colour : static_cast<int>(l)));
+    line.width_px = std::max(1.5f, 0.1f * fs);
+    line.label = c.label;
+    line.dashed = c.dashed;
+    for (std::size_t i = 0; i < std::min(c.x.size(), c.y.size()); ++i)
+      line.data.push_back({static_cast<float>(c.x[i]), static_cast<float>(c.y[i])});
+    spec.lines.push_back(std::move(line));
+  }
+  for (const ChartPoint& p : panel.points)
+    spec.marks.push_back({{static_cast<float>(p.x), static_cast<float>(p.y)}, to_rgba(run_colour(p.colour)), p.label});
+  if (panel.has_now) {
+    spec.has_marker = true;
+    spec.marker = {static_cast<float>(panel.now_x), static_cast<float>(panel.now_y)};
+  }
+  return spec;
+}
+
 void draw_chart_canvas(Canvas& canvas, const std::vector<ChartPanel>& panels, int columns, int width, int height) {
   if (panels.empty()) return;
   const int cols = std::max(1, std::min<int>(columns, static_cast<int>(panels.size())));
@@ -75,24 +103,7 @@ void draw_chart_canvas(Canvas& canvas, const std::vector<ChartPanel>& panels, in
   for (std::size_t k = 0; k < panels.size(); ++k) {
     const ChartPanel& panel = panels[k];
     const PixelRect box{int(m) + static_cast<int>(k % cols) * cw, int(m) + static_cast<int>(k / cols) * ch, cw, ch};
-    PlotSpec spec;
-    spec.font_px = fs;
-    spec.x_label = panel.x_label;
-    spec.y_label = panel.y_label;
-    spec.log_y = panel.log_y;
-    for (std::size_t l = 0; l < panel.lines.size(); ++l) {
-      const ChartLine& c = panel.lines[l];
-      PlotLine line;
-      line.colour = to_rgba(run_colour(c.colour >= 0 ? c.colour : static_cast<int>(l)));
-      line.width_px = std::max(1.5f, 0.1f * fs);
-      line.label = c.label;
-      line.dashed = c.dashed;
-      for (std::size_t i = 0; i < std::min(c.x.size(), c.y.size()); ++i)
-        line.data.push_back({static_cast<float>(c.x[i]), static_cast<float>(c.y[i])});
-      spec.lines.push_back(std::move(line));
-    }
-    for (const ChartPoint& p : panel.points)
-      spec.marks.push_back({{static_cast<float>(p.x), static_cast<float>(p.y)}, to_rgba(run_colour(p.colour)), p.label});
+    const PlotSpec spec = chart_plot(panel, fs);
     const int th = static_cast<int>(std::lround(1.9f * fs));
     canvas.text(panel.title, box.x + 0.5f * box.w, box.y + 0.35f * fs, 1.05f * fs, grey(20), Align::Centre, Align::Start,
                 false, true);

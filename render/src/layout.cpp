@@ -149,6 +149,12 @@ void draw_cell(Canvas& canvas, const RenderSettings& settings, const LayoutBoxes
 }
 
 void draw_live_plots(Canvas& canvas, const Frame& frame, const LayoutBoxes& b, float fs) {
+  // the plots the stage's kind asks for
+  if (!frame.panels.empty()) {
+    for (std::size_t k = 0; k < frame.panels.size() && k < b.plot_panels.size(); ++k)
+      draw_plot(canvas, b.plot_panels[k], chart_plot(frame.panels[k], fs * 0.9f));
+    return;
+  }
   static const FigureKind kinds[4] = {FigureKind::StressRatioAxialStrain, FigureKind::StressRatioShearStrain,
                                       FigureKind::StressRatioVolumetricStrain, FigureKind::CoordinationAxialStrain};
   // the last five cycles in colour, earlier ones grey: loops stay apart as they drift

@@ -19,6 +19,8 @@ void draw_frame_overlay(Canvas& canvas, const Frame& frame, const RenderSettings
 PlotSpec series_plot(FigureKind kind, float font_px);
 Point series_point(FigureKind kind, const SeriesPoint& s);
 
+// a chart panel as a plot at font size fs
+PlotSpec chart_plot(const ChartPanel& panel, float fs);
 // a chart's panels over the whole image
 void draw_chart_canvas(Canvas& canvas, const std::vector<ChartPanel>& panels, int columns, int width, int height);
 

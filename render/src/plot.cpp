@@ -70,27 +70,56 @@ bool clip_segment(Point& a, Point& b, float x0, float y0, float x1, float y1) {
 
 }  // namespace
 
+namespace {
+
+// decade ticks over [lo, hi] (log10 units), with 2 and 5 times them when it spans less than
+// two decades; labels as plain decimals where short, powers of ten beyond
+void log_ticks(double lo, double hi, std::vector<double>& ticks, std::vector<std::string>& labels) {
+  const bool fine = hi - lo < 2.0;
+  for (double d = std::floor(lo); d <= std::ceil(hi); d += 1.0)
+    for (double m : fine ? std::vector<double>{1, 2, 5} : std::vector<double>{1}) {
+      const double t = d + std::log10(m);
+      if (t < lo || t > hi) continue;
+      ticks.push_back(t);
+      const std::string exp = tick_label(d, 0);
+      const double v = m * std::pow(10.0, d);
+      char plain[32];
+      std::snprintf(plain, sizeof plain, "%g", v);
+      labels.push_back(v >= 1e-4 && v < 1e5 ? std::string(plain)
+                                            : (m == 1 ? std::string() : tick_label(m, 0) + "·") + "10^{" + exp + "}");
+    }
+}
+
+}  // namespace
+
 void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& in) {
-  // a log axis: the plot works on log10(y) throughout, and labels its ticks as decades
+  // a log axis: the plot works on log10 of it throughout, and labels its ticks as decades
   PlotSpec logged;
-  if (in.log_y) {
+  if (in.log_y || in.log_x) {
     logged = in;
-    const auto to_log = [](std::vector<Point>& pts) {
-      std::vector<Point> out;
-      for (const Point& p : pts)
-        if (p.y > 0) out.push_back({p.x, static_cast<float>(std::log10(p.y))});
-      pts = out;
+    const auto keep = [&](const Point& p) { return (!in.log_y || p.y > 0) && (!in.log_x || p.x > 0); };
+    const auto to_log = [&](Point p) {
+      if (in.log_x) p.x = static_cast<float>(std::log10(p.x));
+      if (in.log_y) p.y = static_cast<float>(std::log10(p.y));
+      return p;
     };
-    for (PlotLine& l : logged.lines) to_log(l.data);
+    for (PlotLine& l : logged.lines) {
+      std::vector<Point> out;
+      for (const Point& p : l.data)
+        if (keep(p)) out.push_back(to_log(p));
+      l.data = out;
+    }
     std::vector<PlotMark> marks;
     for (PlotMark m : logged.marks)
-      if (m.at.y > 0) {
-        m.at.y = static_cast<float>(std::log10(m.at.y));
+      if (keep(m.at)) {
+        m.at = to_log(m.at);
         marks.push_back(m);
       }
     logged.marks = marks;
+    if (logged.has_marker && keep(logged.marker)) logged.marker = to_log(logged.marker);
+    else logged.has_marker = false;
   }
-  const PlotSpec& spec = in.log_y ? logged : in;
+  const PlotSpec& spec = in.log_y || in.log_x ? logged : in;
   const PixelRect f = plot_frame(outer, spec.font_px);
   const float fs = spec.font_px, tick_fs = 0.86f * fs;
   const Rgba ink = grey(30), grid = grey(228), frame = grey(90);
@@ -121,35 +150,26 @@ void draw_plot(Canvas& canvas, const PixelRect& outer, const PlotSpec& in) {
   canvas.rect(f.x, f.y, f.w, f.h, grey(255));
   int dx = 0, dy = 0;
   const int nx = std::max(2, f.w / static_cast<int>(fs * 5.5f)), ny = std::max(2, f.h / static_cast<int>(fs * 3.0f));
-  const auto xt = nice_ticks(x0, x1, std::min(nx, 7), &dx);
-  std::vector<double> yt;
-  std::vector<std::string> ylabels;
+  std::vector<double> xt, yt;
+  std::vector<std::string> xlabels, ylabels;
+  if (spec.log_x) {
+    log_ticks(x0, x1, xt, xlabels);
+  } else {
+    xt = nice_ticks(x0, x1, std::min(nx, 7), &dx);
+    for (double t : xt) xlabels.push_back(tick_label(t, dx));
+  }
   if (spec.log_y) {
-    // decades, and 2 and 5 times them when the range spans less than two
-    const bool fine = y1 - y0 < 2.0;
-    for (double d = std::floor(y0); d <= std::ceil(y1); d += 1.0)
-      for (double m : fine ? std::vector<double>{1, 2, 5} : std::vector<double>{1}) {
-        const double t = d + std::log10(m);
-        if (t < y0 || t > y1) continue;
-        yt.push_back(t);
-        const std::string exp = tick_label(d, 0);
-        // plain decimals where they are short (0.005, 0.02), powers of ten beyond
-        const double v = m * std::pow(10.0, d);
-        char plain[32];
-        std::snprintf(plain, sizeof plain, "%g", v);
-        ylabels.push_back(v >= 1e-4 && v < 1e5 ? std::string(plain)
-                                               : (m == 1 ? std::string() : tick_label(m, 0) + "·") + "10^{" + exp + "}");
-      }
+    log_ticks(y0, y1, yt, ylabels);
   } else {
     yt = nice_ticks(y0, y1, std::min(ny, 8), &dy);
     for (double t : yt) ylabels.push_back(tick_label(t, dy));
   }
   const float tick_len = 0.35f * fs;
-  for (double t : xt) {
-    const float x = px(t);
+  for (std::size_t k = 0; k < xt.size(); ++k) {
+    const float x = px(xt[k]);
     canvas.line({x, float(f.y)}, {x, float(f.y + f.h)}, 1.0f, grid);
     canvas.line({x, float(f.y + f.h)}, {x, f.y + f.h - tick_len}, 1.0f, frame);
-    canvas.text(tick_label(t, dx), x, f.y + f.h + 0.3f * fs, tick_fs, ink, Align::Centre, Align::Start);
+    canvas.text(xlabels[k], x, f.y + f.h + 0.3f * fs, tick_fs, ink, Align::Centre, Align::Start);
   }
   for (std::size_t k = 0; k < yt.size(); ++k) {
     const float y = py(yt[k]);

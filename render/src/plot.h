@@ -34,6 +34,7 @@ struct PlotSpec {
   std::string marker_label = "now";
   std::vector<PlotMark> marks;
   bool log_y = false;  // decades on y; values <= 0 are left out
+  bool log_x = false;  // decades on x
   float font_px = 14.0f;
   bool legend = true;
   std::string panel_tag;  // e.g. "(a)", drawn at the top-left outside the frame

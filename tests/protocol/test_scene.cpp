@@ -48,8 +48,10 @@ TEST(Scene, OutOfRangeIsAnError) {
   const std::string m = error_of(std::string("[material]\ndamping_coefficient = 1.5\n") + kStages);
   EXPECT_NE(m.find("bad.toml:2"), std::string::npos) << m;
   EXPECT_NE(m.find("out of range"), std::string::npos) << m;
-  const std::string s = error_of("[[stage]]\ntype = \"cyclic_shear\"\namplitude = 0.01\nq_over_p_limit = 0.5\n");
+  const std::string s = error_of("[[stage]]\ntype = \"constant_volume\"\namplitude = 0.01\ncsr = 0.2\n");
   EXPECT_NE(s.find("exactly one reversal rule"), std::string::npos) << s;
+  const std::string q = error_of("[[stage]]\ntype = \"cyclic_shear\"\nq_over_p_limit = 0.5\n");
+  EXPECT_NE(q.find("type = \"stress_cycles\" with csr = limit"), std::string::npos) << q;
   const std::string d = error_of(std::string("[material]\ndamping = \"viscous\"\n") + kStages);
   EXPECT_NE(d.find("not one of"), std::string::npos) << d;
 }

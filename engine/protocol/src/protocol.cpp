@@ -15,6 +15,8 @@ StageRun::StageRun(Protocol& p, std::vector<ProtocolEvent>& ev)
 
 std::string StageRun::summary() const { return protocol_.summary(); }
 
+double StageRun::q_over_p0() const { return common.p0_Pa > 0 ? deviator_q(sim.stress().sigma) / common.p0_Pa : 0.0; }
+
 void StageRun::set_damping(double alpha) {
   const Stage& s = scene.stages[static_cast<std::size_t>(common.stage)];
   if (!(alpha >= 0)) alpha = s.damping_coefficient >= 0 ? s.damping_coefficient : scene.material.damping_coefficient;
@@ -87,6 +89,9 @@ StepLabels Protocol::current_labels() const {
   l.cycle = cycle_number();
   l.eps0_xx = state_.eps0_xx;
   l.eps0_yy = state_.eps0_yy;
+  l.p0_Pa = state_.p0_Pa;
+  l.H0 = state_.cell0();
+  l.undrained = traits().undrained;
   return l;
 }
 
@@ -134,6 +139,16 @@ SeriesRow Protocol::measure() const {
   r.energy_residual = energy.residual_fraction();
   // measured here, when a row is taken, never in the step: the fabric feeds nothing back
   set_fabric_columns(r, fabric_of(sim_.pairs(), sim_.particles(), sim_.state()));
+  r.rolling_J = energy.rolling_J;
+  // an undrained stage's equivalent pore pressure: the mean stress it lost
+  if (labels_.undrained && labels_.p0_Pa > 0) {
+    r.du_Pa = labels_.p0_Pa - r.p_Pa;
+    r.r_u = r.du_Pa / labels_.p0_Pa;
+  }
+  const Eigen::Matrix2d& H = sim_.cell().H;
+  r.gamma_xy = -(H * labels_.H0.inverse())(0, 1);  // compression positive (StageRun::gamma_xy)
+  r.stress_axis_deg = r.n_contacts > 0 ? principal_axis_deg(st.sigma) : 0.0;
+  r.strain_axis_deg = strain_axis_deg(H, labels_.H0);
   return r;
 }
 
@@ -142,7 +157,41 @@ std::string Protocol::summary() const {
   char buf[256];
   std::snprintf(buf, sizeof buf, "e = %.4f, Z = %.3f, Z_mech = %.3f, q/p = %+.4f, p = %.1f kPa, eps_1 = %+.4f%%",
                 r.void_ratio, r.Z, r.Z_mech, r.q_over_p, r.p_Pa / 1e3, 100 * r.eps_1);
-  return buf;
+  std::string s = buf;
+  // what the kinds that drive other measures report
+  if (labels_.undrained) std::snprintf(buf, sizeof buf, ", r_u = %.3f", r.r_u), s += buf;
+  if (r.gamma_xy != 0.0)
+    std::snprintf(buf, sizeof buf, ", gamma_xy = %+.4f%%, sxy = %.1f kPa, sigma_1 axis %+.1f deg", 100 * r.gamma_xy, r.sxy_Pa / 1e3,
+                  r.stress_axis_deg), s += buf;
+  return s;
+}
+
+std::vector<StagePlot> Protocol::plots() const {
+  const auto last = static_cast<std::int32_t>(scene_.stages.size()) - 1;
+  const Stage& s = scene_.stages[static_cast<std::size_t>(std::min(state_.stage, last))];
+  if (s.params.index() != state_.kind.index()) return {};
+  return std::visit([&](const auto& k) { return k.plots(state_, state_of<std::decay_t<decltype(k)>>(state_.kind)); }, s.params);
+}
+
+std::vector<SeriesRow> rows_of_stage(const std::vector<SeriesRow>& rows, int stage) {
+  std::vector<SeriesRow> out;
+  for (const auto& r : rows)
+    if (r.stage == stage) out.push_back(r);
+  return out;
+}
+
+std::vector<StagePlot> stage_plots(const Scene& scene, int stage, const std::vector<SeriesRow>& rows) {
+  const Stage& s = scene.stages[static_cast<std::size_t>(stage)];
+  ProtocolCommon c;
+  c.stage = stage;
+  // an undrained stage's p0 is in every row (du = p0 - p); a drained one's is near its first p
+  if (!rows.empty()) c.p0_Pa = rows.front().p_Pa + rows.front().du_Pa;
+  const StageState state = fresh_stage_state(s.params);
+  return std::visit([&](const auto& k) { return k.plots(c, state_of<std::decay_t<decltype(k)>>(state)); }, s.params);
+}
+
+std::vector<std::pair<std::string, double>> stage_results(const Scene& scene, int stage, const std::vector<SeriesRow>& rows) {
+  return std::visit([&](const auto& k) { return k.results(rows); }, scene.stages[static_cast<std::size_t>(stage)].params);
 }
 
 void Protocol::begin_stage(std::vector<ProtocolEvent>& events) {
@@ -152,6 +201,8 @@ void Protocol::begin_stage(std::vector<ProtocolEvent>& events) {
   state_.start_step = sim_.step_count();
   state_.eps0_xx = sim_.strains().eps_xx;
   state_.eps0_yy = sim_.strains().eps_yy;
+  state_.p0_Pa = mean_stress_p(sim_.stress().sigma);
+  Eigen::Map<Eigen::Matrix2d>(state_.H0) = sim_.cell().H;
   state_.kind = fresh_stage_state(stage()->params);
   with_kind(events, [](const auto& k, auto& s, StageRun& run) {
     k.begin(run, s);

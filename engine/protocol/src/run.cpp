@@ -189,7 +189,8 @@ void Run::step() {
       last_row_step_ = keep ? series_.back().step : -1;
       if (writer_) writer_->truncate(bytes, crc);
     }
-    const bool end = e.kind == ProtocolEvent::Kind::Reversal || e.kind == ProtocolEvent::Kind::StageEnd;
+    const bool end = e.kind == ProtocolEvent::Kind::Reversal || e.kind == ProtocolEvent::Kind::StageEnd ||
+                     e.kind == ProtocolEvent::Kind::Reported;
     row = row || end;
     snapshot = snapshot || (out.snapshot_every == 0 && end);
   }

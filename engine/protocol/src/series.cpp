@@ -76,6 +76,12 @@ const std::vector<SeriesColumn>& series_table() {
       {"theta_t_weak_deg", "%.5g", &R::theta_t_weak_deg, 0, 180},
       {"a_l_weak", "%.6g", &R::a_l_weak, 0, kBig},
       {"theta_l_weak_deg", "%.5g", &R::theta_l_weak_deg, 0, 180},
+      {"du_Pa", "%.9g", &R::du_Pa, -kBig, kBig},
+      {"r_u", "%.9g", &R::r_u, -kBig, 1},
+      {"gamma_xy", "%.10g", &R::gamma_xy, -kBig, kBig},
+      {"stress_axis_deg", "%.6g", &R::stress_axis_deg, -90, 90},
+      {"strain_axis_deg", "%.6g", &R::strain_axis_deg, -90, 90},
+      {"rolling_J", "%.10g", &R::rolling_J, 0, kBig},
   };
   return t;
 }

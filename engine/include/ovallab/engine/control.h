@@ -31,6 +31,10 @@ struct AxisControl {
 
 struct BoundaryControl {
   AxisControl x, y;
+  // simple shear: the cell's off-diagonal term grows by shear_increment H_yy per step (the
+  // top of the cell moves along +x), so the shear of the cell from a rectangular start,
+  // gamma_xy = H_xy / H_yy0, grows by it; strain controlled only
+  double shear_increment = 0.0;
 };
 
 // This step's strain increment of one axis (compression positive), from the measured stress

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -60,6 +61,22 @@ ContactStress love_weber_stress(const PairList& pairs, const PeriodicCell& cell,
 // sigma_1 = sigma_yy (loading axis), sigma_2 = sigma_xx
 inline double mean_stress_p(const Eigen::Matrix2d& s) { return 0.5 * (s(1, 1) + s(0, 0)); }
 inline double deviator_q(const Eigen::Matrix2d& s) { return 0.5 * (s(1, 1) - s(0, 0)); }
+
+// The axis of the major principal value of a compression-positive 2x2 tensor, as an angle
+// from the y axis (deg, counter-clockwise, in (-90, 90]): 0 for a biaxial test loaded along y,
+// 90 when x carries the larger value. Its off-diagonal terms are taken symmetrised.
+inline double principal_axis_deg(const Eigen::Matrix2d& t) {
+  const double txy = 0.5 * (t(0, 1) + t(1, 0));
+  double a = 0.5 * std::atan2(-2.0 * txy, t(1, 1) - t(0, 0)) * (180.0 / 3.14159265358979323846);
+  return a <= -90.0 ? a + 180.0 : a;
+}
+
+// The cell's deformation from H0 to H (x = F x0, F = H H0^-1): the axis of its largest
+// compression, the least principal stretch of F F^T, from the y axis as principal_axis_deg
+inline double strain_axis_deg(const Eigen::Matrix2d& H, const Eigen::Matrix2d& H0) {
+  const Eigen::Matrix2d F = H * H0.inverse();
+  return principal_axis_deg(Eigen::Matrix2d::Identity() - F * F.transpose());
+}
 
 struct Coordination {
   double Z = 0;       // 2 Nc / Np over all grains

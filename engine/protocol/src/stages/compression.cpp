@@ -81,6 +81,25 @@ double CompressionStage::peak_mean_stress_Pa() const {
   return p;
 }
 
+std::vector<StagePlot> CompressionStage::plots(const ProtocolCommon&, const State& s) const {
+  // a preparation reads as p, e and Z against the step, and e against log p, with the target
+  // void ratio and the trials so far
+  StagePlot p{"mean stress", "step", "p_kPa"}, e{"void ratio", "step", "void_ratio"}, z{"coordination", "step", "Z"};
+  StagePlot ep{"compression curve", "p_kPa", "void_ratio"};
+  ep.log_x = true;
+  for (double P : pressures_Pa) p.levels.push_back({P / 1e3, false, ""});
+  if (target_void_ratio > 0) {
+    e.levels.push_back({target_void_ratio, false, "target"});
+    ep.levels.push_back({target_void_ratio, false, "target"});
+    char label[48];
+    for (int k = 0; k < std::min(s.trial, State::kMarked); ++k) {
+      std::snprintf(label, sizeof label, "trial %d, mu %.4f", k + 1, s.trial_mu[k]);
+      ep.marks.push_back({pressures_Pa.back() / 1e3, s.trial_e[k], label});
+    }
+  }
+  return {p, e, z, ep};
+}
+
 bool CompressionStage::gas_now(const StageRun& run, const State& s) const {
   if (!(gas_strain_increment > max_strain_increment) && gas_damping_coefficient < 0) return false;
   const double P = level_pressure(s);
@@ -160,6 +179,10 @@ bool CompressionStage::next_trial(StageRun& run, State& s) const {
   std::snprintf(buf, sizeof buf, "trial %d, preparation friction %.4f: e = %.5f (target %.5f)", s.trial + 1,
                 s.trial_friction, e, target);
   run.event(ProtocolEvent::Kind::LevelReached, buf);
+  if (s.trial < State::kMarked) {
+    s.trial_mu[s.trial] = s.trial_friction;
+    s.trial_e[s.trial] = e;
+  }
   const auto accept = [&] {
     std::snprintf(buf, sizeof buf, "target void ratio %.5f reached: e = %.5f with preparation friction %.4f (%d trials)",
                   target, e, s.trial_friction, s.trial + 1);

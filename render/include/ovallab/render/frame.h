@@ -55,29 +55,14 @@ struct RoseView {
   std::string note;                  // written under the rose (e.g. "a_c = 0.21 at 88 deg")
 };
 
-struct Frame {
-  // periodic cell: columns h0 = (cell[0], cell[1]) and h1 = (cell[2], cell[3]) span the cell,
-  // lower-left corner at the origin (m)
-  double cell[4] = {1, 0, 0, 1};
-  std::vector<ParticleView> particles;
-  std::vector<ContactView> contacts;
-  std::vector<SeriesPoint> series;  // the run so far, oldest first
-  std::int64_t step = 0;
-  double time_s = 0;
-  std::string stage_name;  // e.g. "compression 100 kPa", "cyclic shear"
-  int cycle = 0;
-  std::string phase;       // "loading" / "unloading" / ""
-  std::string title;       // shown in the figure header, e.g. the scene name
-  std::vector<RoseView> roses;  // the fabric, drawn beside the plots (ScenePlots) when present
-};
-
-// A chart that is not one of the paper's figures (the energy budget, the speed/accuracy trade):
-// lines, labelled points and dashed reference levels, in one or more panels.
+// A chart that is not one of the paper's figures (the energy budget, the speed/accuracy trade, a
+// stage kind's own plots): lines, labelled points and dashed reference levels, in panels.
 struct ChartLine {
   std::vector<double> x, y;
   std::string label;      // "" = not in the legend
   int colour = -1;        // index into the run colours; -1 = the line's own index
   bool dashed = false;    // a reference level (noise floor, seed scatter)
+  bool muted = false;     // grey (earlier cycles behind the last ones)
 };
 struct ChartPoint {
   double x = 0, y = 0;
@@ -87,8 +72,31 @@ struct ChartPoint {
 struct ChartPanel {
   std::string title, x_label, y_label;  // labels take the light markup (_x subscripts)
   bool log_y = false;                   // decades on y (values <= 0 are left out)
+  bool log_x = false;                   // decades on x
   std::vector<ChartLine> lines;
   std::vector<ChartPoint> points;
+  bool has_now = false;                 // the current state, marked "now"
+  double now_x = 0, now_y = 0;
+  bool legend = true;
+};
+
+struct Frame {
+  // periodic cell: columns h0 = (cell[0], cell[1]) and h1 = (cell[2], cell[3]) span the cell,
+  // lower-left corner at the origin (m)
+  double cell[4] = {1, 0, 0, 1};
+  std::vector<ParticleView> particles;
+  std::vector<ContactView> contacts;
+  std::vector<SeriesPoint> series;  // the run so far, oldest first
+  // the plots of the stage under way, as its kind asks for them (empty: the paper's four of
+  // `series`)
+  std::vector<ChartPanel> panels;
+  std::int64_t step = 0;
+  double time_s = 0;
+  std::string stage_name;  // e.g. "compression 100 kPa", "cyclic shear"
+  int cycle = 0;
+  std::string phase;       // "loading" / "unloading" / ""
+  std::string title;       // shown in the figure header, e.g. the scene name
+  std::vector<RoseView> roses;  // the fabric, drawn beside the plots (ScenePlots) when present
 };
 
 }  // namespace ovallab::render

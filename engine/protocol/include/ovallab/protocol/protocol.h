@@ -28,7 +28,17 @@ struct StepLabels {
   std::string stage_label, phase;
   int cycle = 0;
   double eps0_xx = 0, eps0_yy = 0;
+  double p0_Pa = 0;
+  Eigen::Matrix2d H0 = Eigen::Matrix2d::Identity();
+  bool undrained = false;  // the stage's traits: du = p0 - p is reported
 };
+
+// The plots and results of stage `stage` of a scene from its series rows alone (a saved run):
+// the kind's plots with a fresh state (no preparation trials marked) and p0 from the rows.
+std::vector<StagePlot> stage_plots(const Scene& scene, int stage, const std::vector<SeriesRow>& stage_rows);
+std::vector<std::pair<std::string, double>> stage_results(const Scene& scene, int stage, const std::vector<SeriesRow>& stage_rows);
+// the rows of stage `stage`
+std::vector<SeriesRow> rows_of_stage(const std::vector<SeriesRow>& rows, int stage);
 
 class Protocol {
  public:
@@ -62,6 +72,8 @@ class Protocol {
 
   // the measures of the current state, labelled with the step that led to it
   SeriesRow measure() const;
+  // the plots of the stage under way (of the last one after the protocol ends), from its state
+  std::vector<StagePlot> plots() const;
 
  private:
   friend class StageRun;

@@ -35,6 +35,12 @@ struct SeriesRow {
   double a_t_strong = 0, theta_t_strong_deg = 0, a_l_strong = 0, theta_l_strong_deg = 0;
   double a_c_weak = 0, theta_c_weak_deg = 0, a_n_weak = 0, theta_n_weak_deg = 0;
   double a_t_weak = 0, theta_t_weak_deg = 0, a_l_weak = 0, theta_l_weak_deg = 0;
+  // an undrained stage's equivalent pore pressure du = p0 - p (Pa) and r_u = du / p0 (0 when
+  // drained); the cell's shear from the stage start, -(H H0^-1)_xy (compression positive, the
+  // sign of sigma_xy); the axes of the major
+  // principal stress and of the stage's largest compression, from y (deg); the rolling law's
+  // dissipation (J)
+  double du_Pa = 0, r_u = 0, gamma_xy = 0, stress_axis_deg = 0, strain_axis_deg = 0, rolling_J = 0;
 };
 
 struct Fabric;

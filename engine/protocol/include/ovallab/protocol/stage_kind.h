@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "ovallab/engine/simulation.h"
+#include "ovallab/protocol/series.h"
 
 namespace ovallab {
 
@@ -28,7 +29,8 @@ template <class Kind> class KindKeys;  // stage_keys.h
 struct ProtocolEvent {
   // Restart: a target-void-ratio trial starts again from the last state before the first
   // contact (Protocol::restart_step); what was recorded after it belongs to a discarded trial
-  enum class Kind { StageStart, LevelReached, Reversal, CycleEnd, StageEnd, Done, Restart };
+  // Reported: a state the stage reports (liquefaction): it has its series row and snapshot
+  enum class Kind { StageStart, LevelReached, Reversal, CycleEnd, StageEnd, Done, Restart, Reported };
   Kind kind;
   std::string text;
 };
@@ -49,6 +51,9 @@ struct StageTraits {
   bool preparation = false;
   // its rows are the paper's Figs. 2-5 (q/p, Z and eps_v against eps_1)
   bool paper_figures = false;
+  // holds the volume: the mean stress it loses is the equivalent pore pressure du = p0 - p
+  // (series du_Pa, r_u = du / p0)
+  bool undrained = false;
 };
 
 // The protocol's own state, checkpointed: where it is, and what every stage counts from.
@@ -60,11 +65,34 @@ struct ProtocolCommon {
   std::int32_t phase = 0;    // a cyclic stage: 0 loading, 1 unloading
   double eps0_xx = 0, eps0_yy = 0;  // cell strains at the start of the stage
   std::int64_t start_step = 0;      // the step the stage began at (its settings applied)
+  double p0_Pa = 0;                 // the mean stress at the start of the stage
+  double H0[4] = {1, 0, 0, 1};      // the cell at the start of the stage (column-major)
 
+  Eigen::Matrix2d cell0() const { return Eigen::Map<const Eigen::Matrix2d>(H0); }
   // every checkpointed field once, for writing and reading
   template <class S, class F> static void fields(S& s, F&& f) {
-    f(s.stage), f(s.started), f(s.done), f(s.cycle), f(s.phase), f(s.eps0_xx), f(s.eps0_yy), f(s.start_step);
+    f(s.stage), f(s.started), f(s.done), f(s.cycle), f(s.phase), f(s.eps0_xx), f(s.eps0_yy), f(s.start_step), f(s.p0_Pa), f(s.H0);
   }
+};
+
+// A plot a kind shows of its stage: live in the GUI and the frames, and its report figure.
+// x and y name series columns or the quantities of plots.h ("cycles", "p_kPa", ...); levels
+// and marks are in the plotted units.
+struct PlotLevel {
+  double value = 0;
+  bool vertical = false;  // x = value (else y = value)
+  std::string label;
+};
+struct PlotMarkAt {
+  double x = 0, y = 0;
+  std::string label;
+};
+struct StagePlot {
+  std::string title;  // "" : "y against x"
+  std::string x, y;
+  std::vector<PlotLevel> levels = {};
+  std::vector<PlotMarkAt> marks = {};
+  bool log_x = false;
 };
 
 // What a preparation stage adds to a run's cost estimate (estimate.cpp)
@@ -100,6 +128,12 @@ class StageRun {
   // strains of the current stage (compression positive): eps_1 axial (y), eps_2 lateral (x)
   double eps_1() const { return sim.strains().eps_yy - common.eps0_yy; }
   double eps_2() const { return sim.strains().eps_xx - common.eps0_xx; }
+  // the cell's shear from the stage start, compression positive as the other strains (so that
+  // sigma_xy and gamma_xy share their sign): gamma_xy = -(H H0^-1)_xy, positive when the top of
+  // the cell has moved along -x
+  double gamma_xy() const { return -(sim.cell().H * common.cell0().inverse())(0, 1); }
+  // q over the mean stress at the stage start (undrained: the cyclic stress ratio's measure)
+  double q_over_p0() const;
   // the stage's damping coefficient (or `alpha` when >= 0) in the material's mode
   void set_damping(double alpha = -1.0);
   // A reversal of a cyclic stage at this step: the events, then the next phase; at the end of
@@ -111,6 +145,11 @@ class StageRun {
   const Protocol& protocol_;
   bool end_ = false;
 };
+
+// a cyclic kind's check_state: "" or the cycle past its last that a checkpoint says it is in
+inline std::string cycle_past_the_last(const ProtocolCommon& c, int cycles) {
+  return c.cycle >= cycles ? "cycle " + std::to_string(c.cycle + 1) + " of " + std::to_string(cycles) : std::string();
+}
 
 // Defaults for what a kind need not say; a kind derives from it and hides what it owns.
 struct StageKindDefaults {
@@ -139,6 +178,12 @@ struct StageKindDefaults {
   // pairs of keys that stand for each other (a reversal at a strain or at a stress): an
   // override of one removes the other from the stage
   std::vector<std::pair<std::string, std::string>> alternatives() const { return {}; }
+  // its plots, given its state (its target, trials, turning stresses)
+  template <class State> std::vector<StagePlot> plots(const ProtocolCommon&, const State&) const {
+    return {{"", "step", "p_kPa"}, {"", "step", "void_ratio"}, {"", "step", "Z"}, {"", "eps_1", "q_over_p"}};
+  }
+  // what it found, from its rows (e.g. the cycles to liquefaction), for summaries and sweeps
+  std::vector<std::pair<std::string, double>> results(const std::vector<SeriesRow>&) const { return {}; }
   // scene keys that only steer the boundary control, safe to change between steps (the GUI)
   std::vector<std::string> live_keys() const { return {}; }
 };

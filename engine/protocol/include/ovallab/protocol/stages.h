@@ -10,7 +10,10 @@
 #include <variant>
 
 #include "ovallab/protocol/stages/compression.h"
+#include "ovallab/protocol/stages/constant_volume.h"
 #include "ovallab/protocol/stages/cyclic_shear.h"
+#include "ovallab/protocol/stages/simple_shear.h"
+#include "ovallab/protocol/stages/stress_cycles.h"
 
 namespace ovallab {
 
@@ -21,7 +24,7 @@ template <class... Kinds> struct StageKindList {
   template <class F> static void for_each(F&& f) { (f(Kinds{}), ...); }
 };
 
-using StageKinds = StageKindList<CompressionStage, CyclicShearStage>;
+using StageKinds = StageKindList<CompressionStage, CyclicShearStage, ConstantVolumeStage, StressCyclesStage, SimpleShearStage>;
 
 using StageParams = StageKinds::Params;
 using StageState = StageKinds::States;

@@ -54,10 +54,14 @@ struct CompressionStage : StageKindDefaults {
     double trial_friction = 0;
     double mu_lo = 0, e_lo = 0, mu_hi = 0, e_hi = 0;  // e > 0: that end of the bracket is known
     double slope = 0;  // de/dmu learnt from two trials below the target (0: not yet)
+    // the trials so far: their preparation friction and the void ratio they reached (the
+    // first kMarked, for the plots)
+    static constexpr int kMarked = 16;
+    double trial_mu[kMarked] = {}, trial_e[kMarked] = {};
     bool gas = false;  // the servo runs at the gas cap (derived from the state, not checkpointed)
     template <class S, class F> static void fields(S& s, F&& f) {
       f(s.level), f(s.level_start_step), f(s.trial), f(s.last_moved), f(s.trial_friction);
-      f(s.mu_lo), f(s.e_lo), f(s.mu_hi), f(s.e_hi), f(s.slope);
+      f(s.mu_lo), f(s.e_lo), f(s.mu_hi), f(s.e_hi), f(s.slope), f(s.trial_mu), f(s.trial_e);
     }
   };
 
@@ -73,6 +77,7 @@ struct CompressionStage : StageKindDefaults {
   double peak_mean_stress_Pa() const;
   double prepared_stress_Pa() const { return pressures_Pa.back(); }
   void estimate_preparation(StageEstimate& e) const;
+  std::vector<StagePlot> plots(const ProtocolCommon&, const State& s) const;
 
   void begin(StageRun& run, State& s) const;
   // friction, damping and the servo of the state as it is (a resumed or restarted state too)
