@@ -255,6 +255,7 @@ std::vector<std::string> draw_stage_figures(const Scene& scene, const std::vecto
     if (stage_rows.empty()) continue;
     const bool one_file = only_stage >= 0 && stem.size() > 4 && stem.compare(stem.size() - 4, 4, ".png") == 0;
     const std::string path = one_file ? stem : stem + "stage" + std::to_string(k + 1) + "_" + st.type() + ".png";
+    if (const auto parent = std::filesystem::path(path).parent_path(); !parent.empty()) std::filesystem::create_directories(parent);
     std::vector<render::ChartPanel> panels =
         stage_panels(stage_plots(scene, static_cast<int>(k), stage_rows), stage_rows, st.traits().cyclic, false);
     if (!panels.empty()) panels.front().title = scene_title(scene) + ", stage " + std::to_string(k + 1) + ": " + panels.front().title;

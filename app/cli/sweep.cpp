@@ -152,9 +152,13 @@ void write_results(const std::string& dir, const std::vector<std::string>& keys,
     v = std::strtod(s.c_str(), &end);
     return !s.empty() && *end == '\0';
   };
+  // the keys the grid varies (a key given one value is a setting, not an axis)
+  std::vector<bool> varied(keys.size(), false);
+  for (std::size_t k = 0; k < keys.size(); ++k)
+    for (const auto& r : rows) varied[k] = varied[k] || r[k + 1] != rows.front()[k + 1];
   for (std::size_t k = 0; k < keys.size(); ++k) {
     double v = 0;
-    bool numeric = true;
+    bool numeric = varied[k];
     for (const auto& r : rows) numeric = numeric && number(r[k + 1], v);
     if (!numeric) continue;
     for (const auto& m : names) {
@@ -169,7 +173,7 @@ void write_results(const std::string& dir, const std::vector<std::string>& keys,
         if (!found[n].count(m)) continue;
         std::string other;
         for (std::size_t o = 0; o < keys.size(); ++o)
-          if (o != k) other += (other.empty() ? "" : "; ") + keys[o] + " = " + rows[n][o + 1];
+          if (o != k && varied[o]) other += (other.empty() ? "" : "; ") + keys[o] + " = " + rows[n][o + 1];
         number(rows[n][k + 1], v);
         lines[other].emplace_back(v, found[n][m]);
       }

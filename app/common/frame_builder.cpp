@@ -105,7 +105,9 @@ std::vector<render::ChartPanel> stage_panels(const std::vector<StagePlot>& plots
       std::size_t j = i;
       while (j < rows.size() && (!cyclic || rows[j].cycle == cycle)) {
         line.x.push_back(x[j]), line.y.push_back(y[j]);
-        x0 = std::min(x0, x[j]), x1 = std::max(x1, x[j]), y0 = std::min(y0, y[j]), y1 = std::max(y1, y[j]);
+        // the data's range for the levels: on a log axis, of the values it can show
+        if (!sp.log_x || x[j] > 0) x0 = std::min(x0, x[j]), x1 = std::max(x1, x[j]);
+        y0 = std::min(y0, y[j]), y1 = std::max(y1, y[j]);
         ++j;
       }
       if (j < rows.size()) line.x.push_back(x[j]), line.y.push_back(y[j]);

@@ -93,7 +93,9 @@ TEST(ConstantVolume, CsrAboveWhatThePackingHoldsIsStoppedWithTheCauseAndTheFix) 
 
 TEST(StressCycles, TurnsAtTheAskedStressRatioWithinTheServoTolerance) {
   const double csr = 0.25, tol = 0.005;
-  const Scene scene = tiny_with("type = \"stress_cycles\"\ncsr = 0.25\nstress_increment_Pa = 50\ncycles = 2\n", "0.0");
+  // a target that moves faster than the servo follows (1 kPa per step): the turn must wait for
+  // the measured stresses, not only for the target
+  const Scene scene = tiny_with("type = \"stress_cycles\"\ncsr = 0.25\nstress_increment_Pa = 1000\ncycles = 2\n", "0.0");
   ovallab::Run run(scene);
   int turns = 0;
   while (!run.done()) {
@@ -102,9 +104,12 @@ TEST(StressCycles, TurnsAtTheAskedStressRatioWithinTheServoTolerance) {
       if (e.kind != ProtocolEvent::Kind::Reversal) continue;
       const auto& s = run.sim().stress().sigma;
       const double p = mean_stress_p(s), q = deviator_q(s), want = turns % 2 == 0 ? csr : -csr;
-      // both servos within their tolerance: q/p within about twice it of the asked ratio
+      // syy = sxx (1 +- csr) / (1 -+ csr) at the turn, sxx = 100 kPa: each within its tolerance,
+      // so q/p within about twice it of the asked ratio
+      const double syy = 1e5 * (turns % 2 == 0 ? (1 + csr) / (1 - csr) : (1 - csr) / (1 + csr));
+      EXPECT_NEAR(s(1, 1) / syy, 1.0, tol) << e.text;
+      EXPECT_NEAR(s(0, 0) / 1e5, 1.0, tol) << e.text;
       EXPECT_NEAR(q / p, want, 2 * tol) << e.text;
-      EXPECT_NEAR(s(0, 0) / 1e5, 1.0, tol);
       ++turns;
     }
   }

@@ -61,13 +61,11 @@ Stage read_stage(const toml::table& t, Scene& scene, const std::string& path, in
     for (const auto& k : schema::stage_kinds()) kinds += (kinds.empty() ? "" : " or ") + ("\"" + k + "\"");
     fail_at(path, t, where + " needs type = " + kinds);
   }
-  // one way to reverse at a stress ratio: the stress-controlled stage
-  if (type == "cyclic_shear" && r.has("q_over_p_limit"))
-    fail_at(path, t, where + " (cyclic_shear): q_over_p_limit is gone: a reversal at q/p = +-limit is type = "
-                             "\"stress_cycles\" with csr = limit (the same turning points, reached under stress control); "
-                             "cyclic_shear reverses at an axial strain amplitude");
   Stage s;
   make_stage_params(type, s.params);
+  // a key the kind no longer has, with what replaces it
+  for (const auto& [key, instead] : std::visit([](const auto& k) { return k.retired_keys(); }, s.params))
+    if (r.has(key)) fail_at(path, t, where + " (" + type + "): " + key + " is gone: " + instead);
   read_table(r, "stage", scene, &s);
   read_table(r, type, scene, &s);
   r.finish();

@@ -178,6 +178,8 @@ struct StageKindDefaults {
   // pairs of keys that stand for each other (a reversal at a strain or at a stress): an
   // override of one removes the other from the stage
   std::vector<std::pair<std::string, std::string>> alternatives() const { return {}; }
+  // keys it had once, each with what replaces it (refused with that fix)
+  std::vector<std::pair<std::string, std::string>> retired_keys() const { return {}; }
   // its plots, given its state (its target, trials, turning stresses)
   template <class State> std::vector<StagePlot> plots(const ProtocolCommon&, const State&) const {
     return {{"", "step", "p_kPa"}, {"", "step", "void_ratio"}, {"", "step", "Z"}, {"", "eps_1", "q_over_p"}};

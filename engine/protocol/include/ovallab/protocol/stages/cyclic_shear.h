@@ -36,6 +36,11 @@ struct CyclicShearStage : StageKindDefaults {
   double peak_mean_stress_Pa() const;
   std::int64_t half_cycle_steps() const;
   std::vector<std::string> live_keys() const { return {"lateral_stress_Pa", "strain_increment", "amplitude"}; }
+  // one way to reverse at a stress ratio: the stress-controlled stage
+  std::vector<std::pair<std::string, std::string>> retired_keys() const {
+    return {{"q_over_p_limit", "a reversal at q/p = +-limit is type = \"stress_cycles\" with csr = limit (the same turning "
+                               "points, reached under stress control); cyclic_shear reverses at an axial strain amplitude"}};
+  }
   std::vector<StagePlot> plots(const ProtocolCommon&, const State&) const;
 
   void apply(StageRun& run, State& s) const;
