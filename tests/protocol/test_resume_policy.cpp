@@ -56,7 +56,7 @@ const fs::path& shear_start() {
 }
 const fs::path& shearing() {
   static const fs::path d = stopped_run("shearing", [](const Run& r) {
-    return r.protocol().state().stage >= 1 && r.sim().step_count() >= r.protocol().state().level_start_step + 500;
+    return r.protocol().state().stage >= 1 && r.sim().step_count() >= r.protocol().state().start_step + 500;
   });
   return d;
 }
