@@ -292,6 +292,9 @@ TEST(TiledRun, GoesOnAsTheTileAndIsNeverSaved) {
   EXPECT_NEAR(rb.p_Pa, ra.p_Pa, 1e-6 * ra.p_Pa);
   EXPECT_NEAR(rb.q_Pa, ra.q_Pa, 1e-6 * ra.p_Pa);
   EXPECT_EQ(rb.n_contacts, 6 * ra.n_contacts);
+  // the shear and the strain axis count from the stage's cell, tiled with it
+  EXPECT_NEAR(rb.gamma_xy, ra.gamma_xy, 1e-12);
+  EXPECT_NEAR(rb.strain_axis_deg, ra.strain_axis_deg, 1e-9);
   const std::string dir = test::scratch("run_tiled_save").string();
   EXPECT_THROW(b.save(dir), Error);
   EXPECT_FALSE(std::filesystem::exists(dir + "/checkpoint.bin"));

@@ -265,7 +265,12 @@ void Run::tile(int kx, int ky) {
   EngineOptions o;
   o.threads = scene_->threads;
   auto big = std::make_unique<Simulation>(Simulation::tiled(*sim_, kx, ky, o));
-  const ProtocolState state = protocol_->state();
+  ProtocolState state = protocol_->state();
+  // the stage's cell at its start, tiled as the cell is (its columns times the copies), so that
+  // the shear and the strain axes counted from it (H H0^-1) are the tile's
+  Eigen::Map<Eigen::Matrix2d> H0(state.H0);
+  H0.col(0) *= static_cast<double>(kx);
+  H0.col(1) *= static_cast<double>(ky);
   RestartPoints restart = protocol_->restart_points();
   sim_ = std::move(big);
   protocol_ = std::make_unique<Protocol>(*scene_, *sim_);
