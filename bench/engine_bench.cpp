@@ -8,6 +8,7 @@
 // write that state of disks (AR 1) as a LAMMPS data file and stop, for bench/lammps.
 // OVALLAB_FAST_PATHS=0: time the general paths (four-arc contact for disks, general cell terms)
 // that EngineOptions::fast_paths replaces, to measure what each shortcut saves.
+// OVALLAB_ENERGY_BUDGET=0: without the energy budget's sums (EngineOptions::energy_budget).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -96,6 +97,7 @@ int main(int argc, char** argv) {
       PackingSpec st = spec;
       st.threads = threads;
       st.fast_paths = !(std::getenv("OVALLAB_FAST_PATHS") && std::string(std::getenv("OVALLAB_FAST_PATHS")) == "0");
+      st.energy_budget = !(std::getenv("OVALLAB_ENERGY_BUDGET") && std::string(std::getenv("OVALLAB_ENERGY_BUDGET")) == "0");
       Simulation sim = compressing_packing(st);
       start_biaxial_shear(sim, st);
       sim.restore(snap);

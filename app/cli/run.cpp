@@ -185,8 +185,10 @@ int run(const RunOptions& o) {
         progress.say("  figure: " + f);
     // each other stage's own figure: its kind's plots over its rows
     for (const auto& f : draw_stage_figures(scene, run->series(), dir + "/figures/", -1, 1600, 1200)) progress.say("  figure: " + f);
-    draw_energy_figure(run->series(), scene_title(scene), dir + "/figures/energy.png");
-    progress.say("  figure: " + dir + "/figures/energy.png");
+    if (scene.output.energy_budget) {
+      draw_energy_figure(run->series(), scene_title(scene), dir + "/figures/energy.png");
+      progress.say("  figure: " + dir + "/figures/energy.png");
+    }
     // the fabric: roses at the start of the shear and at each reversal, and the stress-force-
     // fabric relation over the shear
     if (!shear.empty()) {

@@ -76,10 +76,12 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
   const bool rectangular = fast_paths_ && h01 == 0.0 && h10 == 0.0 && l01 == 0.0 && l10 == 0.0;
   ++(rectangular ? path_counts_.rectangular_passes : path_counts_.general_passes);
   // pairs are independent; each chunk of pairs adds its contacts' stress in pair order
-  const auto chunk = [&](auto rectangular_cell, std::size_t c) {
+  const auto chunk = [&](auto rectangular_cell, auto energy_budget, std::size_t c) {
     constexpr bool kRect = decltype(rectangular_cell)::value;
+    // the energy budget's sums only when the scene asks for them: they change no force
+    constexpr bool kEnergy = decltype(energy_budget)::value;
     StressSum stress;
-    ContactEnergy energy;
+    ContactEnergy energy, unbudgeted;  // unbudgeted: where a law's sums go when no budget is kept
     std::int32_t deep = -1;  // the first pair of the chunk that overlaps beyond the guard
     const std::size_t e_end = std::min(m, (c + 1) * kStressChunk);
     // two loops over each block of pairs: the geometry, then the contact law. Each pair's
@@ -116,7 +118,7 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
         const double overlap = overlap_of[e];
         if (!(overlap > 0.0)) {
           // an open contact forgets its history; a spring still loaded is released
-          if (touching[e]) {
+          if (kEnergy && touching[e]) {
             law.released(energy, ft_of[e], half_inv_kt);
             if constexpr (Law::kRolling) {
               const int ia = arcs[e] == kNoArcs ? 0 : arcs[e] >> 2, ib = arcs[e] == kNoArcs ? 0 : arcs[e] & 3;
@@ -150,7 +152,7 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
         if (law.dashpot_ratio > 0.0) m_eff = hi.mass * hj.mass / (hi.mass + hj.mass);
         const double ft_old = touching[e] ? ft_of[e] : 0.0;
         const ContactForce f = law.force(overlap, vn, vt, ft_old, m_eff, dt);
-        law.account(energy, overlap, f, ft_old, vn, dt, half_inv_kt, inv_kt);
+        if constexpr (kEnergy) law.account(energy, overlap, f, ft_old, vn, dt, half_inv_kt, inv_kt);
         // a law's moment between the grains (on i; on j minus it)
         double moment = 0.0;
         if constexpr (Law::kRolling) {
@@ -160,7 +162,7 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
           const double Ii = inertia_of[i] + mass_of[i] * (cx * cx + cy * cy);
           const double Ij = inertia_of[j] + mass_of[j] * (rjx * rjx + rjy * rjy);
           double mr = touching[e] ? mr_of[e] : 0.0;
-          moment = law.rolling_moment(f.fn, (hi.omega - hj.omega) * dt, dt, ri * rj / (ri + rj), Ii * Ij / (Ii + Ij), mr, energy);
+          moment = law.rolling_moment(f.fn, (hi.omega - hj.omega) * dt, dt, ri * rj / (ri + rj), Ii * Ij / (Ii + Ij), mr, kEnergy ? energy : unbudgeted);
           mr_of[e] = mr;
         }
         touching[e] = 1;
@@ -180,8 +182,13 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
   };
   pool_->parallel_for(chunks, [&](std::size_t c0, std::size_t c1) {
     for (std::size_t c = c0; c < c1; ++c) {
-      if (rectangular) chunk(std::true_type{}, c);
-      else chunk(std::false_type{}, c);
+      if (energy_budget_) {
+        if (rectangular) chunk(std::true_type{}, std::true_type{}, c);
+        else chunk(std::false_type{}, std::true_type{}, c);
+      } else {
+        if (rectangular) chunk(std::true_type{}, std::false_type{}, c);
+        else chunk(std::false_type{}, std::false_type{}, c);
+      }
     }
   }, 2);
   for (std::size_t c = 0; c < chunks; ++c) {

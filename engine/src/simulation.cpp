@@ -63,6 +63,7 @@ Simulation::Simulation(ParticleTable particles, ParticleState state, const Perio
   critical_ = critical_time_step(particles_, material_);
   set_time_step(options.dt_s, options.force_unstable_dt);
   fast_paths_ = options.fast_paths;
+  energy_budget_ = options.energy_budget;
   if (!fast_paths_)  // a disk as a four-arc oval whose end arc is the whole circle
     for (auto& g : particles_.geometry) g.kind = ShapeKind::Oval;
   law_ = contact_law_of(material_);
@@ -287,8 +288,9 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
   const double h00 = H_new_inv(0, 0), h01 = H_new_inv(0, 1), h10 = H_new_inv(1, 0), h11 = H_new_inv(1, 1);
   const bool rectangular = fast_paths_ && h01 == 0.0 && h10 == 0.0;  // no bit changes without its zeros
   ++(rectangular ? path_counts_.rectangular_passes : path_counts_.general_passes);
-  const auto chunk = [&](auto rectangular_cell, std::size_t c) {
+  const auto chunk = [&](auto rectangular_cell, auto energy_budget, std::size_t c) {
     constexpr bool kRect = decltype(rectangular_cell)::value;
+    constexpr bool kEnergy = decltype(energy_budget)::value;  // the damping's energy, when asked for
     double worst = 0.0, damped = 0.0;
     // blow-up watch, per chunk: a NaN or an infinity anywhere makes the sum non-finite
     double all = 0.0, jump = -1.0;
@@ -303,9 +305,9 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
       // kick
       kick(vx, vy, w, fx, fy, tq, inv_mass[p], inv_inertia[p], dt, c_half);
       // the energy the damping took: its force against the mid-step velocity
-      if (alpha > 0.0)
+      if (kEnergy && alpha > 0.0)
         damped += 0.5 * dt * ((fx0 - fx) * (vx0 + vx) + (fy0 - fy) * (vy0 + vy) + (tq0 - tq) * (w0 + w));
-      if (c_half > 0.0) {
+      if (kEnergy && c_half > 0.0) {
         const double mx = 0.5 * (vx0 + vx), my = 0.5 * (vy0 + vy), mw = 0.5 * (w0 + w);
         damped += global_rate * dt * (mass[p] * (mx * mx + my * my) + mw * mw / inv_inertia[p]);
       }
@@ -348,8 +350,13 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
   };
   pool_->parallel_for(chunks, [&](std::size_t c0, std::size_t c1) {  // chunks of 1024 grains
     for (std::size_t c = c0; c < c1; ++c) {
-      if (rectangular) chunk(std::true_type{}, c);
-      else chunk(std::false_type{}, c);
+      if (energy_budget_) {
+        if (rectangular) chunk(std::true_type{}, std::true_type{}, c);
+        else chunk(std::false_type{}, std::true_type{}, c);
+      } else {
+        if (rectangular) chunk(std::true_type{}, std::false_type{}, c);
+        else chunk(std::false_type{}, std::false_type{}, c);
+      }
     }
   }, 2);
   for (std::size_t c = 0; c < chunks; ++c) {

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "helpers.h"
+#include "ovallab/engine/packing.h"
 
 namespace ovallab {
 namespace {
@@ -136,6 +137,46 @@ TEST(Energy, BoundaryWorkOfACompressedChainIsItsSpringEnergy) {
   // relative (5e-8 here)
   EXPECT_NEAR(e.boundary_work_J, stored, 1e-6 * stored);
   EXPECT_LT(e.kinetic_J + e.dissipated_J(), 1e-9 * stored);
+}
+
+}  // namespace
+}  // namespace ovallab
+
+namespace ovallab {
+namespace {
+
+// the energy budget's sums are measured, never fed back: a run without them has the same
+// trajectory to the bit, and keeps only the boundary work
+TEST(Energy, BudgetOffGivesTheSameTrajectory) {
+  const Simulation packed = test::dense_packing(8, 8, 1.43, 1e5);
+  const auto sheared = [&](bool budget) {
+    EngineOptions o;
+    o.dt_s = packed.dt();
+    o.energy_budget = budget;
+    Simulation s(packed.particles(), packed.state(), packed.cell(), packed.material(), o);
+    PackingSpec spec;
+    start_biaxial_shear(s, spec, 0.5, 2e-6);
+    s.run(2000);
+    return s;
+  };
+  const Simulation on = sheared(true), off = sheared(false);
+  ASSERT_GT(on.stress().n_sliding, 0) << "friction is exercised";
+  EXPECT_EQ(on.state().sx, off.state().sx);
+  EXPECT_EQ(on.state().sy, off.state().sy);
+  EXPECT_EQ(on.state().theta, off.state().theta);
+  EXPECT_EQ(on.state().vx, off.state().vx);
+  EXPECT_EQ(on.state().omega, off.state().omega);
+  EXPECT_EQ(on.state().fx, off.state().fx);
+  EXPECT_EQ(on.pairs().ft, off.pairs().ft);
+  EXPECT_EQ(on.cell().H, off.cell().H);
+  EXPECT_EQ(on.stress().sigma, off.stress().sigma);
+  // what was not counted: the sums of the passes; the cell's work is still there
+  EXPECT_GT(on.energy().friction_J, 0.0);
+  EXPECT_GT(on.energy().local_damping_J, 0.0);
+  EXPECT_EQ(off.energy().friction_J, 0.0);
+  EXPECT_EQ(off.energy().local_damping_J, 0.0);
+  EXPECT_EQ(off.energy().elastic_J, 0.0);
+  EXPECT_EQ(on.energy().boundary_work_J, off.energy().boundary_work_J);
 }
 
 }  // namespace

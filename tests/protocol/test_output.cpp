@@ -401,3 +401,27 @@ TEST(Import, CoincidentGrainsAndDirectoriesAreRefused) {
 
 }  // namespace
 }  // namespace ovallab
+
+namespace ovallab {
+namespace {
+
+// a scene without the energy budget: the same rows but for the budget's columns, which hold 0
+TEST(Energy, SceneWithoutTheBudgetHasTheSameRows) {
+  const auto rows = [](const std::vector<std::string>& set) {
+    ovallab::Run run(load_scene(OVALLAB_TESTDATA "/tiny.toml", set));
+    while (!run.done()) run.step();
+    return run.series();
+  };
+  const auto on = rows({}), off = rows({"output.energy_budget=false"});
+  ASSERT_EQ(on.size(), off.size());
+  ASSERT_GT(on.back().friction_J, 0.0);
+  for (std::size_t k = 0; k < on.size(); ++k) {
+    SeriesRow a = on[k], b = off[k];
+    EXPECT_EQ(b.work_J + b.elastic_J + b.friction_J + b.local_damping_J + b.energy_residual, 0.0);
+    a.work_J = a.elastic_J = a.friction_J = a.local_damping_J = a.dashpot_J = a.global_damping_J = a.energy_residual = 0;
+    EXPECT_EQ(series_line(a), series_line(b)) << "row " << k;
+  }
+}
+
+}  // namespace
+}  // namespace ovallab

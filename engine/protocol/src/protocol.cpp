@@ -130,6 +130,8 @@ SeriesRow Protocol::measure() const {
   d /= static_cast<double>(sim_.particles().size());
   r.inertial_number = r.p_Pa > 0 ? rate * d * std::sqrt(sim_.material().density_kg_m3 / r.p_Pa) : 0.0;
   r.dt_s = sim_.dt();
+  // a run without the budget ([output] energy_budget = false) writes its columns as 0
+  if (!sim_.energy_budget()) return r;
   r.work_J = energy.boundary_work_J;
   r.elastic_J = energy.elastic_J;
   r.friction_J = energy.friction_J;

@@ -158,7 +158,7 @@ void Run::add_row() {
   // rows of a gas; bench/extremes.sh), an unstable step gains energy without bound and may
   // never move a grain far enough in one step to trip the blow-up check
   const SeriesRow& r = series_.back();
-  if (std::fabs(r.energy_residual) > kEnergyResidualLimit) {
+  if (scene_->output.energy_budget && std::fabs(r.energy_residual) > kEnergyResidualLimit) {
     std::ostringstream m;
     m << "at step " << step << " the energy balance is off by " << r.energy_residual
       << " of the energy put in (boundary work " << r.work_J << " J against what the springs hold, the kinetic energy "

@@ -363,6 +363,7 @@ Simulation build_simulation(const Scene& scene) {
   Sample s = build_sample(scene);
   EngineOptions o;
   o.threads = scene.threads;
+  o.energy_budget = scene.output.energy_budget;
   o.force_unstable_dt = scene.force_unstable_dt;
   o.dt_s = resolved_time_step(scene, s.particles);
   try {

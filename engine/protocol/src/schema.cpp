@@ -146,6 +146,8 @@ std::vector<Key> output_keys() {
       field("output", "vtk", &O::vtk, "", "VTK files with each snapshot, for ParaView"),
       text("output", "vtk_format", &O::vtk_format, {"xml", "xml+zlib", "legacy"},
            "binary .vtu files and snapshots.pvd (zlib: compressed), or the ASCII grains.vtk"),
+      field("output", "energy_budget", &O::energy_budget, "",
+            "the energy budget (work_J .. energy_residual) and its watch; false: ~8 % faster, those columns hold 0"),
       integer("output", "frame_every", &O::frame_every, 0, kMaxSteps, "steps between PNG frames; 0: none"),
       integer("output", "frame_width", &O::frame_width, 16, 8192, "pixels (made even for ffmpeg)"),
       integer("output", "frame_height", &O::frame_height, 16, 8192, "pixels"),

@@ -15,6 +15,7 @@ struct PackingSpec {
   double max_strain_increment = 3e-5;  // the servo's cap per step
   int threads = 2;
   bool fast_paths = true;              // EngineOptions::fast_paths
+  bool energy_budget = true;           // EngineOptions::energy_budget
 };
 
 // The grid sample under the isotropic servo, not yet stepped.

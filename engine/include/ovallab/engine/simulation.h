@@ -46,6 +46,10 @@ struct EngineOptions {
   // rectangular cell's terms dropped in the contact pass and the drift. Off: every pair goes
   // through the four-arc contact and every cell through the general terms (tests, bench)
   bool fast_paths = true;
+  // the energy budget's sums in the contact and grain passes (friction, damping, stored energy):
+  // about 8 % of a step (docs/speed.md). Off: the trajectory has the same bits, the budget holds
+  // only the boundary work and the kinetic energy
+  bool energy_budget = true;
 };
 
 // Critical time step of the leapfrog: min over grains of sqrt(m / k) (translation) and
@@ -117,6 +121,7 @@ class Simulation {
   const CriticalStep& critical_step() const { return critical_; }
   // the energy budget so far, with the elastic and kinetic energy of the current state
   EnergyBudget energy() const;
+  bool energy_budget() const { return energy_budget_; }
   double dt() const { return dt_; }
   std::int64_t step_count() const { return step_; }
   double time_s() const { return time_; }
@@ -227,6 +232,7 @@ class Simulation {
   Eigen::Matrix2d H_build_ = Eigen::Matrix2d::Identity();
   bool need_build_ = true;
   bool fast_paths_ = true;  // EngineOptions::fast_paths
+  bool energy_budget_ = true;  // EngineOptions::energy_budget
   PathCounts path_counts_;
   bool evaluated_ = false;  // contacts, forces and stress are those of the current positions
   std::int64_t step_ = 0;

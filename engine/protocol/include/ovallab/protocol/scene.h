@@ -35,6 +35,9 @@ struct OutputSpec {
   std::int64_t checkpoint_every = 50000; // steps between checkpoints
   bool vtk = true;                       // VTK files with each snapshot, for ParaView
   std::string vtk_format = "xml";        // "xml" (appended binary), "xml+zlib" or "legacy" (ASCII)
+  // the energy budget in the series and the energy watch that stops an unstable run; off, the
+  // step is about 8 % cheaper (the trajectory is the same) and the budget's columns hold 0
+  bool energy_budget = true;
   std::int64_t frame_every = 0;          // steps between PNG frames (0: no frames)
   int frame_width = 1920, frame_height = 1080;
   std::string frame_layout = "scene+plots";  // or "scene"
