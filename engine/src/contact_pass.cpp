@@ -7,6 +7,7 @@
 #include "ovallab/engine/error.h"
 
 #include "ovallab/engine/simulation.h"
+#include "pass_flags.h"
 
 namespace ovallab {
 
@@ -182,13 +183,7 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
   };
   pool_->parallel_for(chunks, [&](std::size_t c0, std::size_t c1) {
     for (std::size_t c = c0; c < c1; ++c) {
-      if (energy_budget_) {
-        if (rectangular) chunk(std::true_type{}, std::true_type{}, c);
-        else chunk(std::false_type{}, std::true_type{}, c);
-      } else {
-        if (rectangular) chunk(std::true_type{}, std::false_type{}, c);
-        else chunk(std::false_type{}, std::false_type{}, c);
-      }
+      detail::with_pass_flags(rectangular, energy_budget_, c, chunk);
     }
   }, 2);
   for (std::size_t c = 0; c < chunks; ++c) {

@@ -1,4 +1,5 @@
 #include "ovallab/engine/simulation.h"
+#include "pass_flags.h"
 
 #include <algorithm>
 #include <cmath>
@@ -350,13 +351,7 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
   };
   pool_->parallel_for(chunks, [&](std::size_t c0, std::size_t c1) {  // chunks of 1024 grains
     for (std::size_t c = c0; c < c1; ++c) {
-      if (energy_budget_) {
-        if (rectangular) chunk(std::true_type{}, std::true_type{}, c);
-        else chunk(std::false_type{}, std::true_type{}, c);
-      } else {
-        if (rectangular) chunk(std::true_type{}, std::false_type{}, c);
-        else chunk(std::false_type{}, std::false_type{}, c);
-      }
+      detail::with_pass_flags(rectangular, energy_budget_, c, chunk);
     }
   }, 2);
   for (std::size_t c = 0; c < chunks; ++c) {
