@@ -417,8 +417,9 @@ TEST(Energy, SceneWithoutTheBudgetHasTheSameRows) {
   ASSERT_GT(on.back().friction_J, 0.0);
   for (std::size_t k = 0; k < on.size(); ++k) {
     SeriesRow a = on[k], b = off[k];
-    EXPECT_EQ(b.work_J + b.elastic_J + b.friction_J + b.local_damping_J + b.energy_residual, 0.0);
+    EXPECT_EQ(b.work_J + b.elastic_J + b.friction_J + b.local_damping_J + b.energy_residual + b.rolling_J, 0.0);
     a.work_J = a.elastic_J = a.friction_J = a.local_damping_J = a.dashpot_J = a.global_damping_J = a.energy_residual = 0;
+    a.rolling_J = 0;
     EXPECT_EQ(series_line(a), series_line(b)) << "row " << k;
   }
 }

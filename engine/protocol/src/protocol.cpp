@@ -131,17 +131,18 @@ SeriesRow Protocol::measure() const {
   r.inertial_number = r.p_Pa > 0 ? rate * d * std::sqrt(sim_.material().density_kg_m3 / r.p_Pa) : 0.0;
   r.dt_s = sim_.dt();
   // a run without the budget ([output] energy_budget = false) writes its columns as 0
-  if (!sim_.energy_budget()) return r;
-  r.work_J = energy.boundary_work_J;
-  r.elastic_J = energy.elastic_J;
-  r.friction_J = energy.friction_J;
-  r.local_damping_J = energy.local_damping_J;
-  r.dashpot_J = energy.dashpot_J;
-  r.global_damping_J = energy.global_damping_J;
-  r.energy_residual = energy.residual_fraction();
+  if (sim_.energy_budget()) {
+    r.work_J = energy.boundary_work_J;
+    r.elastic_J = energy.elastic_J;
+    r.friction_J = energy.friction_J;
+    r.local_damping_J = energy.local_damping_J;
+    r.dashpot_J = energy.dashpot_J;
+    r.global_damping_J = energy.global_damping_J;
+    r.energy_residual = energy.residual_fraction();
+    r.rolling_J = energy.rolling_J;
+  }
   // measured here, when a row is taken, never in the step: the fabric feeds nothing back
   set_fabric_columns(r, fabric_of(sim_.pairs(), sim_.particles(), sim_.state()));
-  r.rolling_J = energy.rolling_J;
   // an undrained stage's equivalent pore pressure: the mean stress it lost
   if (labels_.undrained && labels_.p0_Pa > 0) {
     r.du_Pa = labels_.p0_Pa - r.p_Pa;
