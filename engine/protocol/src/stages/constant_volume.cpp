@@ -52,7 +52,7 @@ std::string ConstantVolumeStage::describe(const std::string& name) const {
 
 std::int64_t ConstantVolumeStage::estimated_steps() const {
   if (!(amplitude > 0)) return -1;  // a stress reversal: its strains are not known before
-  return static_cast<std::int64_t>(std::llround(amplitude * (4.0 * cycles - 1.0) / strain_increment));
+  return cyclic_steps(amplitude, cycles, strain_increment);
 }
 
 std::int64_t ConstantVolumeStage::half_cycle_steps() const {

@@ -30,9 +30,8 @@ std::string CyclicShearStage::describe(const std::string& name) const {
   return o.str();
 }
 
-// a first loading 0 -> +A, then 2A per half cycle: A (4 cycles - 1) / increment
 std::int64_t CyclicShearStage::estimated_steps() const {
-  return static_cast<std::int64_t>(std::llround(amplitude * (4.0 * cycles - 1.0) / strain_increment));
+  return cyclic_steps(amplitude, cycles, strain_increment);
 }
 
 // sxx held: p = sxx / (1 - q/p) at the peak, taken at q/p = 0.7 (granular materials with

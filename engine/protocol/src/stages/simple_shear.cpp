@@ -33,7 +33,7 @@ std::string SimpleShearStage::describe(const std::string& name) const {
 }
 
 std::int64_t SimpleShearStage::estimated_steps() const {
-  return static_cast<std::int64_t>(std::llround(gamma_amplitude * (4.0 * cycles - 1.0) / shear_increment));
+  return cyclic_steps(gamma_amplitude, cycles, shear_increment);
 }
 
 std::vector<StagePlot> SimpleShearStage::plots(const ProtocolCommon&, const State&) const {

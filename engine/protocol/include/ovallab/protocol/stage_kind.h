@@ -10,6 +10,7 @@
 // (std::visit over the variant of kinds), never by testing its name.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -149,6 +150,12 @@ class StageRun {
 // a cyclic kind's check_state: "" or the cycle past its last that a checkpoint says it is in
 inline std::string cycle_past_the_last(const ProtocolCommon& c, int cycles) {
   return c.cycle >= cycles ? "cycle " + std::to_string(c.cycle + 1) + " of " + std::to_string(cycles) : std::string();
+}
+
+// a cyclic kind's estimated steps: a first loading 0 -> +A, then 2A per half cycle, that is
+// A (4 cycles - 1) / increment
+inline std::int64_t cyclic_steps(double amplitude, int cycles, double increment) {
+  return static_cast<std::int64_t>(std::llround(amplitude * (4.0 * cycles - 1.0) / increment));
 }
 
 // Defaults for what a kind need not say; a kind derives from it and hides what it owns.
