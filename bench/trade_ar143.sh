@@ -3,13 +3,14 @@
 # the three cycles cost three times as much and the first is where the variants differ most),
 # against the time step, the strain increment, the shear damping and the contact stiffness,
 # with the noise floor and 3 seeds. About 20 minutes on 2 cores.
-#   bash bench/trade_ar143.sh [OUT]    (default /tmp/trade_ar143)
+#   bash bench/trade_ar143.sh [OUT]    (default /tmp/trade_ar143; OUT must be new: a trade never
+#   writes over another)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-/tmp/trade_ar143}
 bin=${OVALLAB:-build/app/ovallab}
-mkdir -p "$out"
-scene=$out/ar143_1cycle.toml
+scene=$(mktemp --suffix=.toml)
+trap 'rm -f "$scene"' EXIT
 sed -e 's/^cycles = 3/cycles = 1/' -e 's/^name = "AR 1.43"/name = "AR 1.43, one cycle"/' \
   assets/scenes/paper_ar143.toml > "$scene"
 grep -q '^cycles = 1' "$scene"

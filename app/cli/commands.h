@@ -27,6 +27,7 @@ int run(const RunOptions& o);
 struct TradeOptions {
   std::string scene_path, out_dir;
   std::vector<std::string> vary;  // KEY=V1,V2,...
+  std::vector<std::string> variant;  // KEY=V;KEY=V;...: several keys set together, one run
   int seeds = 0;                  // other seeds for the sample-to-sample scatter
   int threads = 0;                // 0: the scene's
   bool quiet = false;

@@ -107,17 +107,26 @@ int info(const std::string& path) {
   // the shear is counted; a preparation ends at equilibrium, so it is estimated (estimate.h)
   const RunEstimate est = estimate_run(scene, sample.particles, scene.threads);
   std::printf("\n# cost (%d threads; the preparation ends at equilibrium, so its steps are an estimate)\n", scene.threads);
-  std::printf("shear           %lld steps%s\n", static_cast<long long>(est.shear_steps),
-              est.shear_steps ? " (counted from the amplitude and cycles)" : "");
+  if (est.open_ended_stages > 0 && est.shear_steps == 0)
+    std::printf("shear           not known in advance: it reverses at a stress, so its steps are what the packing "
+                "takes (the run time below is the preparation's)\n");
+  else
+    std::printf("shear           %lld steps%s%s\n", static_cast<long long>(est.shear_steps),
+                est.shear_steps ? " (counted from the amplitude and cycles)" : "",
+                est.open_ended_stages > 0 ? ", and stages that reverse at a stress, not known in advance (not counted)" : "");
   std::printf("preparation     ~%lld steps (seen on this kind of scene: %lld .. %lld)%s\n",
               static_cast<long long>(est.preparation_steps), static_cast<long long>(est.preparation_low),
               static_cast<long long>(est.preparation_high),
               est.trials > 1 ? (", " + std::to_string(static_cast<int>(est.trials)) + " target-void-ratio trials").c_str() : "");
   const double g = static_cast<double>(est.grains);
-  std::printf("run time        ~%.0f s (%.0f .. %.0f s): preparation ~%.0f s, shear ~%.0f s, at ~%.2g particle-steps/s "
+  const std::string shear_s = est.open_ended_stages > 0 && est.shear_steps == 0
+                                  ? std::string("shear not counted")
+                                  : "shear ~" + std::to_string(std::lround(g * static_cast<double>(est.shear_steps) / est.shear_rate)) + " s";
+  std::printf("run time        ~%.0f s (%.0f .. %.0f s)%s: preparation ~%.0f s, %s, at ~%.2g particle-steps/s "
               "sheared, %.2g preparing\n", est.seconds(), est.seconds_low(), est.seconds_high(),
-              g * static_cast<double>(est.preparation_steps) / est.preparation_rate,
-              g * static_cast<double>(est.shear_steps) / est.shear_rate, est.shear_rate, est.preparation_rate);
+              est.open_ended_stages > 0 ? " and the stages that reverse at a stress" : "",
+              g * static_cast<double>(est.preparation_steps) / est.preparation_rate, shear_s.c_str(), est.shear_rate,
+              est.preparation_rate);
   // what run refuses before its first step (a cell too narrow for its grains, an unstable dt),
   // info refuses too, after showing what it could
   build_simulation(scene);

@@ -51,8 +51,9 @@ int main(int argc, char** argv) {
                                         "its noise floor and the seed scatter");
   t->add_option("scene", trade.scene_path, "scene file")->required();
   t->add_option("--vary", trade.vary, "KEY=V1,V2,... a scene key and the values to try, one at a time (repeatable), "
-                                      "e.g. time.dt_fraction=0.1,0.2 or stage.2.strain_increment=4e-7,1e-6")
-      ->required();
+                                      "e.g. time.dt_fraction=0.1,0.2 or stage.2.strain_increment=4e-7,1e-6");
+  t->add_option("--variant", trade.variant, "[NAME:] KEY=V;KEY=V;... several keys set together as one variant, named NAME (repeatable), "
+                                         "e.g. 'sample.aspect_ratio=1.0;material.contact_law=\"rolling\"'");
   t->add_option("--out", trade.out_dir, "output directory (trade.csv, trade.md, trade.png, runs/, prepared/)")->required();
   t->add_option("--seeds", trade.seeds, "other seeds run for the sample-to-sample scatter")->check(CLI::Range(0, 100));
   t->add_option("--threads", trade.threads, "engine threads (default: the scene's)")->check(CLI::Range(0, 256));

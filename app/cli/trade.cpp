@@ -2,7 +2,9 @@
 // written, its noise floor (the same run with 1e-12 m moved in one grain) and the seed scatter.
 //
 // Decisions where the issue is silent:
-// - each --vary is tried on its own, one setting at a time (no grid of combinations);
+// - each --vary is tried on its own, one setting at a time (no grid of combinations); a --variant
+//   sets several keys together as one run (disks with a rolling law are three keys), and is a
+//   shear variant only when every one of its keys is a shear key;
 // - keys of a stage after the preparation (the test), [time], the damping mode and coefficient and [output] are
 //   shear settings: their variants resume the reference's prepared packing, so they differ only
 //   in the shear. Every other key (the sample, contact stiffness, density, the compression
@@ -170,6 +172,39 @@ std::vector<std::string> split_values(const std::string& vary, std::string& key)
   return values;
 }
 
+// --variant '[NAME:] KEY=V;KEY=V': the keys of one run, each once, and its name (a key has no ':')
+std::vector<std::pair<std::string, std::string>> split_variant(const std::string& given, std::string& name) {
+  std::string variant = given;
+  const auto colon = variant.find(':');
+  if (colon != std::string::npos && colon < variant.find('=')) {
+    name = variant.substr(0, colon);
+    variant = variant.substr(colon + 1);
+  }
+  const auto trim = [](std::string t) {
+    const auto a = t.find_first_not_of(" \t"), b = t.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+  };
+  std::vector<std::pair<std::string, std::string>> kvs;
+  std::stringstream ss(variant);
+  for (std::string part; std::getline(ss, part, ';');) {
+    part = trim(part);
+    if (part.empty()) continue;
+    const auto eq = part.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == part.size())
+      throw Error("--variant '" + variant + "': '" + part + "' is not KEY=VALUE; give KEY=V;KEY=V;... (e.g. "
+                  "'sample.aspect_ratio=1.0;material.contact_law=\"rolling\"')");
+    const std::string key = trim(part.substr(0, eq));
+    for (const auto& kv : kvs)
+      if (kv.first == key) throw Error("--variant '" + variant + "' sets " + key + " twice: give each key once");
+    kvs.emplace_back(key, trim(part.substr(eq + 1)));
+  }
+  if (kvs.empty()) throw Error("--variant '" + given + "' sets no key: give [NAME:] KEY=V;KEY=V;...");
+  name = trim(name);
+  if (colon != std::string::npos && colon < given.find('=') && name.empty())
+    throw Error("--variant '" + given + "': the name before ':' is empty; give 'NAME: KEY=V;...' or leave out the ':'");
+  return kvs;
+}
+
 // a run's name as a file name in runs/: what is not a letter, digit, space or one of . _ = + - becomes _
 std::string file_name(const std::string& name) {
   std::string f;
@@ -290,14 +325,40 @@ int trade(const TradeOptions& o) {
     return load_scene(o.scene_path, overrides);
   };
   // every variant is checked before anything runs: a bad key or value stops here
-  std::vector<std::pair<std::string, std::string>> variants;
+  if (o.vary.empty() && o.variant.empty())
+    throw Error("nothing to trade: give --vary KEY=V1,V2,... or --variant 'KEY=V;KEY=V' (nothing was written)");
+  struct Variant {
+    std::string name, key, value;
+    std::vector<std::string> overrides;
+    bool shear = true;
+  };
+  std::vector<Variant> variants;
   for (const auto& v : o.vary) {
     std::string key;
     for (const auto& value : split_values(v, key)) {
       load({key + "=" + value});
-      variants.emplace_back(key, value);
+      variants.push_back({key + "=" + value, key, value, {key + "=" + value}, is_shear_key(base, key)});
     }
   }
+  for (const auto& v : o.variant) {
+    Variant var;
+    std::string name;
+    for (const auto& [key, value] : split_variant(v, name)) {
+      const std::string kv = key + "=" + value;
+      var.name += (var.name.empty() ? "" : "; ") + kv;
+      var.key += (var.key.empty() ? "" : ";") + key;
+      var.value += (var.value.empty() ? "" : ";") + value;
+      var.overrides.push_back(kv);
+      var.shear = var.shear && is_shear_key(base, key);
+    }
+    if (!name.empty()) var.name = name;
+    load(var.overrides);
+    variants.push_back(var);
+  }
+  for (std::size_t a = 0; a < variants.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b)
+      if (variants[a].name == variants[b].name)
+        throw Error("the variant '" + variants[a].name + "' is given twice: give each once (nothing was written)");
   if (!o.quiet)
     std::fprintf(stderr, "ovallab trade: %s, %zu variants, the noise floor and %d seeds -> %s\n", base.name.c_str(),
                  variants.size(), o.seeds, dir.c_str());
@@ -358,11 +419,9 @@ int trade(const TradeOptions& o) {
     seeds.push_back(full_run(entry("seed " + seed, "seed", "seed", seed), {"seed=" + seed}));
     entries.push_back(seeds.back());
   }
-  for (const auto& [key, value] : variants) {
-    const std::string kv = key + "=" + value;
-    entries.push_back(is_shear_key(base, key) ? shear_run(entry(kv, "shear variant", key, value), {kv}, false)
-                                              : full_run(entry(kv, "full variant", key, value), {kv}));
-  }
+  for (const auto& v : variants)
+    entries.push_back(v.shear ? shear_run(entry(v.name, "shear variant", v.key, v.value), v.overrides, false)
+                              : full_run(entry(v.name, "full variant", v.key, v.value), v.overrides));
 
   // errors against the reference, and what they mean against the floor and the scatter
   double scatter_qp = 0, scatter_Z = 0;

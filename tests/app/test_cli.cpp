@@ -363,6 +363,57 @@ TEST(Cli, TradeMeasuresVariantsAgainstTheFloorAndTheScatter) {
   EXPECT_FALSE(fs::exists(d / "bad/prepared"));
 }
 
+// --variant sets several keys as one run (disks with the rolling law are three keys): a full
+// variant, named as asked, with its own preparation; a variant of shear keys only resumes the
+// reference's packing; malformed variants are refused before anything runs
+TEST(Cli, TradeVariantSetsSeveralKeysAsOneRun) {
+  const fs::path d = fresh("trade_variant");
+  const Output o = capture(bin() + " trade " + tiny() +
+                           " --variant 'disks: sample.aspect_ratio=1.0; material.contact_law=\"rolling\";"
+                           "material.rolling_friction=0.1'"
+                           " --variant 'stage.2.strain_increment=2e-6;stage.2.damping_coefficient=0.1'"
+                           " --out " + d.string() + " --quiet");
+  ASSERT_EQ(o.code, 0) << o.text;
+  std::stringstream csv(slurp(d / "trade.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  ASSERT_EQ(rows.size(), 4u);  // reference, floor, two variants
+  EXPECT_EQ(rows[2][0], "disks");
+  EXPECT_EQ(rows[2][1], "full variant");
+  EXPECT_EQ(rows[2][2], "sample.aspect_ratio;material.contact_law;material.rolling_friction");
+  ASSERT_FALSE(rows[2][21].empty());  // its own preparation...
+  // ...of disks: another packing than the reference's ovals
+  EXPECT_NE(std::stod(rows[2][21]), std::stod(rows[0][21]));
+  EXPECT_GT(std::stod(rows[2][9]), 0.0);
+  EXPECT_EQ(rows[3][0], "stage.2.strain_increment=2e-6; stage.2.damping_coefficient=0.1");
+  EXPECT_EQ(rows[3][1], "shear variant");
+  EXPECT_TRUE(rows[3][19].empty());  // the reference's packing
+  EXPECT_TRUE(fs::exists(d / "runs/disks.csv"));
+  // refused before anything runs, each with what to give instead
+  const std::pair<std::string, std::string> bad[] = {
+      {"--variant 'x: '", "sets no key"},
+      {"--variant ': seed=2'", "the name before ':' is empty"},
+      {"--variant 'seed=2;seed=3'", "sets seed twice"},
+      {"--variant 'seed'", "is not KEY=VALUE"},
+      {"--variant 'material.stiffness=1'", "not a known key of [material]"},
+      {"--variant 'a: seed=2' --variant 'a: seed=3'", "given twice"},
+      {"", "nothing to trade"}};
+  for (const auto& [args, why] : bad) {
+    const fs::path b = d / "bad";
+    const Output r = capture(bin() + " trade " + tiny() + " " + args + " --out " + b.string());
+    EXPECT_EQ(r.code, 1) << args << ": " << r.text;
+    EXPECT_NE(r.text.find(why), std::string::npos) << args << ": " << r.text;
+    EXPECT_FALSE(fs::exists(b)) << args;
+  }
+}
+
 // a scene name with quotes and backslashes runs; the manifest records how the run was made
 TEST(Cli, ManifestRecordsTheRunAndOddNamesRun) {
   const fs::path d = fresh("manifest");
@@ -445,7 +496,9 @@ TEST(Cli, BenchTimesTiledCopiesAndWritesTheirFiles) {
     if (const auto at = g.find("STEP"); at != std::string::npos) g.replace(at, 4, steps[0].string());
     EXPECT_TRUE(fs::exists(d / "s" / g)) << g;
   }
-  if (OVALLAB_HAS_RENDER) EXPECT_GT(fs::file_size(d / "f/tiles2x1.png"), 1000u);
+  if (OVALLAB_HAS_RENDER) {
+    EXPECT_GT(fs::file_size(d / "f/tiles2x1.png"), 1000u);
+  }
   for (const char* bad : {"0", "3y2", "2x", "2x0", "2000"}) {
     const Output b = capture(bin() + " bench " + tiny() + " --tile " + bad);
     EXPECT_GT(b.code, 0) << bad << ": " << b.text;

@@ -84,6 +84,26 @@ TEST(CliStages, UndrainedRunWritesPorePressureAndEachStagesFigure) {
   EXPECT_GT(fs::file_size(undrained_run() / "figures" / "stage2_constant_volume.png"), 1000u);
 }
 
+// info counts a shear that reverses at a strain amplitude and says it cannot count one that
+// reverses at a stress (it printed "shear 0 steps" for the undrained scene's csr)
+TEST(CliStages, InfoSaysWhenTheShearStepsAreNotKnownInAdvance) {
+  const std::string scenes = std::string(OVALLAB_ASSETS) + "/scenes/";
+  const Output csr = capture(bin() + " info " + scenes + "undrained.toml");
+  ASSERT_EQ(csr.code, 0) << csr.text;
+  EXPECT_NE(csr.text.find("shear           not known in advance"), std::string::npos) << csr.text;
+  EXPECT_EQ(csr.text.find("shear           0 steps"), std::string::npos) << csr.text;
+  // the same scene reversing at an axial strain amplitude
+  std::ifstream in(scenes + "undrained.toml");
+  std::stringstream text;
+  for (std::string line; std::getline(in, line);) text << (line.rfind("csr = ", 0) == 0 ? "amplitude = 0.002" : line) << "\n";
+  const fs::path scene = scratch() / "undrained_amplitude.toml";
+  std::ofstream(scene) << text.str();
+  const Output amp = capture(bin() + " info " + scene.string());
+  ASSERT_EQ(amp.code, 0) << amp.text;
+  EXPECT_NE(amp.text.find("steps (counted from the amplitude and cycles)"), std::string::npos) << amp.text;
+  EXPECT_EQ(amp.text.find("not known in advance"), std::string::npos) << amp.text;
+}
+
 TEST(CliStages, FigureOfAStageAndItsMistakesNamed) {
   if (capture(bin() + " --version").text.find("renderer OSMesa") == std::string::npos) GTEST_SKIP() << "no renderer";
   const fs::path png = scratch() / "stage.png";

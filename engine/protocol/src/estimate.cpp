@@ -43,6 +43,9 @@ RunEstimate estimate_run(const Scene& scene, const ParticleTable& particles, int
                  (static_cast<double>(particles.size()) <= kSmallSceneGrains ? kSmallSceneFactor : 1.0);
   r.preparation_rate = kPreparationRate * r.shear_rate;
   r.shear_steps = estimated_steps(scene, 0);
+  for (const auto& st : scene.stages)
+    if (!st.traits().preparation && std::visit([](const auto& k) { return k.estimated_steps(); }, st.params) < 0)
+      ++r.open_ended_stages;
   // each preparation stage adds its steps, from the void ratio the one before left
   StageEstimate est;
   est.disks = disks;

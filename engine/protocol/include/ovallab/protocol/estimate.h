@@ -12,7 +12,8 @@
 namespace ovallab {
 
 struct RunEstimate {
-  std::int64_t shear_steps = 0;        // exact for amplitude reversals, a guess for q/p limits
+  std::int64_t shear_steps = 0;        // of the stages that know them: exact for amplitude reversals
+  int open_ended_stages = 0;           // test stages that end at a stress (csr, turning stresses): not counted
   std::int64_t preparation_steps = 0;  // expected, over every trial
   std::int64_t preparation_low = 0, preparation_high = 0;  // the range seen on this kind of scene
   double trials = 1;                   // expected preparation trials
