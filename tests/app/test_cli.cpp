@@ -322,6 +322,21 @@ TEST(Cli, DamagedRunFilesAreNamed) {
   EXPECT_NE(o.text.find("particles.csv:"), std::string::npos) << o.text;
 }
 
+// trade.csv's rows after its header, cell by cell (its cells hold no commas)
+std::vector<std::vector<std::string>> trade_rows(const fs::path& path) {
+  std::stringstream csv(slurp(path));
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
 // ovallab trade on the tiny scene: the reference, the noise floor, a seed, a shear variant
 // resumed from the prepared packing and a full variant with its own preparation
 TEST(Cli, TradeMeasuresVariantsAgainstTheFloorAndTheScatter) {
@@ -334,16 +349,7 @@ TEST(Cli, TradeMeasuresVariantsAgainstTheFloorAndTheScatter) {
   if (OVALLAB_HAS_RENDER) {
     EXPECT_TRUE(fs::exists(d / "trade.png"));
   }
-  std::stringstream csv(slurp(d / "trade.csv"));
-  std::string line;
-  std::getline(csv, line);
-  std::vector<std::vector<std::string>> rows;
-  while (std::getline(csv, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    rows.push_back(cells);
-  }
+  const auto rows = trade_rows(d / "trade.csv");
   ASSERT_EQ(rows.size(), 5u);  // reference, floor, one seed, two variants
   EXPECT_EQ(rows[0][1], "reference");
   EXPECT_EQ(rows[1][1], "noise floor");
@@ -374,16 +380,7 @@ TEST(Cli, TradeVariantSetsSeveralKeysAsOneRun) {
                            " --variant 'stage.2.strain_increment=2e-6;stage.2.damping_coefficient=0.1'"
                            " --out " + d.string() + " --quiet");
   ASSERT_EQ(o.code, 0) << o.text;
-  std::stringstream csv(slurp(d / "trade.csv"));
-  std::string line;
-  std::getline(csv, line);
-  std::vector<std::vector<std::string>> rows;
-  while (std::getline(csv, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    rows.push_back(cells);
-  }
+  const auto rows = trade_rows(d / "trade.csv");
   ASSERT_EQ(rows.size(), 4u);  // reference, floor, two variants
   EXPECT_EQ(rows[2][0], "disks");
   EXPECT_EQ(rows[2][1], "full variant");
