@@ -128,6 +128,22 @@ float Canvas::text_width(const std::string& s, float size_px, bool plain) const 
   return w;
 }
 
+std::string fit_text(const std::string& s, float max_w, const std::function<float(const std::string&)>& width) {
+  if (width(s) <= max_w) return s;
+  // the code points' byte offsets, to cut between them
+  std::vector<std::size_t> at;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if ((static_cast<unsigned char>(s[i]) & 0xC0) != 0x80) at.push_back(i);
+  at.push_back(s.size());
+  const std::size_t n = at.size() - 1;
+  for (std::size_t cut = 1; cut < n; ++cut) {
+    const std::size_t head = (n - cut) / 2;
+    const std::string t = s.substr(0, at[head]) + "..." + s.substr(at[head + cut]);
+    if (width(t) <= max_w) return t;
+  }
+  return "...";
+}
+
 float Canvas::text(const std::string& s, float x, float y, float size_px, Rgba c, Align h, Align v,
                    bool vertical, bool plain) {
   const float w = text_width(s, size_px, plain);

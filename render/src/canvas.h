@@ -2,6 +2,7 @@
 // all in one vertex buffer drawn with one call, over the scene layers.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,10 @@ enum class Align { Start, Centre, End };  // horizontal: left/centre/right; vert
 struct Point {
   float x, y;
 };
+
+// s cut in its middle with "..." (between code points) until width(s) <= max_w: a long scene
+// title keeps its start and its end
+std::string fit_text(const std::string& s, float max_w, const std::function<float(const std::string&)>& width);
 
 class Canvas {
  public:
@@ -37,6 +42,11 @@ class Canvas {
   float text(const std::string& s, float x, float y, float size_px, Rgba c, Align h = Align::Start,
              Align v = Align::Start, bool vertical = false, bool plain = false);
   float text_width(const std::string& s, float size_px, bool plain = false) const;
+  // plain s, cut in the middle with "..." until it fits in max_w px (a long scene title keeps
+  // its start and its end)
+  std::string fitted(const std::string& s, float size_px, float max_w) const {
+    return fit_text(s, max_w, [&](const std::string& t) { return text_width(t, size_px, true); });
+  }
   float ascent(float size_px) const { return font_->ascent(size_px); }
 
   // uploads and draws everything with one call; viewport in px

@@ -105,7 +105,7 @@ void draw_chart_canvas(Canvas& canvas, const std::vector<ChartPanel>& panels, in
     const PixelRect box{int(m) + static_cast<int>(k % cols) * cw, int(m) + static_cast<int>(k / cols) * ch, cw, ch};
     const PlotSpec spec = chart_plot(panel, fs);
     const int th = static_cast<int>(std::lround(1.9f * fs));
-    canvas.text(panel.title, box.x + 0.5f * box.w, box.y + 0.35f * fs, 1.05f * fs, grey(20), Align::Centre, Align::Start,
+    canvas.text(canvas.fitted(panel.title, 1.05f * fs, box.w - fs), box.x + 0.5f * box.w, box.y + 0.35f * fs, 1.05f * fs, grey(20), Align::Centre, Align::Start,
                 false, true);
     draw_plot(canvas, {box.x, box.y + th, box.w, box.h - th}, spec);
   }

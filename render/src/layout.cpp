@@ -84,18 +84,23 @@ void draw_header(Canvas& canvas, const Frame& frame, const LayoutBoxes& b, float
   canvas.rect(0, 0, b.header.w, b.header.h, grey(244));
   canvas.rect(0, b.header.h - 1, b.header.w, 1, grey(205));
   char buf[256];
-  std::string s = frame.title.empty() ? "ovallab" : frame.title;
+  std::string title = frame.title.empty() ? "ovallab" : frame.title;
   std::snprintf(buf, sizeof buf, "   step %lld   t = %.4g s", static_cast<long long>(frame.step), frame.time_s);
-  s += buf;
-  if (!frame.stage_name.empty()) s += "   " + frame.stage_name;
+  std::string state = buf;
+  if (!frame.stage_name.empty()) state += "   " + frame.stage_name;
   if (frame.cycle > 0 || !frame.phase.empty()) {
-    s += "   cycle " + std::to_string(frame.cycle);
-    if (!frame.phase.empty()) s += " (" + frame.phase + ")";
+    state += "   cycle " + std::to_string(frame.cycle);
+    if (!frame.phase.empty()) state += " (" + frame.phase + ")";
   }
   const float y = 0.5f * b.header.h;
-  canvas.text(s, 0.6f * fs, y, fs, grey(20), Align::Start, Align::Centre, false, true);
   std::snprintf(buf, sizeof buf, "%zu grains   %zu contacts", frame.particles.size(), frame.contacts.size());
-  canvas.text(buf, b.header.w - 0.6f * fs, y, 0.9f * fs, grey(70), Align::End, Align::Centre, false, true);
+  const std::string counts = buf;
+  // a long title (a scene with many overridden keys) is cut in its middle, so that it never
+  // runs over the step and the counts
+  const float room = b.header.w - 1.8f * fs - canvas.text_width(counts, 0.9f * fs, true);
+  title = canvas.fitted(title, fs, std::max(0.0f, room - canvas.text_width(state, fs, true)));
+  canvas.text(title + state, 0.6f * fs, y, fs, grey(20), Align::Start, Align::Centre, false, true);
+  canvas.text(counts, b.header.w - 0.6f * fs, y, 0.9f * fs, grey(70), Align::End, Align::Centre, false, true);
 }
 
 void draw_colour_bar(Canvas& canvas, const Frame& frame, const RenderSettings& settings, const PixelRect& r,

@@ -1,9 +1,11 @@
 // layouts: exact sizes, no GL errors, something drawn in every plot, legend colours of figures
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
+#include "canvas.h"
 #include "render_test_util.h"
 #include "../common/scratch.h"
 
@@ -165,4 +167,35 @@ TEST(Png, WritesAReadablePngAtomically) {
   EXPECT_EQ(std::fopen((path + ".tmp").c_str(), "rb"), nullptr);  // the temporary is gone
   EXPECT_THROW(write_png("/nonexistent-dir/x.png", 2, 2, std::vector<std::uint8_t>(16)), std::runtime_error);
   EXPECT_THROW(write_png(path, 3, 2, std::vector<std::uint8_t>(16)), std::runtime_error);
+}
+
+// a title too long for its box is cut in its middle, between code points, and fits
+TEST(Layouts, LongTitlesAreCutInTheMiddleToFit) {
+  using ovallab::render::detail::fit_text;
+  const auto chars = [](const std::string& t) {  // one unit per code point
+    float n = 0;
+    for (unsigned char c : t) n += (c & 0xC0) != 0x80 ? 1.0f : 0.0f;
+    return n;
+  };
+  EXPECT_EQ(fit_text("short", 10, chars), "short");
+  const std::string t = fit_text("undrained AR 1.43 [sample.aspect_ratio=1.25], stage 2: stress path", 30, chars);
+  EXPECT_LE(chars(t), 30.0f);
+  EXPECT_EQ(t.rfind("undrained AR", 0), 0u) << t;                     // its start...
+  EXPECT_EQ(t.substr(t.size() - 11), "stress path") << t;              // ...its end
+  EXPECT_NE(t.find("..."), std::string::npos) << t;
+  // never half a code point: "μ" and "σ" are two bytes each
+  const std::string g = fit_text("μμμμμμμμμμ σσσσσσσσσσ", 9, chars);
+  EXPECT_LE(chars(g), 9.0f);
+  // every two-byte lead is followed by its continuation byte, and no continuation is alone
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const auto c = static_cast<unsigned char>(g[i]);
+    if ((c & 0xE0) == 0xC0) {
+      ASSERT_LT(i + 1, g.size()) << g;
+      EXPECT_EQ(static_cast<unsigned char>(g[i + 1]) & 0xC0, 0x80) << g;
+      ++i;
+    } else {
+      EXPECT_NE(c & 0xC0, 0x80) << "a continuation byte without its lead at " << i << ": " << g;
+    }
+  }
+  EXPECT_EQ(fit_text("abcdef", 2, chars), "...");
 }
