@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -39,11 +40,22 @@ struct Args {
   bool quit = false;
   int width = 1600, height = 900;
   double refresh_hz = 10;  // window redraws while the engine runs and the user is idle
+  // the largest share of the wall time the idle redraws may take (software GL draws with every
+  // core, so it is taken from the engine); a GPU's frames are cheap, so 1 there costs nothing
+  double window_share = 0.08;
 };
+
+// a whole number or a real, all of the argument, or false ("--refresh 5x" is no 5)
+bool parse_number(const char* v, double& out) {
+  if (!v || !*v) return false;
+  char* end = nullptr;
+  out = std::strtod(v, &end);
+  return end && *end == '\0' && std::isfinite(out);
+}
 
 int usage(const char* why) {
   std::fprintf(stderr, "ovallab-gui: %s\nusage: ovallab-gui [SCENE.toml] [--open RUN_DIR] [--tile K|KXxKY]"
-                       " [--screenshot PATH --after-steps N --quit] [--size WxH] [--refresh HZ]\n", why);
+                       " [--screenshot PATH --after-steps N --quit] [--size WxH] [--refresh HZ] [--window-share S]\n", why);
   return 2;
 }
 
@@ -98,11 +110,20 @@ int main(int argc, char** argv) {
     const std::string s = argv[k];
     auto next = [&]() -> const char* { return k + 1 < argc ? argv[++k] : nullptr; };
     if (s == "--screenshot") { const char* v = next(); if (!v) return usage("--screenshot needs a path"); a.screenshot = v; }
-    else if (s == "--after-steps") { const char* v = next(); if (!v) return usage("--after-steps needs N"); a.after_steps = std::atoll(v); }
+    else if (s == "--after-steps") {
+      double n = 0;
+      if (!parse_number(next(), n) || n < 0 || n != std::floor(n) || n > 1e15) return usage("--after-steps needs a whole number of steps N >= 0");
+      a.after_steps = static_cast<long long>(n);
+    }
     else if (s == "--quit") a.quit = true;
     else if (s == "--open") { const char* v = next(); if (!v) return usage("--open needs a run directory"); a.open_dir = v; }
     else if (s == "--tile") { const char* v = next(); if (!v) return usage("--tile needs K or KXxKY"); a.tile = v; }
-    else if (s == "--refresh") { const char* v = next(); if (!v || std::atof(v) <= 0) return usage("--refresh HZ"); a.refresh_hz = std::atof(v); }
+    else if (s == "--refresh") {
+      if (!parse_number(next(), a.refresh_hz) || !(a.refresh_hz > 0) || a.refresh_hz > 1000) return usage("--refresh HZ: redraws per second, 0 < HZ <= 1000 (e.g. 0.1 for one in 10 s)");
+    }
+    else if (s == "--window-share") {
+      if (!parse_number(next(), a.window_share) || !(a.window_share > 0) || a.window_share > 1) return usage("--window-share S: the share of the wall time idle redraws may take, 0 < S <= 1");
+    }
     else if (s == "--size") { const char* v = next(); if (!v || std::sscanf(v, "%dx%d", &a.width, &a.height) != 2) return usage("--size WxH"); }
     else if (s == "-h" || s == "--help") return usage("the ovallab lab window");
     else if (!s.empty() && s[0] == '-') return usage(("unknown option " + s).c_str());
@@ -187,8 +208,8 @@ int main(int argc, char** argv) {
     std::string window_title;
     // the wall time of a whole redraw (scene, panels, swap), smoothed: with software GL a frame
     // of 1e5 grains takes both cores for a few hundred ms, so the idle redraw rate is also held
-    // to kWindowShare of the wall time, and the engine keeps the rest of the machine
-    constexpr double kWindowShare = 0.08;
+    // to window_share (--window-share) of the wall time, and the engine keeps the rest of the machine
+    const double window_share = a.window_share;
     double frame_s = 0;
     while (rc == 0 && !glfwWindowShouldClose(window)) {
       const bool active = Clock::now() - g_last_input < std::chrono::milliseconds(400);
@@ -197,7 +218,7 @@ int main(int argc, char** argv) {
       const auto since = Clock::now() - last_frame;
       const bool busy = active || ui.settings_changed;
       const auto min_gap = std::chrono::duration<double>(
-          busy ? 1.0 / 60 : std::max(1.0 / std::max(0.1f, ui.refresh_hz), frame_s / kWindowShare));
+          busy ? 1.0 / 60 : std::max(1.0 / std::max(0.1f, ui.refresh_hz), frame_s / window_share));
       const bool settling = automated && frames_after_target > 0;  // frames around the final snapshot
       if (since < min_gap && !(settling && since >= std::chrono::milliseconds(16))) {
         glfwWaitEventsTimeout(0.01);  // wake on input, or soon for the next snapshot

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <sys/wait.h>
+#include <utility>
 #include "../common/scratch.h"
 
 namespace {
@@ -78,4 +80,25 @@ TEST(GuiScreenshot, QuickSceneShowsGrainsPlotsAndPanel) {
   EXPECT_GT(plots.distinct, 10);
   EXPECT_GT(plots.non_white, 0.01);
   EXPECT_LT(plots.non_white, 0.5);
+}
+
+// a malformed number on the command line is refused with what to give, before any window
+// (--after-steps abc ran as 0 and --refresh 5x as 5 before)
+TEST(GuiOptions, MalformedNumbersAreRefusedWithTheFix) {
+  const std::pair<const char*, const char*> bad[] = {
+      {"--after-steps abc", "--after-steps needs a whole number"}, {"--after-steps 1.5", "--after-steps needs a whole number"},
+      {"--refresh 5x", "--refresh HZ"},                            {"--refresh 0", "--refresh HZ"},
+      {"--window-share 0", "--window-share S"},                    {"--window-share 2", "--window-share S"},
+      {"--window-share nan", "--window-share S"}};
+  for (const auto& [args, why] : bad) {
+    const std::string cmd = std::string(OVALLAB_GUI_EXE) + " " + args + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    std::string text;
+    char buf[512];
+    while (fgets(buf, sizeof buf, p)) text += buf;
+    const int rc = pclose(p);
+    EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 2) << args << ": " << text;
+    EXPECT_NE(text.find(why), std::string::npos) << args << ": " << text;
+  }
 }
