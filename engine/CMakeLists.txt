@@ -13,6 +13,7 @@ add_library(ovallab_engine STATIC
   src/simulation.cpp
   src/thread_pool.cpp
   src/tiling.cpp
+  src/grain_order.cpp
 )
 target_include_directories(ovallab_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ovallab_engine PUBLIC Eigen3::Eigen Threads::Threads PRIVATE ovallab_options)

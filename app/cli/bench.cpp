@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -15,6 +16,7 @@
 #include "commands.h"
 #include "frame_builder.h"
 #include "ovallab/engine/error.h"
+#include "ovallab/engine/grain_order.h"
 #include "ovallab/protocol/output.h"
 #include "ovallab/protocol/run.h"
 #ifdef OVALLAB_HAVE_RENDER
@@ -141,6 +143,20 @@ void time_frame(Simulation& sim, const Scene& scene, const Prepared& prep, const
 #endif
 }
 
+// the state in the asked grain order (docs/speed.md): the tiles' own, along a Hilbert curve, or
+// shuffled (seed 1)
+Simulation in_order(Simulation sim, const std::string& order, const EngineOptions& eo) {
+  if (order == "hilbert") return Simulation::reordered(sim, hilbert_order(sim.state()), eo);
+  if (order == "shuffled") return Simulation::reordered(sim, shuffled_order(sim.particles().size(), 1), eo);
+  return sim;
+}
+
+double mean_pair_gap(const Simulation& s) {
+  double gap = 0;
+  for (std::size_t e = 0; e < s.pairs().size(); ++e) gap += std::abs(s.pairs().i[e] - s.pairs().j[e]);
+  return gap / static_cast<double>(std::max<std::size_t>(1, s.pairs().size()));
+}
+
 double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -164,20 +180,22 @@ int bench(const BenchOptions& o) {
   std::printf("scene %s: %zu grains, Z = %.2f, %zu candidate pairs; machine: %u hardware threads\n",
               scene_title(prep.scene).c_str(), tile.particles().size(),
               coordination(tile.state(), tile.stress().n_contacts).Z, tile.pairs().size(), std::thread::hardware_concurrency());
-  std::printf("| tiles | grains | pairs | contacts | engine bytes/grain | bytes/pair | threads | particle-steps/s (median) | min .. max | builds/1000 steps | peak RSS (MB) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| tiles | grains | pairs | contacts | engine bytes/grain | bytes/pair | threads | particle-steps/s (median) | min .. max | builds/1000 steps | peak RSS (MB) | grain order | pair gap |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [kx, ky] : tiles) {
     const std::string name = std::to_string(kx) + "x" + std::to_string(ky);
+    for (const std::string& order : o.orders)
     for (const int threads : o.threads) {
       std::vector<double> rates;
       std::size_t grains = 0, pairs = 0, contacts = 0, bytes = 0;
-      double builds = 0;
+      double builds = 0, gap = 0;
       for (int r = 0; r < o.repeats; ++r) {
         EngineOptions eo;
         eo.threads = threads;
         // 1 x 1 is the tile itself, rebuilt the same way, so every size is timed alike
-        Simulation sim = Simulation::tiled(tile, kx, ky, eo);
+        Simulation sim = in_order(Simulation::tiled(tile, kx, ky, eo), order, eo);
         sim.evaluate();  // the tiled state's first evaluation is not timed
+        gap = mean_pair_gap(sim);
         const std::int64_t b0 = sim.neighbour_stats().builds;
         const auto t0 = std::chrono::steady_clock::now();
         sim.run(o.steps);
@@ -190,10 +208,10 @@ int bench(const BenchOptions& o) {
         builds = 1000.0 * static_cast<double>(sim.neighbour_stats().builds - b0) / o.steps;
       }
       std::sort(rates.begin(), rates.end());
-      std::printf("| %s | %zu | %zu | %zu | %.0f | %.0f | %d | %.3g | %.3g .. %.3g | %.1f | %.0f |\n", name.c_str(), grains, pairs,
+      std::printf("| %s | %zu | %zu | %zu | %.0f | %.0f | %d | %.3g | %.3g .. %.3g | %.1f | %.0f | %s | %.0f |\n", name.c_str(), grains, pairs,
                   contacts, static_cast<double>(bytes) / static_cast<double>(grains),
                   static_cast<double>(bytes) / static_cast<double>(std::max<std::size_t>(1, pairs)), threads,
-                  rates[rates.size() / 2], rates.front(), rates.back(), builds, peak_rss_mb());
+                  rates[rates.size() / 2], rates.front(), rates.back(), builds, peak_rss_mb(), order.c_str(), gap);
       std::fflush(stdout);
     }
     if (!o.snapshot_dir.empty() || !o.frame_dir.empty()) {
@@ -205,7 +223,8 @@ int bench(const BenchOptions& o) {
       if (!o.frame_dir.empty()) time_frame(sim, one, prep, name, o);
     }
   }
-  std::printf("(%d runs of %d steps each; engine bytes by capacity of its arrays, pairs included, per grain and per pair)\n",
+  std::printf("(%d runs of %d steps each; engine bytes by capacity of its arrays, pairs included, per grain and per pair; "
+              "pair gap: the mean distance in memory, in grains, between the two grains of a candidate pair)\n",
               o.repeats, o.steps);
   return 0;
 }

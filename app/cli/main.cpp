@@ -98,6 +98,9 @@ int main(int argc, char** argv) {
                 "K or KXxKY: also time K x K (KX x KY) copies of the sheared state (repeatable: --tile 2 --tile 42x12)");
   b->add_option("--threads", bench.threads, "thread counts to time (default 1 and 2)")->check(CLI::Range(1, 256));
   b->add_option("--set", bench.set, "KEY=VALUE: change a scene key, as ovallab run --set");
+  b->add_option("--order", bench.orders, "grain orders to time (repeatable): as-is (the tiles' own), hilbert (along a "
+                                         "Hilbert curve), shuffled (random: what a sort would save at worst)")
+      ->check(CLI::IsMember({"as-is", "hilbert", "shuffled"}));
   b->add_option("--snapshots", bench.snapshot_dir,
                 "DIR: also write one snapshot of each size as CSV, VTK XML (raw, zlib) and legacy VTK into DIR, timed");
   b->add_option("--frame", bench.frame_dir, "DIR: also render a frame of each size into DIR (the scene layout), timed");

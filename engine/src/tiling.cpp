@@ -1,8 +1,10 @@
-// KX x KY copies of a periodic state: the scaling bench's large packings, made in seconds from a
-// prepared one instead of hours of preparation. A periodic packing tiles without a seam: grain
+// KX x KY copies of a periodic state (the scaling bench's large packings, made in seconds from a
+// prepared one instead of hours of preparation), and a state with its grains in another order
+// (the bench's grain orders). A periodic packing tiles without a seam: grain
 // p of tile (tx, ty) sits at ((tx + sx_p) / KX, (ty + sy_p) / KY) in the large cell, every pair of the tile is a pair
 // of each copy (its j in the tile the image shift points to), and each keeps the tile's contact
 // history, so the large state goes on as the tile does.
+#include <array>
 #include <map>
 #include <tuple>
 
@@ -10,6 +12,38 @@
 #include "ovallab/engine/simulation.h"
 
 namespace ovallab {
+
+// The contact history of `from` given to the pairs of `to` (just built): each pair (i, j, image
+// shift of j) of `to` is named in `from` by to_old(i, j, kx, ky) -> {i, j, kx, ky}, with the
+// shifts in wrapped coordinates (a state's positions are wrapped before it is copied), and takes
+// that pair's history, seen from its other grain when the old pair runs the other way.
+template <class ToOld> void Simulation::carry_history(const Simulation& from, Simulation& to, ToOld to_old) {
+  using PairKey = std::tuple<std::int32_t, std::int32_t, std::int32_t, std::int32_t>;
+  std::map<PairKey, PairHistory> history;
+  const PairList& pr = from.pairs_;
+  const ParticleState& s = from.state_;
+  for (std::size_t e = 0; e < pr.size(); ++e) {
+    if (!pr.touching[e]) continue;
+    const auto i = static_cast<std::size_t>(pr.i[e]), j = static_cast<std::size_t>(pr.j[e]);
+    const auto kx = static_cast<std::int32_t>(pr.kx[e] + image_index(s.sx[j]) - image_index(s.sx[i]));
+    const auto ky = static_cast<std::int32_t>(pr.ky[e] + image_index(s.sy[j]) - image_index(s.sy[i]));
+    history[{pr.i[e], pr.j[e], kx, ky}] = pr.history(e);
+  }
+  to.rebuild_if_needed();
+  PairList& bp = to.pairs_;
+  for (std::size_t e = 0; e < bp.size(); ++e) {
+    const auto [pi, pj, dx, dy] = to_old(bp.i[e], bp.j[e], bp.kx[e], bp.ky[e]);
+    if (auto it = history.find({pi, pj, dx, dy}); it != history.end()) {
+      bp.set_history(e, it->second);
+    } else if (auto it2 = history.find({pj, pi, -dx, -dy}); it2 != history.end()) {
+      // the pair seen from its other grain: the same tangential force (both the normal and
+      // the tangent turn round), the arcs swapped
+      PairHistory h = it2->second;
+      if (h.arcs != kNoArcs) h.arcs = static_cast<std::uint8_t>((h.arcs & 3) << 2 | h.arcs >> 2);
+      bp.set_history(e, h);
+    }
+  }
+}
 
 Simulation Simulation::tiled(const Simulation& tile, int kx, int ky, const EngineOptions& options) {
   if (kx < 1 || kx > 1024 || ky < 1 || ky > 1024) throw Error("tiling: give 1 .. 1024 copies along each side");
@@ -57,41 +91,72 @@ Simulation Simulation::tiled(const Simulation& tile, int kx, int ky, const Engin
   big.step_ = tile.step_;  // the copies go on from the tile's step and time
   big.time_ = tile.time_;
 
-  // the tile's contact history by (i, j, image shift of j in wrapped coordinates); a tile's
-  // grains are wrapped above, so its pairs' shifts are taken relative to wrapped positions too
-  using PairKey = std::tuple<std::int32_t, std::int32_t, std::int32_t, std::int32_t>;
-  std::map<PairKey, PairHistory> history;
-  const PairList& pr = tile.pairs_;
-  for (std::size_t e = 0; e < pr.size(); ++e) {
-    if (!pr.touching[e]) continue;
-    const auto i = static_cast<std::size_t>(pr.i[e]), j = static_cast<std::size_t>(pr.j[e]);
-    const auto kx = static_cast<std::int32_t>(pr.kx[e] + image_index(s.sx[j]) - image_index(s.sx[i]));
-    const auto ky = static_cast<std::int32_t>(pr.ky[e] + image_index(s.sy[j]) - image_index(s.sy[i]));
-    history[{pr.i[e], pr.j[e], kx, ky}] = pr.history(e);
-  }
-  big.rebuild_if_needed();
-  PairList& bp = big.pairs_;
   const auto kxi = static_cast<std::int32_t>(kx), kyi = static_cast<std::int32_t>(ky);
-  for (std::size_t e = 0; e < bp.size(); ++e) {
+  carry_history(tile, big, [&](std::int32_t gi, std::int32_t gj, std::int32_t sx, std::int32_t sy) {
     // the two grains in their tiles, and the shift of j's copy in tiles
-    const std::int32_t gi = bp.i[e], gj = bp.j[e];
     const std::int32_t ti = gi / static_cast<std::int32_t>(n), tj = gj / static_cast<std::int32_t>(n);
-    const std::int32_t pi = gi % static_cast<std::int32_t>(n), pj = gj % static_cast<std::int32_t>(n);
     // tile steps from i's tile to j's copy: (tile of j) + K (image shift) - (tile of i)
-    const std::int32_t dx = (tj % kxi) + kxi * bp.kx[e] - (ti % kxi), dy = (tj / kxi) + kyi * bp.ky[e] - (ti / kxi);
-    if (pi < pj) {
-      if (auto it = history.find({pi, pj, dx, dy}); it != history.end()) bp.set_history(e, it->second);
-    } else if (auto it = history.find({pj, pi, -dx, -dy}); it != history.end()) {
-      // the tile's pair seen from its other grain: the same tangential force (both the normal
-      // and the tangent turn round), the arcs swapped
-      PairHistory h = it->second;
-      if (h.arcs != kNoArcs) h.arcs = static_cast<std::uint8_t>((h.arcs & 3) << 2 | h.arcs >> 2);
-      bp.set_history(e, h);
-    }
-  }
+    return std::array<std::int32_t, 4>{gi % static_cast<std::int32_t>(n), gj % static_cast<std::int32_t>(n),
+                                       (tj % kxi) + kxi * sx - (ti % kxi), (tj / kxi) + kyi * sy - (ti / kxi)};
+  });
   big.evaluated_ = false;
   big.energy_started_ = false;
   return big;
+}
+
+Simulation Simulation::reordered(const Simulation& from, const std::vector<std::int32_t>& order, const EngineOptions& options) {
+  const std::size_t n = from.particles_.size();
+  std::vector<std::int32_t> new_of(n, -1);  // old grain -> new
+  if (order.size() != n) throw Error("reordering: the order names " + std::to_string(order.size()) + " grains, the state has " + std::to_string(n));
+  for (std::size_t g = 0; g < n; ++g) {
+    const std::int32_t old = order[g];
+    if (old < 0 || static_cast<std::size_t>(old) >= n || new_of[static_cast<std::size_t>(old)] >= 0)
+      throw Error("reordering: the order is not a permutation of the grains (grain " + std::to_string(old) + ")");
+    new_of[static_cast<std::size_t>(old)] = static_cast<std::int32_t>(g);
+  }
+  const ParticleTable& pt = from.particles_;
+  const ParticleState& s = from.state_;
+  ParticleTable particles;
+  ParticleState state;
+  state.resize(n);
+  for (std::size_t g = 0; g < n; ++g) {
+    const auto p = static_cast<std::size_t>(order[g]);
+    particles.shape.push_back(pt.shape[p]);
+    particles.geometry.push_back(pt.geometry[p]);
+    particles.mass_kg.push_back(pt.mass_kg[p]);
+    particles.inv_mass.push_back(pt.inv_mass[p]);
+    particles.inertia_kg_m2.push_back(pt.inertia_kg_m2[p]);
+    particles.inv_inertia.push_back(pt.inv_inertia[p]);
+    // wrapped, as the neighbour build would leave them; the shifts of the history are taken so
+    state.sx[g] = wrap_unit(s.sx[p]);
+    state.sy[g] = wrap_unit(s.sy[p]);
+    state.theta[g] = s.theta[p];
+    state.vx[g] = s.vx[p];
+    state.vy[g] = s.vy[p];
+    state.omega[g] = s.omega[p];
+  }
+  EngineOptions o = options;
+  o.dt_s = from.dt_;
+  o.force_unstable_dt = true;  // the same grains, the same dt
+  Simulation r(std::move(particles), std::move(state), from.cell_, from.material_, o);
+  // the orientations as turned step by step, not recomputed from theta: only the sums' order differs
+  for (std::size_t g = 0; g < n; ++g) {
+    r.state_.cos_theta[g] = s.cos_theta[static_cast<std::size_t>(order[g])];
+    r.state_.sin_theta[g] = s.sin_theta[static_cast<std::size_t>(order[g])];
+  }
+  r.control_ = from.control_;
+  r.fast_paths_ = from.fast_paths_;
+  r.cell_.L = from.cell_.L;
+  r.strains_ = from.strains_;
+  r.step_ = from.step_;
+  r.time_ = from.time_;
+  carry_history(from, r, [&](std::int32_t gi, std::int32_t gj, std::int32_t kx, std::int32_t ky) {
+    return std::array<std::int32_t, 4>{order[static_cast<std::size_t>(gi)], order[static_cast<std::size_t>(gj)], kx, ky};
+  });
+  r.hot_stale_ = true;
+  r.evaluated_ = false;
+  r.energy_started_ = false;
+  return r;
 }
 
 }  // namespace ovallab

@@ -11,6 +11,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -409,6 +410,33 @@ TEST(Cli, TradeVariantSetsSeveralKeysAsOneRun) {
     EXPECT_NE(r.text.find(why), std::string::npos) << args << ": " << r.text;
     EXPECT_FALSE(fs::exists(b)) << args;
   }
+}
+
+// bench --order: the same copies in the tiles' order, along a Hilbert curve and shuffled, one
+// row each, the same pairs and contacts; the shuffled pairs lie far apart in memory
+TEST(Cli, BenchTimesEachGrainOrder) {
+  const Output o = capture(bin() + " bench " + tiny() +
+                           " --steps 20 --repeats 1 --threads 1 --tile 3 --order as-is --order hilbert --order shuffled");
+  ASSERT_EQ(o.code, 0) << o.text;
+  std::map<std::string, std::vector<std::string>> rows;  // by order
+  std::istringstream in(o.text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("| 3x3 |", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::istringstream cs(line.substr(1));
+    for (std::string c; std::getline(cs, c, '|');) cells.push_back(c.substr(1, c.size() - 2));
+    ASSERT_EQ(cells.size(), 13u) << line;
+    rows[cells[11]] = cells;
+  }
+  ASSERT_EQ(rows.size(), 3u) << o.text;
+  for (const char* order : {"hilbert", "shuffled"}) {
+    EXPECT_EQ(rows[order][1], rows["as-is"][1]) << order;  // grains
+    EXPECT_EQ(rows[order][3], rows["as-is"][3]) << order;  // contacts
+  }
+  EXPECT_GT(std::stod(rows["shuffled"][12]), 5 * std::stod(rows["hilbert"][12])) << o.text;
+  const Output bad = capture(bin() + " bench " + tiny() + " --order random");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.text.find("--order"), std::string::npos) << bad.text;
 }
 
 // a scene name with quotes and backslashes runs; the manifest records how the run was made

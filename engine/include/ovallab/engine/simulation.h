@@ -172,10 +172,17 @@ class Simulation {
   static Simulation tiled(const Simulation& tile, int k, const EngineOptions& options) {
     return tiled(tile, k, k, options);
   }
+  // The same state with its grains in another order: grain g of the result is grain order[g]
+  // of `from` (order a permutation of 0 .. N-1), every contact history carried (tiling.cpp).
+  // The physics is the same; the sums over pairs run in another order, so the bits are the
+  // same only to round-off. For the bench's grain orders and the tests of them. Throws
+  // ovallab::Error when order is not a permutation.
+  static Simulation reordered(const Simulation& from, const std::vector<std::int32_t>& order, const EngineOptions& options);
   // bytes held by the engine's arrays (grains, pairs and scratch, by capacity)
   std::size_t memory_bytes() const;
 
  private:
+  template <class ToOld> static void carry_history(const Simulation& from, Simulation& to, ToOld to_old);
   void rebuild_if_needed();
   void gather_hot();        // hot_ from the state, after a build or an edit
   void contact_pass();      // every pair's contact and force, and the stress, at time t, by the law
