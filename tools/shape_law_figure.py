@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The shape-law figure of docs/protocols.md: the loops of the reference ovals (AR 1.43), their
 seeds and disks with rolling resistance, from the runs/ of one or more `ovallab trade`
-directories (bench/shape_law_ar143.sh), read through ovallab's checked series reader.
+directories (bench/shape_law_ar143.sh), read through ovallab's checked series reader; prints
+each run's fabric anisotropies (a_c, a_n, a_t) at the first reversal and the end of unloading.
     /usr/bin/python3 tools/shape_law_figure.py OUT.png TRADE_DIR [TRADE_DIR ...]"""
 import os
 import sys
@@ -60,3 +61,11 @@ fig.suptitle("the paper's AR 1.43 ovals (8192 grains, one cycle) against disks w
 fig.tight_layout()
 fig.savefig(out)
 print(f"wrote {out}")
+print(f"{'run':24s} {'a_c':>6s} {'a_n':>6s} {'a_t':>6s}   (first reversal)   a_c (end of unloading)")
+for name in ["reference"] + sorted(n for n in runs if n.startswith("seed")) + disks:
+    shear = runs[name][runs[name].stage >= 1]
+    loading, unloading = shear[shear.phase == "loading"], shear[shear.phase == "unloading"]
+    if loading.empty or unloading.empty:
+        sys.exit(f"{name}: no loading or no unloading rows in its series: not a whole cycle")
+    last = loading.iloc[-1]
+    print(f"{name:24s} {last.a_c:6.3f} {last.a_n:6.3f} {last.a_t:6.3f}   {unloading.a_c.iloc[-1]:6.3f}")
