@@ -4,6 +4,7 @@
 # median over all rounds, for 1 and 2 threads, and the ratio B/A.
 #   bench/ab.sh A/engine_bench B/engine_bench [ROUNDS [STEPS [AR]]]
 set -euo pipefail
+source "$(dirname "$0")/lib.sh"
 a=$1 b=$2 rounds=${3:-6} steps=${4:-1000} ar=${5:-1.43}
 # each build keeps its own prepared state (checkpoint formats may differ); preparing is
 # deterministic, so both time the same state
@@ -17,7 +18,6 @@ for ((k = 0; k < rounds; ++k)); do
       "$bin" "$steps" 1 "$ar" "$(cache_of "$bin")" | sed -n 's/^threads \([12]\): median \([^ ]*\).*/\1 \2/p')
   done
 done
-median() { tr ' ' '\n' | grep . | sort -g | awk '{v[NR]=$1} END {print v[int((NR+1)/2)]}'; }
 for t in 1 2; do
   ma=$(echo "${r[a$t]}" | median) mb=$(echo "${r[b$t]}" | median)
   echo "threads $t: A $ma  B $mb  B/A $(awk -v a="$ma" -v b="$mb" 'BEGIN {printf "%.3f", b / a}') particle-steps/s, median of $rounds runs of $steps steps, AR $ar"

@@ -7,6 +7,7 @@
 #   bash bench/gui_1e5.sh [ROUNDS [STEPS [SHARE]]]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source bench/lib.sh
 rounds=${1:-4} steps=${2:-1200} share=${3:-0.04}
 work=${TMPDIR:-/tmp}/ovallab_gui_1e5
 mkdir -p "$work"
@@ -27,7 +28,6 @@ for ((k = 0; k < rounds; ++k)); do
   r[share]+="$(window --window-share "$share") "
   r[idle]+="$(window --refresh 0.1) "
 done
-median() { tr ' ' '\n' | grep . | sort -g | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
 echo "100 352 grains, $steps steps on 2 threads, median of $rounds rounds, $(nproc) hardware threads"
 for key in headless default share idle; do
   m=$(echo "${r[$key]}" | median)

@@ -8,13 +8,12 @@
 #   bash bench/shape_law_ar143.sh [OUT]    (default /tmp/shape_law_ar143; OUT must be new)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source bench/lib.sh
 out=${1:-/tmp/shape_law_ar143}
 bin=${OVALLAB:-build/app/ovallab}
 scene=$(mktemp --suffix=.toml)
 trap 'rm -f "$scene"' EXIT
-sed -e 's/^cycles = 3/cycles = 1/' -e 's/^name = "AR 1.43"/name = "AR 1.43 ovals against disks with rolling resistance, one cycle"/' \
-  assets/scenes/paper_ar143.toml > "$scene"
-grep -q '^cycles = 1' "$scene"
+ar143_one_cycle "$scene" "AR 1.43 ovals against disks with rolling resistance, one cycle"
 disks='sample.aspect_ratio=1.0;material.contact_law="rolling";stage.1.unreachable="closest"'
 args=()
 for mu in 0 0.05 0.1 0.2 0.3; do

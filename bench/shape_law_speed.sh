@@ -6,6 +6,7 @@
 # preparations.   bash bench/shape_law_speed.sh [ROUNDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source bench/lib.sh
 rounds=${1:-3}
 bin=${OVALLAB:-build/app/ovallab}
 work=${TMPDIR:-/tmp}/ovallab_shape_law_speed
@@ -24,7 +25,6 @@ for ((k = 0; k < rounds; ++k)); do
   read -r a b <<<"$(bench ovals)"; r[o1]+="$a "; r[o2]+="$b "
   read -r a b <<<"$(bench disks "${disks[@]}")"; r[d1]+="$a "; r[d2]+="$b "
 done
-median() { tr ' ' '\n' | grep . | sort -g | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
 declare -A m
 for key in o1 o2 d1 d2; do m[$key]=$(echo "${r[$key]}" | median); done
 echo "8192 grains sheared, median of $rounds rounds (each the median of 3 runs of 2000 steps), $(nproc) hardware threads"

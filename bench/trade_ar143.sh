@@ -7,13 +7,12 @@
 #   writes over another)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source bench/lib.sh
 out=${1:-/tmp/trade_ar143}
 bin=${OVALLAB:-build/app/ovallab}
 scene=$(mktemp --suffix=.toml)
 trap 'rm -f "$scene"' EXIT
-sed -e 's/^cycles = 3/cycles = 1/' -e 's/^name = "AR 1.43"/name = "AR 1.43, one cycle"/' \
-  assets/scenes/paper_ar143.toml > "$scene"
-grep -q '^cycles = 1' "$scene"
+ar143_one_cycle "$scene" "AR 1.43, one cycle"
 "$bin" trade "$scene" --out "$out" --seeds 2 \
   --vary time.dt_fraction=0.15,0.5,0.8 \
   --vary stage.2.strain_increment=5e-7,1e-6,2e-6 \

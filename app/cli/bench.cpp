@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -151,12 +150,6 @@ Simulation in_order(Simulation sim, const std::string& order, const EngineOption
   return sim;
 }
 
-double mean_pair_gap(const Simulation& s) {
-  double gap = 0;
-  for (std::size_t e = 0; e < s.pairs().size(); ++e) gap += std::abs(s.pairs().i[e] - s.pairs().j[e]);
-  return gap / static_cast<double>(std::max<std::size_t>(1, s.pairs().size()));
-}
-
 double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -195,7 +188,7 @@ int bench(const BenchOptions& o) {
         // 1 x 1 is the tile itself, rebuilt the same way, so every size is timed alike
         Simulation sim = in_order(Simulation::tiled(tile, kx, ky, eo), order, eo);
         sim.evaluate();  // the tiled state's first evaluation is not timed
-        gap = mean_pair_gap(sim);
+        gap = mean_pair_gap(sim.pairs());
         const std::int64_t b0 = sim.neighbour_stats().builds;
         const auto t0 = std::chrono::steady_clock::now();
         sim.run(o.steps);

@@ -107,7 +107,9 @@ int info(const std::string& path) {
   // the shear is counted; a preparation ends at equilibrium, so it is estimated (estimate.h)
   const RunEstimate est = estimate_run(scene, sample.particles, scene.threads);
   std::printf("\n# cost (%d threads; the preparation ends at equilibrium, so its steps are an estimate)\n", scene.threads);
-  if (est.open_ended_stages > 0 && est.shear_steps == 0)
+  // a shear that reverses at a stress only: no step of it can be counted
+  const bool uncounted = est.open_ended_stages > 0 && est.shear_steps == 0;
+  if (uncounted)
     std::printf("shear           not known in advance: it reverses at a stress, so its steps are what the packing "
                 "takes (the run time below is the preparation's)\n");
   else
@@ -119,8 +121,7 @@ int info(const std::string& path) {
               static_cast<long long>(est.preparation_high),
               est.trials > 1 ? (", " + std::to_string(static_cast<int>(est.trials)) + " target-void-ratio trials").c_str() : "");
   const double g = static_cast<double>(est.grains);
-  const std::string shear_s = est.open_ended_stages > 0 && est.shear_steps == 0
-                                  ? std::string("shear not counted")
+  const std::string shear_s = uncounted ? std::string("shear not counted")
                                   : "shear ~" + std::to_string(std::lround(g * static_cast<double>(est.shear_steps) / est.shear_rate)) + " s";
   std::printf("run time        ~%.0f s (%.0f .. %.0f s)%s: preparation ~%.0f s, %s, at ~%.2g particle-steps/s "
               "sheared, %.2g preparing\n", est.seconds(), est.seconds_low(), est.seconds_high(),

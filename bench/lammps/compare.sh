@@ -11,6 +11,7 @@
 #   [OLD=/path/to/old/engine_bench] bash bench/lammps/compare.sh [ROUNDS [STEPS]]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+source bench/lib.sh
 rounds=${1:-5} steps=${2:-2000}
 bench=build/bench/engine_bench
 command -v lmp >/dev/null || { echo "LAMMPS is missing: apt-get install -y lammps" >&2; exit 2; }
@@ -50,7 +51,6 @@ for ((k = 0; k < rounds; ++k)); do
     read -r a b <<<"$(ovallab 1 old/disks "$old")"; r[old_disk1]+="$a "; r[old_disk2]+="$b "
   fi
 done
-median() { tr ' ' '\n' | grep . | sort -g | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
 declare -A m
 keys="lmp1 lmp2 oval1 oval2 disk1 disk2 nob1 nob2"
 [ -n "$old" ] && keys+=" old_oval1 old_oval2 old_disk1 old_disk2"

@@ -1,6 +1,7 @@
 #include "ovallab/engine/grain_order.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <numeric>
 #include <random>
 
@@ -53,6 +54,12 @@ std::vector<std::int32_t> shuffled_order(std::size_t n, std::uint64_t seed) {
   // Fisher-Yates by hand: std::shuffle's draws are not the same on every standard library
   for (std::size_t k = n; k > 1; --k) std::swap(order[k - 1], order[rng() % k]);
   return order;
+}
+
+double mean_pair_gap(const PairList& pairs) {
+  double gap = 0;
+  for (std::size_t e = 0; e < pairs.size(); ++e) gap += std::abs(pairs.i[e] - pairs.j[e]);
+  return gap / static_cast<double>(std::max<std::size_t>(1, pairs.size()));
 }
 
 }  // namespace ovallab

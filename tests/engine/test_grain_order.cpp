@@ -14,15 +14,6 @@
 namespace ovallab {
 namespace {
 
-// the mean distance in memory (in grains) between the two grains of a contact
-double mean_pair_gap(const Simulation& s) {
-  double gap = 0;
-  std::size_t n = 0;
-  for (std::size_t e = 0; e < s.pairs().size(); ++e)
-    if (s.pairs().touching[e]) gap += std::abs(s.pairs().i[e] - s.pairs().j[e]), ++n;
-  return gap / static_cast<double>(std::max<std::size_t>(1, n));
-}
-
 Simulation sheared_packing() {
   Simulation sim = test::dense_packing(16, 16, 1.43, 1e5);
   PackingSpec spec;
@@ -84,7 +75,7 @@ TEST(GrainOrder, ReorderedPackingIsTheSamePhysics) {
   EXPECT_THROW(Simulation::reordered(tile, std::vector<std::int32_t>(n - 1, 0), o), Error);
 }
 
-// along the Hilbert curve the two grains of a contact lie close in memory; shuffled, anywhere
+// along the Hilbert curve the two grains of a pair lie close in memory; shuffled, anywhere
 TEST(GrainOrder, HilbertOrderKeepsContactsCloseInMemory) {
   const Simulation tile = sheared_packing();
   EngineOptions o;
@@ -93,8 +84,8 @@ TEST(GrainOrder, HilbertOrderKeepsContactsCloseInMemory) {
   std::vector<std::int32_t> sorted = h;
   std::sort(sorted.begin(), sorted.end());
   for (std::size_t g = 0; g < n; ++g) ASSERT_EQ(sorted[g], static_cast<std::int32_t>(g));  // a permutation
-  const double hilbert = mean_pair_gap(Simulation::reordered(tile, h, o));
-  const double shuffled = mean_pair_gap(Simulation::reordered(tile, shuffled_order(n, 3), o));
+  const double hilbert = mean_pair_gap(Simulation::reordered(tile, h, o).pairs());
+  const double shuffled = mean_pair_gap(Simulation::reordered(tile, shuffled_order(n, 3), o).pairs());
   EXPECT_LT(hilbert, 0.25 * shuffled) << hilbert << " against " << shuffled;
   EXPECT_GT(shuffled, 0.2 * static_cast<double>(n));  // about n/3 for a random order
   EXPECT_EQ(shuffled_order(n, 3), shuffled_order(n, 3));

@@ -42,10 +42,12 @@ RunEstimate estimate_run(const Scene& scene, const ParticleTable& particles, int
   r.shear_rate = kRatePerThread * used * (disks ? kDiskRateFactor : 1.0) *
                  (static_cast<double>(particles.size()) <= kSmallSceneGrains ? kSmallSceneFactor : 1.0);
   r.preparation_rate = kPreparationRate * r.shear_rate;
-  r.shear_steps = estimated_steps(scene, 0);
-  for (const auto& st : scene.stages)
-    if (!st.traits().preparation && std::visit([](const auto& k) { return k.estimated_steps(); }, st.params) < 0)
-      ++r.open_ended_stages;
+  // the stages that know their steps, and the test stages that end at a stress
+  for (const auto& st : scene.stages) {
+    const std::int64_t k = std::visit([](const auto& kind) { return kind.estimated_steps(); }, st.params);
+    if (k >= 0) r.shear_steps += k;
+    else if (!st.traits().preparation) ++r.open_ended_stages;
+  }
   // each preparation stage adds its steps, from the void ratio the one before left
   StageEstimate est;
   est.disks = disks;

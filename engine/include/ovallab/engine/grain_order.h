@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "ovallab/engine/pairs.h"
 #include "ovallab/engine/particles.h"
 
 namespace ovallab {
@@ -15,5 +16,7 @@ namespace ovallab {
 std::vector<std::int32_t> hilbert_order(const ParticleState& state, int bits = 16);
 // a permutation of 0 .. n-1 from the seed (the same seed, the same order)
 std::vector<std::int32_t> shuffled_order(std::size_t n, std::uint64_t seed);
+// the mean distance in memory, in grains, between the two grains of a candidate pair
+double mean_pair_gap(const PairList& pairs);
 
 }  // namespace ovallab
