@@ -7,6 +7,7 @@
 #include "ovallab/engine/error.h"
 
 #include "ovallab/engine/simulation.h"
+#include "pair_kernel.h"
 #include "pass_flags.h"
 
 namespace ovallab {
@@ -76,6 +77,15 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
   // zeros, and dropping them changes no bit
   const bool rectangular = fast_paths_ && h01 == 0.0 && h10 == 0.0 && l01 == 0.0 && l10 == 0.0;
   ++(rectangular ? path_counts_.rectangular_passes : path_counts_.general_passes);
+  const bool vector = rectangular && vector_pairs_ && !Law::kRolling && law.dashpot_ratio == 0.0;
+  path_counts_.vector_passes += vector;
+  detail::PairKernelArgs kernel{};
+  if (vector) {
+    static_assert(sizeof(GrainHot) == 8 * sizeof(double) && sizeof(PairForce) == 4 * sizeof(double));
+    kernel = {pi, pj, pkx, pky, arcs, touching, sliding, ft_of, fn_of, overlap_of, nx_of, ny_of, cx_of, cy_of,
+              lx_of, ly_of, reinterpret_cast<double*>(force_of), reinterpret_cast<const double*>(hot), geometry,
+              h00, h11, l00, l11, law, dt, half_inv_kt, inv_kt};
+  }
   // pairs are independent; each chunk of pairs adds its contacts' stress in pair order
   const auto chunk = [&](auto rectangular_cell, auto energy_budget, std::size_t c) {
     constexpr bool kRect = decltype(rectangular_cell)::value;
@@ -85,26 +95,24 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
     ContactEnergy energy, unbudgeted;  // unbudgeted: where a law's sums go when no budget is kept
     std::int32_t deep = -1;  // the first pair of the chunk that overlaps beyond the guard
     const std::size_t e_end = std::min(m, (c + 1) * kStressChunk);
+    std::size_t e_start = c * kStressChunk;
+    // the linear law in a rectangular cell, ovals only: four pairs at a time, the same bits
+    if constexpr (kRect && !Law::kRolling)
+      if (vector) e_start = detail::avx2_pairs<kEnergy>(kernel, e_start, e_end, stress, energy, deep);
     // two loops over each block of pairs: the geometry, then the contact law. Each pair's
     // work is one long chain (sqrt, division, then the law); split in two, each loop is
     // short enough that the processor overlaps the chains of several pairs
-    for (std::size_t e0 = c * kStressChunk; e0 < e_end; e0 += kBlock) {
+    for (std::size_t e0 = e_start; e0 < e_end; e0 += kBlock) {
       const std::size_t e1 = std::min(e_end, e0 + kBlock);
       for (std::size_t e = e0; e < e1; ++e) {
         const int i = pi[e], j = pj[e];
         const GrainHot& hi = hot[i];
         const GrainHot& hj = hot[j];
-        const double dsx = hj.sx + pkx[e] - hi.sx;
-        const double dsy = hj.sy + pky[e] - hi.sy;
-        const double lx = kRect ? h00 * dsx : h00 * dsx + h01 * dsy;
-        const double ly = kRect ? h11 * dsy : h10 * dsx + h11 * dsy;
         const GrainGeometry& gi = geometry[i];
         const GrainGeometry& gj = geometry[j];
-        const double reach = gi.bounding_radius + gj.bounding_radius;
-        ContactGeometry g;
-        g.overlap = -1.0;
-        if (lx * lx + ly * ly < reach * reach)
-          g = shape_contact(gi, hi.cos_t, hi.sin_t, gj, hj.cos_t, hj.sin_t, lx, ly, &arcs[e]);
+        double lx, ly;
+        const ContactGeometry g = detail::pair_geometry<kRect>(hi.sx, hi.sy, hi.cos_t, hi.sin_t, hj.sx, hj.sy, hj.cos_t, hj.sin_t,
+                                                               gi, gj, pkx[e], pky[e], h00, h01, h10, h11, &arcs[e], lx, ly);
         // beyond half the smaller end radius the four-arc contact loses its meaning
         if (g.overlap > 0.5 * std::min(gi.radius[0], gj.radius[0]) && deep < 0) deep = static_cast<std::int32_t>(e);
         lx_of[e] = lx;

@@ -1,4 +1,5 @@
 #include "ovallab/engine/simulation.h"
+#include "pair_kernel.h"
 #include "pass_flags.h"
 
 #include <algorithm>
@@ -53,6 +54,8 @@ CriticalStep critical_time_step(const ParticleTable& particles, const Material& 
   return critical_step_of(particles, static_cast<const LinearSpringSlider&>(l.law));
 }
 
+bool vector_pair_kernel_runs() { return detail::avx2_pair_kernel_runs(); }
+
 Simulation::Simulation(ParticleTable particles, ParticleState state, const PeriodicCell& cell,
                        const Material& material, const EngineOptions& options)
     : particles_(std::move(particles)), state_(std::move(state)), cell_(cell),
@@ -67,6 +70,9 @@ Simulation::Simulation(ParticleTable particles, ParticleState state, const Perio
   energy_budget_ = options.energy_budget;
   if (!fast_paths_)  // a disk as a four-arc oval whose end arc is the whole circle
     for (auto& g : particles_.geometry) g.kind = ShapeKind::Oval;
+  vector_pairs_ = options.vector_pairs && fast_paths_ && vector_pair_kernel_runs() &&
+                  std::all_of(particles_.geometry.begin(), particles_.geometry.end(),
+                              [](const GrainGeometry& g) { return g.kind == ShapeKind::Oval; });
   law_ = contact_law_of(material_);
   pairs_.rolling = law_.kind == ContactLawKind::RollingResistance;
   set_damping(material_.damping, material_.damping_coefficient);

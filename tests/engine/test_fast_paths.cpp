@@ -11,29 +11,21 @@
 namespace ovallab {
 namespace {
 
-Simulation copy_of(const Simulation& sim, bool fast_paths) {
+Simulation copy_of(const Simulation& sim, bool fast_paths, bool vector_pairs = true, bool energy_budget = true,
+                   double friction = 0.5) {
   EngineOptions o;
   o.dt_s = sim.dt();
   o.fast_paths = fast_paths;
+  o.vector_pairs = vector_pairs;
+  o.energy_budget = energy_budget;
   Simulation s(sim.particles(), sim.state(), sim.cell(), sim.material(), o);
   PackingSpec spec;
-  start_biaxial_shear(s, spec, 0.5, 2e-6);  // sheared: friction on, y strained, x at 100 kPa
+  start_biaxial_shear(s, spec, friction, 2e-6);  // sheared: y strained, x at 100 kPa
   return s;
 }
 
-TEST(FastPaths, RectangularCellShortcutKeepsEveryBit) {
-  const Simulation packed = test::dense_packing(8, 8, 1.43, 1e5);
-  Simulation fast = copy_of(packed, true), general = copy_of(packed, false);
-  fast.run(3000);
-  general.run(3000);
-  ASSERT_GT(fast.stress().n_contacts, 50);
-  ASSERT_GT(fast.stress().n_sliding, 0) << "friction is exercised";
-  // each took its own branch in both passes, every step (an evaluation is a contact pass)
-  EXPECT_EQ(fast.path_counts().general_passes, 0);
-  EXPECT_GT(fast.path_counts().rectangular_passes, 2 * 3000);
-  EXPECT_EQ(general.path_counts().rectangular_passes, 0);
-  EXPECT_EQ(general.path_counts().general_passes, fast.path_counts().rectangular_passes);
-  // every array of the state, the pairs and the cell: the same bits
+// every array of the state, the pairs and the cell, and the energy budget: the same bits
+void expect_same_bits(const Simulation& fast, const Simulation& general) {
   const ParticleState &a = fast.state(), &b = general.state();
   EXPECT_EQ(a.sx, b.sx);
   EXPECT_EQ(a.sy, b.sy);
@@ -59,7 +51,57 @@ TEST(FastPaths, RectangularCellShortcutKeepsEveryBit) {
   EXPECT_EQ(fast.cell().H, general.cell().H);
   EXPECT_EQ(fast.strains().eps_xx, general.strains().eps_xx);
   EXPECT_EQ(fast.stress().sigma, general.stress().sigma);
+  EXPECT_EQ(p.arcs, q.arcs);
+  EXPECT_EQ(fast.energy().elastic_J, general.energy().elastic_J);
+  EXPECT_EQ(fast.energy().friction_J, general.energy().friction_J);
   EXPECT_EQ(fast.energy().residual_J(), general.energy().residual_J());
+}
+
+TEST(FastPaths, RectangularCellShortcutKeepsEveryBit) {
+  const Simulation packed = test::dense_packing(8, 8, 1.43, 1e5);
+  Simulation fast = copy_of(packed, true), general = copy_of(packed, false);
+  fast.run(3000);
+  general.run(3000);
+  ASSERT_GT(fast.stress().n_contacts, 50);
+  ASSERT_GT(fast.stress().n_sliding, 0) << "friction is exercised";
+  // each took its own branch in both passes, every step (an evaluation is a contact pass)
+  EXPECT_EQ(fast.path_counts().general_passes, 0);
+  EXPECT_GT(fast.path_counts().rectangular_passes, 2 * 3000);
+  EXPECT_EQ(general.path_counts().rectangular_passes, 0);
+  EXPECT_EQ(general.path_counts().general_passes, fast.path_counts().rectangular_passes);
+  expect_same_bits(fast, general);
+}
+
+// The AVX2 pair kernel does each lane's operations in the scalar loop's order and adds the
+// chunk's sums in pair order: the same bits, sheared (sliding, contacts opening and closing,
+// new contacts searched) and frictionless, with the energy budget and without.
+TEST(FastPaths, VectorPairKernelKeepsEveryBit) {
+  if (!vector_pair_kernel_runs()) {
+    GTEST_SKIP() << "this processor has no AVX2: only the scalar pair loop runs";
+  }
+  const Simulation packed = test::dense_packing(12, 24, 1.43, 1e5);
+  for (const bool budget : {true, false}) {
+    for (const double friction : {0.5, 0.0}) {
+      SCOPED_TRACE(::testing::Message() << "energy budget " << budget << ", friction " << friction);
+      Simulation vec = copy_of(packed, true, true, budget, friction), scalar = copy_of(packed, true, false, budget, friction);
+      const auto opened = [](const Simulation& s) {
+        std::size_t n = 0;
+        for (std::size_t e = 0; e < s.pairs().size(); ++e) n += s.pairs().fn[e] > 0.0;
+        return n;
+      };
+      const std::size_t touching_before = opened(vec);
+      vec.run(2000);
+      scalar.run(2000);
+      ASSERT_GT(vec.stress().n_contacts, 300);
+      if (friction > 0) {
+        ASSERT_GT(vec.stress().n_sliding, 0) << "friction is exercised";
+      }
+      EXPECT_NE(opened(vec), touching_before) << "contacts open and close";
+      EXPECT_GT(vec.path_counts().vector_passes, 2000) << "every contact pass by the kernel";
+      EXPECT_EQ(scalar.path_counts().vector_passes, 0);
+      expect_same_bits(vec, scalar);
+    }
+  }
 }
 
 TEST(FastPaths, DiskContactIsTheFourArcContactOfACircle) {

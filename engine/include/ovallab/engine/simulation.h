@@ -50,6 +50,9 @@ struct EngineOptions {
   // about 8 % of a step (docs/speed.md). Off: the trajectory has the same bits, the budget holds
   // only the boundary work and the kinetic energy
   bool energy_budget = true;
+  // the linear law's pair pass four pairs at a time where the processor has AVX2 and every
+  // grain is an oval: the same bits as the scalar loop (a test); off for the side-by-side bench
+  bool vector_pairs = true;
 };
 
 // Critical time step of the leapfrog: min over grains of sqrt(m / k) (translation) and
@@ -61,6 +64,9 @@ struct CriticalStep {
   std::int32_t grain = -1;  // the grain that sets it
 };
 CriticalStep critical_time_step(const ParticleTable& particles, const Material& material);
+
+// the processor runs the AVX2 pair kernel (EngineOptions::vector_pairs)
+bool vector_pair_kernel_runs();
 
 // Accumulated natural strains of the cell, sum of dL/L, compression positive.
 struct CellStrains {
@@ -130,6 +136,7 @@ class Simulation {
   // assert that the general one really ran); not part of the state
   struct PathCounts {
     std::int64_t rectangular_passes = 0, general_passes = 0;
+    std::int64_t vector_passes = 0;  // of the rectangular ones, by the AVX2 kernel
   };
   const PathCounts& path_counts() const { return path_counts_; }
   ThreadPool::Stats pool_stats() const { return pool_->stats(); }
@@ -239,6 +246,7 @@ class Simulation {
   Eigen::Matrix2d H_build_ = Eigen::Matrix2d::Identity();
   bool need_build_ = true;
   bool fast_paths_ = true;  // EngineOptions::fast_paths
+  bool vector_pairs_ = false;  // EngineOptions::vector_pairs, where it applies
   bool energy_budget_ = true;  // EngineOptions::energy_budget
   PathCounts path_counts_;
   bool evaluated_ = false;  // contacts, forces and stress are those of the current positions

@@ -1,0 +1,58 @@
+// The pair pass's kernels: the scalar geometry of one pair (contact_pass.cpp and the vector
+// kernel's fallback) and the AVX2 kernel of the linear law (pair_kernel_avx2.cpp), which
+// computes four pairs at once with the scalar code's operations in its order, lane by lane,
+// so that both give the same bits.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "ovallab/engine/contact.h"
+#include "ovallab/engine/contact_law.h"
+#include "ovallab/engine/measures.h"
+
+namespace ovallab::detail {
+
+// The branch vector of a pair and its contact: grain i at (sxi, syi) with orientation ci, si,
+// grain j's image shifted by whole cells (kx, ky); H's off-diagonal terms dropped when kRect.
+template <bool kRect>
+[[gnu::always_inline]] inline ContactGeometry pair_geometry(double sxi, double syi, double ci, double si,
+                                                            double sxj, double syj, double cj, double sj,
+                                                            const GrainGeometry& gi, const GrainGeometry& gj,
+                                                            std::int32_t kx, std::int32_t ky, double h00, double h01,
+                                                            double h10, double h11, std::uint8_t* arc_hint,
+                                                            double& lx, double& ly) {
+  const double dsx = sxj + kx - sxi;
+  const double dsy = syj + ky - syi;
+  lx = kRect ? h00 * dsx : h00 * dsx + h01 * dsy;
+  ly = kRect ? h11 * dsy : h10 * dsx + h11 * dsy;
+  const double reach = gi.bounding_radius + gj.bounding_radius;
+  ContactGeometry g;
+  g.overlap = -1.0;
+  if (lx * lx + ly * ly < reach * reach) g = shape_contact(gi, ci, si, gj, cj, sj, lx, ly, arc_hint);
+  return g;
+}
+
+// What the vector kernel reads and writes: the pair pass's arrays and constants.
+struct PairKernelArgs {
+  const std::int32_t *pi, *pj, *pkx, *pky;
+  std::uint8_t *arcs, *touching, *sliding;
+  double *ft, *fn, *overlap, *nx, *ny, *cx, *cy, *lx, *ly;
+  double* force;             // 4 per pair: fx, fy on j, torques on i and j
+  const double* hot;         // 8 per grain: sx, sy, cos, sin, vx, vy, omega, mass
+  const GrainGeometry* geometry;
+  double h00, h11, l00, l11;  // a rectangular cell's H and L
+  LinearSpringSlider law;     // without a dashpot
+  double dt, half_inv_kt, inv_kt;
+};
+
+// the processor runs AVX2 (the kernel is compiled for it alone and called only then)
+bool avx2_pair_kernel_runs();
+
+// Pairs [e0, e1) of a chunk, four at a time, in a rectangular cell, ovals only; adds to the
+// chunk's sums in pair order. Returns the first pair it left (fewer than four remain).
+template <bool kEnergy>
+std::size_t avx2_pairs(const PairKernelArgs& a, std::size_t e0, std::size_t e1, StressSum& stress,
+                       ContactEnergy& energy, std::int32_t& deep);
+
+}  // namespace ovallab::detail

@@ -1,0 +1,273 @@
+// The pair pass of the linear law, four pairs at a time in AVX2 registers. Each lane does the
+// scalar loop's operations in its order (no fused multiply-add: the target is avx2 alone), so
+// every force, torque and stored value has the scalar code's bits; the chunk's stress and
+// energy sums are then added lane by lane in pair order, as the scalar loop adds them. A pair
+// whose remembered arcs no longer give its contact (a new contact, a change of arcs: a few
+// per cent) takes the scalar geometry, and the vector law then goes on with it.
+#include <immintrin.h>
+
+#include <bit>
+#include <cstring>
+
+#include "pair_kernel.h"
+
+namespace ovallab::detail {
+
+bool avx2_pair_kernel_runs() { return __builtin_cpu_supports("avx2"); }
+
+namespace {
+
+using V = __m256d;
+#define OVALLAB_AVX2 __attribute__((target("avx2"), always_inline)) inline
+
+// rows a, b, c, d (one per lane) into columns: a = field 0 of the four lanes, ...
+OVALLAB_AVX2 void transpose(V& a, V& b, V& c, V& d) {
+  const V t0 = _mm256_unpacklo_pd(a, b), t1 = _mm256_unpackhi_pd(a, b);
+  const V t2 = _mm256_unpacklo_pd(c, d), t3 = _mm256_unpackhi_pd(c, d);
+  a = _mm256_permute2f128_pd(t0, t2, 0x20);
+  b = _mm256_permute2f128_pd(t1, t3, 0x20);
+  c = _mm256_permute2f128_pd(t0, t2, 0x31);
+  d = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+// four doubles at p0..p3 + offset, as rows, transposed
+OVALLAB_AVX2 void gather4(const double* p0, const double* p1, const double* p2, const double* p3, V& a, V& b,
+                          V& c, V& d) {
+  a = _mm256_loadu_pd(p0);
+  b = _mm256_loadu_pd(p1);
+  c = _mm256_loadu_pd(p2);
+  d = _mm256_loadu_pd(p3);
+  transpose(a, b, c, d);
+}
+
+OVALLAB_AVX2 V lt(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }
+OVALLAB_AVX2 V le(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_LE_OQ); }
+OVALLAB_AVX2 V gt(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_GT_OQ); }
+OVALLAB_AVX2 V ge(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_GE_OQ); }
+OVALLAB_AVX2 V pick(V no, V yes, V mask) { return _mm256_blendv_pd(no, yes, mask); }
+OVALLAB_AVX2 V neg(V a) { return _mm256_xor_pd(a, _mm256_set1_pd(-0.0)); }
+OVALLAB_AVX2 V absv(V a) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), a); }
+// four bytes as four 64-bit lanes
+OVALLAB_AVX2 __m256i bytes4(const std::uint8_t* p) {
+  std::int32_t w;
+  std::memcpy(&w, p, 4);
+  return _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(w));
+}
+OVALLAB_AVX2 V eq(__m256i a, std::int64_t k) { return _mm256_castsi256_pd(_mm256_cmpeq_epi64(a, _mm256_set1_epi64x(k))); }
+
+// the unit axis (ux, uy) of arc ia of a grain at orientation c, s, as detail::kept_arc_contact
+// computes it: c * X[ia] - s * Y[ia], s * X[ia] + c * Y[ia] with X = (1, 0, -1, 0), Y = (0, 1, 0, -1)
+OVALLAB_AVX2 void arc_axis(__m256i ia, V c, V s, V& ux, V& uy) {
+  const V one = _mm256_set1_pd(1.0), minus = _mm256_set1_pd(-1.0), zero = _mm256_setzero_pd();
+  const V ax = pick(pick(zero, one, eq(ia, 0)), minus, eq(ia, 2));
+  const V ay = pick(pick(zero, one, eq(ia, 1)), minus, eq(ia, 3));
+  ux = _mm256_sub_pd(_mm256_mul_pd(c, ax), _mm256_mul_pd(s, ay));
+  uy = _mm256_add_pd(_mm256_mul_pd(s, ax), _mm256_mul_pd(c, ay));
+}
+
+// one grain's arc data of a lane group: columns of GrainGeometry {a, r0, r1, o0 | o1, ch0, ch1, kind}
+struct ArcsOf {
+  V bounding, r_end, radius, offset, cos_half;
+};
+OVALLAB_AVX2 ArcsOf arcs_of(const GrainGeometry* g, const int* idx, V odd) {
+  static_assert(sizeof(GrainGeometry) == 64 && offsetof(GrainGeometry, cos_half) == 40);
+  const auto* p0 = reinterpret_cast<const double*>(g + idx[0]);
+  const auto* p1 = reinterpret_cast<const double*>(g + idx[1]);
+  const auto* p2 = reinterpret_cast<const double*>(g + idx[2]);
+  const auto* p3 = reinterpret_cast<const double*>(g + idx[3]);
+  V a, r0, r1, o0, o1, ch0, ch1, kind;
+  gather4(p0, p1, p2, p3, a, r0, r1, o0);
+  gather4(p0 + 4, p1 + 4, p2 + 4, p3 + 4, o1, ch0, ch1, kind);
+  return {a, r0, pick(r0, r1, odd), pick(o0, o1, odd), pick(ch0, ch1, odd)};
+}
+
+// the angle test of detail::inside_range: ch < 0, or du >= 0 and du^2 >= (ch^2 - slack) D2
+OVALLAB_AVX2 V in_range(V ch, V du, V D2) {
+  const V slack = _mm256_set1_pd(1e-12), zero = _mm256_setzero_pd();
+  const V wide = lt(ch, zero);
+  const V cone = _mm256_and_pd(ge(du, zero), ge(_mm256_mul_pd(du, du), _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(ch, ch), slack), D2)));
+  return _mm256_or_pd(wide, cone);
+}
+
+template <bool kEnergy>
+__attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, std::size_t e0, std::size_t e1,
+                                                       StressSum& stress, ContactEnergy& energy,
+                                                       std::int32_t& deep) {
+  const V zero = _mm256_setzero_pd(), half = _mm256_set1_pd(0.5), minus_one = _mm256_set1_pd(-1.0);
+  const V h00 = _mm256_set1_pd(a.h00), h11 = _mm256_set1_pd(a.h11);
+  const V l00 = _mm256_set1_pd(a.l00), l11 = _mm256_set1_pd(a.l11);
+  const double kn_s = a.law.kn;
+  const V kn = _mm256_set1_pd(kn_s), half_kn = _mm256_set1_pd(0.5 * kn_s), kt = _mm256_set1_pd(a.law.kt);
+  const V mu = _mm256_set1_pd(a.law.friction), dt = _mm256_set1_pd(a.dt);
+  const V half_inv_kt = _mm256_set1_pd(a.half_inv_kt), inv_kt = _mm256_set1_pd(a.inv_kt);
+  const bool friction = a.law.friction > 0.0;
+  const double* hot = a.hot;
+  std::size_t e = e0;
+  for (; e + 4 <= e1; e += 4) {
+    const int i[4] = {a.pi[e], a.pi[e + 1], a.pi[e + 2], a.pi[e + 3]};
+    const int j[4] = {a.pj[e], a.pj[e + 1], a.pj[e + 2], a.pj[e + 3]};
+    V sxi, syi, ci, si, sxj, syj, cj, sj;
+    gather4(hot + 8 * i[0], hot + 8 * i[1], hot + 8 * i[2], hot + 8 * i[3], sxi, syi, ci, si);
+    gather4(hot + 8 * j[0], hot + 8 * j[1], hot + 8 * j[2], hot + 8 * j[3], sxj, syj, cj, sj);
+    // the geometry: the branch vector, the reach test, then the remembered arcs (kept_arc_contact)
+    const V kx = _mm256_cvtepi32_pd(_mm_loadu_si128(reinterpret_cast<const __m128i*>(a.pkx + e)));
+    const V ky = _mm256_cvtepi32_pd(_mm_loadu_si128(reinterpret_cast<const __m128i*>(a.pky + e)));
+    const V lx = _mm256_mul_pd(h00, _mm256_sub_pd(_mm256_add_pd(sxj, kx), sxi));
+    const V ly = _mm256_mul_pd(h11, _mm256_sub_pd(_mm256_add_pd(syj, ky), syi));
+    const __m256i hint = bytes4(a.arcs + e);
+    const __m256i ia = _mm256_srli_epi64(hint, 2), ib = _mm256_and_si256(hint, _mm256_set1_epi64x(3));
+    const V hinted = _mm256_xor_pd(eq(hint, kNoArcs), _mm256_castsi256_pd(_mm256_set1_epi64x(-1)));
+    const ArcsOf A = arcs_of(a.geometry, i, eq(_mm256_and_si256(ia, _mm256_set1_epi64x(1)), 1));
+    const ArcsOf B = arcs_of(a.geometry, j, eq(_mm256_and_si256(ib, _mm256_set1_epi64x(1)), 1));
+    const V reach = _mm256_add_pd(A.bounding, B.bounding);
+    const V in_reach = lt(_mm256_add_pd(_mm256_mul_pd(lx, lx), _mm256_mul_pd(ly, ly)), _mm256_mul_pd(reach, reach));
+    V uax, uay, ubx, uby;
+    arc_axis(ia, ci, si, uax, uay);
+    arc_axis(ib, cj, sj, ubx, uby);
+    const V acx = _mm256_add_pd(zero, _mm256_mul_pd(A.offset, uax)), acy = _mm256_add_pd(zero, _mm256_mul_pd(A.offset, uay));
+    const V bcx = _mm256_add_pd(lx, _mm256_mul_pd(B.offset, ubx)), bcy = _mm256_add_pd(ly, _mm256_mul_pd(B.offset, uby));
+    const V Dx = _mm256_sub_pd(bcx, acx), Dy = _mm256_sub_pd(bcy, acy);
+    const V D2 = _mm256_add_pd(_mm256_mul_pd(Dx, Dx), _mm256_mul_pd(Dy, Dy));
+    const V dua = _mm256_add_pd(_mm256_mul_pd(Dx, uax), _mm256_mul_pd(Dy, uay));
+    const V dub = _mm256_add_pd(_mm256_mul_pd(neg(Dx), ubx), _mm256_mul_pd(neg(Dy), uby));
+    const V dist = _mm256_sqrt_pd(D2);
+    const V kept_overlap = _mm256_sub_pd(_mm256_add_pd(A.radius, B.radius), dist);
+    V kept = _mm256_and_pd(hinted, gt(D2, zero));
+    kept = _mm256_and_pd(kept, _mm256_and_pd(in_range(A.cos_half, dua, D2), in_range(B.cos_half, dub, D2)));
+    kept = _mm256_and_pd(kept, le(kept_overlap, _mm256_add_pd(A.r_end, B.r_end)));
+    const V knx = _mm256_div_pd(Dx, dist), kny = _mm256_div_pd(Dy, dist);
+    const V s = _mm256_mul_pd(half, _mm256_sub_pd(_mm256_add_pd(A.radius, dist), B.radius));
+    // out of reach: overlap -1 and a zero normal, as the scalar loop leaves them
+    V overlap = pick(minus_one, kept_overlap, in_reach);
+    V nx = _mm256_and_pd(knx, in_reach), ny = _mm256_and_pd(kny, in_reach);
+    V cx = _mm256_and_pd(_mm256_add_pd(acx, _mm256_mul_pd(s, knx)), in_reach);
+    V cy = _mm256_and_pd(_mm256_add_pd(acy, _mm256_mul_pd(s, kny)), in_reach);
+    _mm256_storeu_pd(a.lx + e, lx);
+    _mm256_storeu_pd(a.ly + e, ly);
+    _mm256_storeu_pd(a.overlap + e, overlap);
+    _mm256_storeu_pd(a.nx + e, nx);
+    _mm256_storeu_pd(a.ny + e, ny);
+    _mm256_storeu_pd(a.cx + e, cx);
+    _mm256_storeu_pd(a.cy + e, cy);
+    // in reach without a kept arc pair: the scalar search, then the vector law goes on with it
+    if (const int search = _mm256_movemask_pd(_mm256_andnot_pd(kept, in_reach))) {
+      for (int k = 0; k < 4; ++k) {
+        if (!(search >> k & 1)) continue;
+        const double* hi = hot + 8 * i[k];
+        const double* hj = hot + 8 * j[k];
+        double plx, ply;
+        const ContactGeometry g = pair_geometry<true>(hi[0], hi[1], hi[2], hi[3], hj[0], hj[1], hj[2], hj[3],
+                                                      a.geometry[i[k]], a.geometry[j[k]], a.pkx[e + k], a.pky[e + k],
+                                                      a.h00, 0.0, 0.0, a.h11, &a.arcs[e + k], plx, ply);
+        a.overlap[e + k] = g.overlap;
+        a.nx[e + k] = g.nx;
+        a.ny[e + k] = g.ny;
+        a.cx[e + k] = g.cx;
+        a.cy[e + k] = g.cy;
+      }
+      overlap = _mm256_loadu_pd(a.overlap + e);
+      nx = _mm256_loadu_pd(a.nx + e);
+      ny = _mm256_loadu_pd(a.ny + e);
+      cx = _mm256_loadu_pd(a.cx + e);
+      cy = _mm256_loadu_pd(a.cy + e);
+    }
+    // beyond half the smaller end radius the four-arc contact loses its meaning
+    if (deep < 0) {
+      const int too_deep = _mm256_movemask_pd(gt(overlap, _mm256_mul_pd(half, _mm256_min_pd(B.r_end, A.r_end))));
+      if (too_deep) deep = static_cast<std::int32_t>(e) + std::countr_zero(static_cast<unsigned>(too_deep));
+    }
+
+    // the law (LinearSpringSlider::force without a dashpot), on every lane; open lanes masked
+    V vxi, vyi, wi, mi, vxj, vyj, wj, mj;
+    gather4(hot + 8 * i[0] + 4, hot + 8 * i[1] + 4, hot + 8 * i[2] + 4, hot + 8 * i[3] + 4, vxi, vyi, wi, mi);
+    gather4(hot + 8 * j[0] + 4, hot + 8 * j[1] + 4, hot + 8 * j[2] + 4, hot + 8 * j[3] + 4, vxj, vyj, wj, mj);
+    const V touch = gt(overlap, zero);
+    const V was_touching = _mm256_xor_pd(eq(bytes4(a.touching + e), 0), _mm256_castsi256_pd(_mm256_set1_epi64x(-1)));
+    const V ft_stored = _mm256_loadu_pd(a.ft + e);
+    const V ft_old = _mm256_and_pd(ft_stored, was_touching);
+    const V rjx = _mm256_sub_pd(cx, lx), rjy = _mm256_sub_pd(cy, ly);
+    const V vrx = _mm256_add_pd(_mm256_add_pd(_mm256_sub_pd(_mm256_sub_pd(vxj, _mm256_mul_pd(wj, rjy)), vxi), _mm256_mul_pd(wi, cy)), _mm256_mul_pd(l00, lx));
+    const V vry = _mm256_add_pd(_mm256_sub_pd(_mm256_sub_pd(_mm256_add_pd(vyj, _mm256_mul_pd(wj, rjx)), vyi), _mm256_mul_pd(wi, cx)), _mm256_mul_pd(l11, ly));
+    const V vt = _mm256_add_pd(_mm256_mul_pd(neg(vrx), ny), _mm256_mul_pd(vry, nx));
+    const V fn_spring = _mm256_mul_pd(kn, overlap);
+    const V fn = _mm256_and_pd(fn_spring, gt(fn_spring, zero));
+    V ft = zero, ft_trial = zero, slides = zero;
+    if (friction) {
+      ft_trial = _mm256_sub_pd(ft_old, _mm256_mul_pd(_mm256_mul_pd(kt, vt), dt));
+      const V cap = _mm256_mul_pd(mu, fn);
+      slides = gt(absv(ft_trial), cap);
+      // std::min(std::max(ft, -cap), cap), operand for operand
+      ft = _mm256_min_pd(cap, _mm256_max_pd(neg(cap), ft_trial));
+    }
+    const V fx = _mm256_sub_pd(_mm256_mul_pd(fn, nx), _mm256_mul_pd(ft, ny));
+    const V fy = _mm256_add_pd(_mm256_mul_pd(fn, ny), _mm256_mul_pd(ft, nx));
+    V f0 = _mm256_and_pd(fx, touch), f1 = _mm256_and_pd(fy, touch);
+    V f2 = _mm256_and_pd(neg(_mm256_sub_pd(_mm256_mul_pd(cx, fy), _mm256_mul_pd(cy, fx))), touch);
+    V f3 = _mm256_and_pd(_mm256_sub_pd(_mm256_mul_pd(rjx, fy), _mm256_mul_pd(rjy, fx)), touch);
+    _mm256_storeu_pd(a.fn + e, _mm256_and_pd(fn, touch));
+    _mm256_storeu_pd(a.ft + e, _mm256_and_pd(ft, touch));
+    transpose(f0, f1, f2, f3);
+    _mm256_storeu_pd(a.force + 4 * e, f0);
+    _mm256_storeu_pd(a.force + 4 * e + 4, f1);
+    _mm256_storeu_pd(a.force + 4 * e + 8, f2);
+    _mm256_storeu_pd(a.force + 4 * e + 12, f3);
+    const int touching = _mm256_movemask_pd(touch), sliding = touching & _mm256_movemask_pd(slides);
+    for (int k = 0; k < 4; ++k) {
+      a.touching[e + k] = static_cast<std::uint8_t>(touching >> k & 1);
+      a.sliding[e + k] = static_cast<std::uint8_t>(sliding >> k & 1);
+    }
+    // the chunk's sums, lane by lane in pair order (StressSum::add, the law's account)
+    alignas(32) double t[10][4];
+    _mm256_store_pd(t[0], _mm256_mul_pd(fx, lx));
+    _mm256_store_pd(t[1], _mm256_mul_pd(fx, ly));
+    _mm256_store_pd(t[2], _mm256_mul_pd(fy, lx));
+    _mm256_store_pd(t[3], _mm256_mul_pd(fy, ly));
+    const V nl = _mm256_mul_pd(nx, lx), ml = _mm256_mul_pd(ny, ly);
+    _mm256_store_pd(t[4], _mm256_mul_pd(_mm256_mul_pd(kn, nl), nl));
+    _mm256_store_pd(t[5], _mm256_mul_pd(_mm256_mul_pd(kn, ml), ml));
+    _mm256_store_pd(t[6], fn);
+    if constexpr (kEnergy) {
+      _mm256_store_pd(t[7], _mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(half_kn, overlap), overlap),
+                                          _mm256_mul_pd(_mm256_mul_pd(ft, ft), half_inv_kt)));
+      const V held = absv(ft);
+      const V fr = friction ? _mm256_mul_pd(_mm256_mul_pd(_mm256_max_pd(_mm256_sub_pd(absv(ft_trial), held), zero), held), inv_kt)
+                            : _mm256_mul_pd(_mm256_mul_pd(ft_old, ft_old), half_inv_kt);
+      _mm256_store_pd(t[8], fr);
+      _mm256_store_pd(t[9], _mm256_mul_pd(_mm256_mul_pd(ft_stored, ft_stored), half_inv_kt));
+    }
+    const int released = kEnergy ? ~touching & _mm256_movemask_pd(was_touching) : 0;
+    for (int k = 0; k < 4; ++k) {
+      if (touching >> k & 1) {
+        stress.sxx += t[0][k];
+        stress.sxy += t[1][k];
+        stress.syx += t[2][k];
+        stress.syy += t[3][k];
+        stress.kxx += t[4][k];
+        stress.kyy += t[5][k];
+        stress.sum_fn += t[6][k];
+        if constexpr (kEnergy) {
+          energy.elastic += t[7][k];
+          energy.friction += t[8][k];
+        }
+      } else if (released >> k & 1) {
+        energy.friction += t[9][k];
+      }
+    }
+    stress.n_contacts += std::popcount(static_cast<unsigned>(touching));
+    stress.n_sliding += std::popcount(static_cast<unsigned>(sliding));
+  }
+  return e;
+}
+
+}  // namespace
+
+// the entry points are compiled for the baseline processor: a caller checks avx2_pair_kernel_runs()
+template <bool kEnergy>
+std::size_t avx2_pairs(const PairKernelArgs& a, std::size_t e0, std::size_t e1, StressSum& stress,
+                       ContactEnergy& energy, std::int32_t& deep) {
+  return pairs_avx2<kEnergy>(a, e0, e1, stress, energy, deep);
+}
+template std::size_t avx2_pairs<true>(const PairKernelArgs&, std::size_t, std::size_t, StressSum&, ContactEnergy&, std::int32_t&);
+template std::size_t avx2_pairs<false>(const PairKernelArgs&, std::size_t, std::size_t, StressSum&, ContactEnergy&, std::int32_t&);
+
+}  // namespace ovallab::detail
