@@ -9,7 +9,7 @@
 // OVALLAB_FAST_PATHS=0: time the general paths (four-arc contact for disks, general cell terms)
 // that EngineOptions::fast_paths replaces, to measure what each shortcut saves.
 // OVALLAB_ENERGY_BUDGET=0: without the energy budget's sums (EngineOptions::energy_budget).
-// OVALLAB_VECTOR_PAIRS=0: the scalar pair loop, not the AVX2 kernel (EngineOptions::vector_pairs).
+// OVALLAB_VECTOR_KERNELS=0: the scalar pair loop, not the AVX2 kernel (EngineOptions::vector_kernels).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
       st.threads = threads;
       st.fast_paths = !(std::getenv("OVALLAB_FAST_PATHS") && std::string(std::getenv("OVALLAB_FAST_PATHS")) == "0");
       st.energy_budget = !(std::getenv("OVALLAB_ENERGY_BUDGET") && std::string(std::getenv("OVALLAB_ENERGY_BUDGET")) == "0");
-      st.vector_pairs = !(std::getenv("OVALLAB_VECTOR_PAIRS") && std::string(std::getenv("OVALLAB_VECTOR_PAIRS")) == "0");
+      st.vector_kernels = !(std::getenv("OVALLAB_VECTOR_KERNELS") && std::string(std::getenv("OVALLAB_VECTOR_KERNELS")) == "0");
       Simulation sim = compressing_packing(st);
       start_biaxial_shear(sim, st);
       sim.restore(snap);

@@ -3,6 +3,7 @@ add_library(ovallab_engine STATIC
   src/cell.cpp
   src/contact_pass.cpp
   src/pair_kernel_avx2.cpp
+  src/grain_kernel_avx2.cpp
   src/control.cpp
   src/fabric.cpp
   src/measures.cpp

@@ -7,7 +7,7 @@
 #include "ovallab/engine/error.h"
 
 #include "ovallab/engine/simulation.h"
-#include "pair_kernel.h"
+#include "kernels.h"
 #include "pass_flags.h"
 
 namespace ovallab {
@@ -77,8 +77,8 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
   // zeros, and dropping them changes no bit
   const bool rectangular = fast_paths_ && h01 == 0.0 && h10 == 0.0 && l01 == 0.0 && l10 == 0.0;
   ++(rectangular ? path_counts_.rectangular_passes : path_counts_.general_passes);
-  const bool vector = rectangular && vector_pairs_ && !Law::kRolling && law.dashpot_ratio == 0.0;
-  path_counts_.vector_passes += vector;
+  const bool vector = rectangular && vector_kernels_ && all_ovals_ && !Law::kRolling && law.dashpot_ratio == 0.0;
+  path_counts_.vector_pair_passes += vector;
   detail::PairKernelArgs kernel{};
   if (vector) {
     static_assert(sizeof(GrainHot) == 8 * sizeof(double) && sizeof(PairForce) == 4 * sizeof(double));

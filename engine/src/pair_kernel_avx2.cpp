@@ -4,56 +4,28 @@
 // energy sums are then added lane by lane in pair order, as the scalar loop adds them. A pair
 // whose remembered arcs no longer give its contact (a new contact, a change of arcs: a few
 // per cent) takes the scalar geometry, and the vector law then goes on with it.
-#include <immintrin.h>
-
 #include <bit>
-#include <cstring>
 
-#include "pair_kernel.h"
+#include "avx2.h"
+#include "kernels.h"
 
 namespace ovallab::detail {
 
-bool avx2_pair_kernel_runs() { return __builtin_cpu_supports("avx2"); }
+bool avx2_kernels_run() { return __builtin_cpu_supports("avx2"); }
 
 namespace {
 
-using V = __m256d;
-#define OVALLAB_AVX2 __attribute__((target("avx2"), always_inline)) inline
+using namespace avx2;
 
-// rows a, b, c, d (one per lane) into columns: a = field 0 of the four lanes, ...
-OVALLAB_AVX2 void transpose(V& a, V& b, V& c, V& d) {
-  const V t0 = _mm256_unpacklo_pd(a, b), t1 = _mm256_unpackhi_pd(a, b);
-  const V t2 = _mm256_unpacklo_pd(c, d), t3 = _mm256_unpackhi_pd(c, d);
-  a = _mm256_permute2f128_pd(t0, t2, 0x20);
-  b = _mm256_permute2f128_pd(t1, t3, 0x20);
-  c = _mm256_permute2f128_pd(t0, t2, 0x31);
-  d = _mm256_permute2f128_pd(t1, t3, 0x31);
+// a mask of four lanes as four bytes 0 or 1 (lane k in byte k)
+constexpr std::uint32_t lane_bytes(int m) {
+  return static_cast<std::uint32_t>((m & 1) | (m >> 1 & 1) << 8 | (m >> 2 & 1) << 16 | (m >> 3 & 1) << 24);
 }
-
-// four doubles at p0..p3 + offset, as rows, transposed
-OVALLAB_AVX2 void gather4(const double* p0, const double* p1, const double* p2, const double* p3, V& a, V& b,
-                          V& c, V& d) {
-  a = _mm256_loadu_pd(p0);
-  b = _mm256_loadu_pd(p1);
-  c = _mm256_loadu_pd(p2);
-  d = _mm256_loadu_pd(p3);
-  transpose(a, b, c, d);
-}
-
-OVALLAB_AVX2 V lt(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }
-OVALLAB_AVX2 V le(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_LE_OQ); }
-OVALLAB_AVX2 V gt(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_GT_OQ); }
-OVALLAB_AVX2 V ge(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_GE_OQ); }
-OVALLAB_AVX2 V pick(V no, V yes, V mask) { return _mm256_blendv_pd(no, yes, mask); }
-OVALLAB_AVX2 V neg(V a) { return _mm256_xor_pd(a, _mm256_set1_pd(-0.0)); }
-OVALLAB_AVX2 V absv(V a) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), a); }
-// four bytes as four 64-bit lanes
-OVALLAB_AVX2 __m256i bytes4(const std::uint8_t* p) {
-  std::int32_t w;
-  std::memcpy(&w, p, 4);
-  return _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(w));
-}
-OVALLAB_AVX2 V eq(__m256i a, std::int64_t k) { return _mm256_castsi256_pd(_mm256_cmpeq_epi64(a, _mm256_set1_epi64x(k))); }
+constexpr std::uint32_t kLaneBytes[16] = {lane_bytes(0),  lane_bytes(1),  lane_bytes(2),  lane_bytes(3),
+                                          lane_bytes(4),  lane_bytes(5),  lane_bytes(6),  lane_bytes(7),
+                                          lane_bytes(8),  lane_bytes(9),  lane_bytes(10), lane_bytes(11),
+                                          lane_bytes(12), lane_bytes(13), lane_bytes(14), lane_bytes(15)};
+static_assert(std::endian::native == std::endian::little);
 
 // the unit axis (ux, uy) of arc ia of a grain at orientation c, s, as detail::kept_arc_contact
 // computes it: c * X[ia] - s * Y[ia], s * X[ia] + c * Y[ia] with X = (1, 0, -1, 0), Y = (0, 1, 0, -1)
@@ -102,6 +74,10 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
   const V half_inv_kt = _mm256_set1_pd(a.half_inv_kt), inv_kt = _mm256_set1_pd(a.inv_kt);
   const bool friction = a.law.friction > 0.0;
   const double* hot = a.hot;
+  // the sums go on from the chunk's: sxx, sxy, syx, syy | kxx, kyy, sum fn, elastic energy
+  V sum_a = _mm256_setr_pd(stress.sxx, stress.sxy, stress.syx, stress.syy);
+  V sum_b = _mm256_setr_pd(stress.kxx, stress.kyy, stress.sum_fn, energy.elastic);
+  double friction_sum = energy.friction;
   std::size_t e = e0;
   for (; e + 4 <= e1; e += 4) {
     const int i[4] = {a.pi[e], a.pi[e + 1], a.pi[e + 2], a.pi[e + 3]};
@@ -116,7 +92,7 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
     const V ly = _mm256_mul_pd(h11, _mm256_sub_pd(_mm256_add_pd(syj, ky), syi));
     const __m256i hint = bytes4(a.arcs + e);
     const __m256i ia = _mm256_srli_epi64(hint, 2), ib = _mm256_and_si256(hint, _mm256_set1_epi64x(3));
-    const V hinted = _mm256_xor_pd(eq(hint, kNoArcs), _mm256_castsi256_pd(_mm256_set1_epi64x(-1)));
+    const V hinted = _mm256_xor_pd(eq(hint, kNoArcs), all_ones());
     const ArcsOf A = arcs_of(a.geometry, i, eq(_mm256_and_si256(ia, _mm256_set1_epi64x(1)), 1));
     const ArcsOf B = arcs_of(a.geometry, j, eq(_mm256_and_si256(ib, _mm256_set1_epi64x(1)), 1));
     const V reach = _mm256_add_pd(A.bounding, B.bounding);
@@ -182,7 +158,7 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
     gather4(hot + 8 * i[0] + 4, hot + 8 * i[1] + 4, hot + 8 * i[2] + 4, hot + 8 * i[3] + 4, vxi, vyi, wi, mi);
     gather4(hot + 8 * j[0] + 4, hot + 8 * j[1] + 4, hot + 8 * j[2] + 4, hot + 8 * j[3] + 4, vxj, vyj, wj, mj);
     const V touch = gt(overlap, zero);
-    const V was_touching = _mm256_xor_pd(eq(bytes4(a.touching + e), 0), _mm256_castsi256_pd(_mm256_set1_epi64x(-1)));
+    const V was_touching = _mm256_xor_pd(eq(bytes4(a.touching + e), 0), all_ones());
     const V ft_stored = _mm256_loadu_pd(a.ft + e);
     const V ft_old = _mm256_and_pd(ft_stored, was_touching);
     const V rjx = _mm256_sub_pd(cx, lx), rjy = _mm256_sub_pd(cy, ly);
@@ -212,56 +188,60 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
     _mm256_storeu_pd(a.force + 4 * e + 8, f2);
     _mm256_storeu_pd(a.force + 4 * e + 12, f3);
     const int touching = _mm256_movemask_pd(touch), sliding = touching & _mm256_movemask_pd(slides);
-    for (int k = 0; k < 4; ++k) {
-      a.touching[e + k] = static_cast<std::uint8_t>(touching >> k & 1);
-      a.sliding[e + k] = static_cast<std::uint8_t>(sliding >> k & 1);
-    }
-    // the chunk's sums, lane by lane in pair order (StressSum::add, the law's account)
-    alignas(32) double t[10][4];
-    _mm256_store_pd(t[0], _mm256_mul_pd(fx, lx));
-    _mm256_store_pd(t[1], _mm256_mul_pd(fx, ly));
-    _mm256_store_pd(t[2], _mm256_mul_pd(fy, lx));
-    _mm256_store_pd(t[3], _mm256_mul_pd(fy, ly));
+    std::memcpy(a.touching + e, &kLaneBytes[touching], 4);
+    std::memcpy(a.sliding + e, &kLaneBytes[sliding], 4);
+    // the chunk's sums (StressSum::add, the law's account), in pair order: a lane out of
+    // contact adds +0, which leaves a sum that starts at +0 as it is
+    V p0 = _mm256_and_pd(_mm256_mul_pd(fx, lx), touch), p1 = _mm256_and_pd(_mm256_mul_pd(fx, ly), touch);
+    V p2 = _mm256_and_pd(_mm256_mul_pd(fy, lx), touch), p3 = _mm256_and_pd(_mm256_mul_pd(fy, ly), touch);
     const V nl = _mm256_mul_pd(nx, lx), ml = _mm256_mul_pd(ny, ly);
-    _mm256_store_pd(t[4], _mm256_mul_pd(_mm256_mul_pd(kn, nl), nl));
-    _mm256_store_pd(t[5], _mm256_mul_pd(_mm256_mul_pd(kn, ml), ml));
-    _mm256_store_pd(t[6], fn);
+    V q0 = _mm256_and_pd(_mm256_mul_pd(_mm256_mul_pd(kn, nl), nl), touch);
+    V q1 = _mm256_and_pd(_mm256_mul_pd(_mm256_mul_pd(kn, ml), ml), touch);
+    V q2 = _mm256_and_pd(fn, touch), q3 = zero;
     if constexpr (kEnergy) {
-      _mm256_store_pd(t[7], _mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(half_kn, overlap), overlap),
-                                          _mm256_mul_pd(_mm256_mul_pd(ft, ft), half_inv_kt)));
+      q3 = _mm256_and_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(half_kn, overlap), overlap),
+                                       _mm256_mul_pd(_mm256_mul_pd(ft, ft), half_inv_kt)), touch);
       const V held = absv(ft);
-      const V fr = friction ? _mm256_mul_pd(_mm256_mul_pd(_mm256_max_pd(_mm256_sub_pd(absv(ft_trial), held), zero), held), inv_kt)
-                            : _mm256_mul_pd(_mm256_mul_pd(ft_old, ft_old), half_inv_kt);
-      _mm256_store_pd(t[8], fr);
-      _mm256_store_pd(t[9], _mm256_mul_pd(_mm256_mul_pd(ft_stored, ft_stored), half_inv_kt));
+      const V slip = friction ? _mm256_mul_pd(_mm256_mul_pd(_mm256_max_pd(_mm256_sub_pd(absv(ft_trial), held), zero), held), inv_kt)
+                              : _mm256_mul_pd(_mm256_mul_pd(ft_old, ft_old), half_inv_kt);
+      // a contact that opens releases its spring (LinearSpringSlider::released)
+      const V released = _mm256_andnot_pd(touch, was_touching);
+      const V release = _mm256_and_pd(_mm256_mul_pd(_mm256_mul_pd(ft_stored, ft_stored), half_inv_kt), released);
+      alignas(32) double fr[4];
+      _mm256_store_pd(fr, pick(release, slip, touch));
+      friction_sum += fr[0];
+      friction_sum += fr[1];
+      friction_sum += fr[2];
+      friction_sum += fr[3];
     }
-    const int released = kEnergy ? ~touching & _mm256_movemask_pd(was_touching) : 0;
-    for (int k = 0; k < 4; ++k) {
-      if (touching >> k & 1) {
-        stress.sxx += t[0][k];
-        stress.sxy += t[1][k];
-        stress.syx += t[2][k];
-        stress.syy += t[3][k];
-        stress.kxx += t[4][k];
-        stress.kyy += t[5][k];
-        stress.sum_fn += t[6][k];
-        if constexpr (kEnergy) {
-          energy.elastic += t[7][k];
-          energy.friction += t[8][k];
-        }
-      } else if (released >> k & 1) {
-        energy.friction += t[9][k];
-      }
-    }
+    // lane k's terms as one vector per lane: each vector add is four sums' step, in pair order
+    transpose(p0, p1, p2, p3);
+    transpose(q0, q1, q2, q3);
+    sum_a = _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(_mm256_add_pd(sum_a, p0), p1), p2), p3);
+    sum_b = _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(_mm256_add_pd(sum_b, q0), q1), q2), q3);
     stress.n_contacts += std::popcount(static_cast<unsigned>(touching));
     stress.n_sliding += std::popcount(static_cast<unsigned>(sliding));
+  }
+  alignas(32) double sa[4], sb[4];
+  _mm256_store_pd(sa, sum_a);
+  _mm256_store_pd(sb, sum_b);
+  stress.sxx = sa[0];
+  stress.sxy = sa[1];
+  stress.syx = sa[2];
+  stress.syy = sa[3];
+  stress.kxx = sb[0];
+  stress.kyy = sb[1];
+  stress.sum_fn = sb[2];
+  if constexpr (kEnergy) {
+    energy.elastic = sb[3];
+    energy.friction = friction_sum;
   }
   return e;
 }
 
 }  // namespace
 
-// the entry points are compiled for the baseline processor: a caller checks avx2_pair_kernel_runs()
+// the entry points are compiled for the baseline processor: a caller checks avx2_kernels_run()
 template <bool kEnergy>
 std::size_t avx2_pairs(const PairKernelArgs& a, std::size_t e0, std::size_t e1, StressSum& stress,
                        ContactEnergy& energy, std::int32_t& deep) {

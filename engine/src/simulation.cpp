@@ -1,5 +1,5 @@
 #include "ovallab/engine/simulation.h"
-#include "pair_kernel.h"
+#include "kernels.h"
 #include "pass_flags.h"
 
 #include <algorithm>
@@ -54,7 +54,7 @@ CriticalStep critical_time_step(const ParticleTable& particles, const Material& 
   return critical_step_of(particles, static_cast<const LinearSpringSlider&>(l.law));
 }
 
-bool vector_pair_kernel_runs() { return detail::avx2_pair_kernel_runs(); }
+bool vector_kernels_run() { return detail::avx2_kernels_run(); }
 
 Simulation::Simulation(ParticleTable particles, ParticleState state, const PeriodicCell& cell,
                        const Material& material, const EngineOptions& options)
@@ -70,9 +70,9 @@ Simulation::Simulation(ParticleTable particles, ParticleState state, const Perio
   energy_budget_ = options.energy_budget;
   if (!fast_paths_)  // a disk as a four-arc oval whose end arc is the whole circle
     for (auto& g : particles_.geometry) g.kind = ShapeKind::Oval;
-  vector_pairs_ = options.vector_pairs && fast_paths_ && vector_pair_kernel_runs() &&
-                  std::all_of(particles_.geometry.begin(), particles_.geometry.end(),
-                              [](const GrainGeometry& g) { return g.kind == ShapeKind::Oval; });
+  vector_kernels_ = options.vector_kernels && fast_paths_ && vector_kernels_run();
+  all_ovals_ = std::all_of(particles_.geometry.begin(), particles_.geometry.end(),
+                           [](const GrainGeometry& g) { return g.kind == ShapeKind::Oval; });
   law_ = contact_law_of(material_);
   pairs_.rolling = law_.kind == ContactLawKind::RollingResistance;
   set_damping(material_.damping, material_.damping_coefficient);
@@ -295,6 +295,12 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
   const double h00 = H_new_inv(0, 0), h01 = H_new_inv(0, 1), h10 = H_new_inv(1, 0), h11 = H_new_inv(1, 1);
   const bool rectangular = fast_paths_ && h01 == 0.0 && h10 == 0.0;  // no bit changes without its zeros
   ++(rectangular ? path_counts_.rectangular_passes : path_counts_.general_passes);
+  // four grains at a time (grain_kernel_avx2.cpp), the same bits
+  const bool vector = rectangular && vector_kernels_ && c_half == 0.0;
+  path_counts_.vector_grain_passes += vector;
+  const detail::GrainKernelArgs kernel{sx, sy, theta, cos_t, sin_t, vx_of, vy_of, w_of, fx_of, fy_of, tq_of,
+                                       disp_x, disp_y, reinterpret_cast<double*>(hot), inv_mass, inv_inertia,
+                                       mass, runaway2, h00, h11, dt, alpha};
   const auto chunk = [&](auto rectangular_cell, auto energy_budget, std::size_t c) {
     constexpr bool kRect = decltype(rectangular_cell)::value;
     constexpr bool kEnergy = decltype(energy_budget)::value;  // the damping's energy, when asked for
@@ -302,7 +308,15 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
     // blow-up watch, per chunk: a NaN or an infinity anywhere makes the sum non-finite
     double all = 0.0, jump = -1.0;
     const std::size_t p1 = std::min(n, (c + 1) * kChunk);
-    for (std::size_t p = c * kChunk; p < p1; ++p) {
+    std::size_t p_start = c * kChunk;
+    if constexpr (kRect) {
+      if (vector) {
+        bool suspect = false;
+        p_start = detail::avx2_grains<kEnergy>(kernel, p_start, p1, worst, damped, suspect);
+        if (suspect) jump = 1.0;  // the search below decides
+      }
+    }
+    for (std::size_t p = p_start; p < p1; ++p) {
       // the net force of the current positions
       double fx = fx_of[p], fy = fy_of[p], tq = tq_of[p];
       double vx = vx_of[p], vy = vy_of[p], w = w_of[p];

@@ -11,12 +11,12 @@
 namespace ovallab {
 namespace {
 
-Simulation copy_of(const Simulation& sim, bool fast_paths, bool vector_pairs = true, bool energy_budget = true,
+Simulation copy_of(const Simulation& sim, bool fast_paths, bool vector_kernels = true, bool energy_budget = true,
                    double friction = 0.5) {
   EngineOptions o;
   o.dt_s = sim.dt();
   o.fast_paths = fast_paths;
-  o.vector_pairs = vector_pairs;
+  o.vector_kernels = vector_kernels;
   o.energy_budget = energy_budget;
   Simulation s(sim.particles(), sim.state(), sim.cell(), sim.material(), o);
   PackingSpec spec;
@@ -72,36 +72,53 @@ TEST(FastPaths, RectangularCellShortcutKeepsEveryBit) {
   expect_same_bits(fast, general);
 }
 
-// The AVX2 pair kernel does each lane's operations in the scalar loop's order and adds the
-// chunk's sums in pair order: the same bits, sheared (sliding, contacts opening and closing,
-// new contacts searched) and frictionless, with the energy budget and without.
-TEST(FastPaths, VectorPairKernelKeepsEveryBit) {
-  if (!vector_pair_kernel_runs()) {
-    GTEST_SKIP() << "this processor has no AVX2: only the scalar pair loop runs";
+// The AVX2 kernels (the pair pass, the grain pass) do each lane's operations in the scalar
+// loops' order and add the chunks' sums in pair and grain order: the same bits, sheared
+// (sliding, contacts opening and closing, new contacts searched) and frictionless, with the
+// energy budget and without, and with grains spun fast enough to take sincos.
+TEST(FastPaths, VectorKernelsKeepEveryBit) {
+  if (!vector_kernels_run()) {
+    GTEST_SKIP() << "this processor has no AVX2: only the scalar loops run";
   }
   const Simulation packed = test::dense_packing(12, 24, 1.43, 1e5);
+  const auto touching = [](const Simulation& s) {
+    std::size_t n = 0;
+    for (std::size_t e = 0; e < s.pairs().size(); ++e) n += s.pairs().fn[e] > 0.0;
+    return n;
+  };
   for (const bool budget : {true, false}) {
     for (const double friction : {0.5, 0.0}) {
       SCOPED_TRACE(::testing::Message() << "energy budget " << budget << ", friction " << friction);
       Simulation vec = copy_of(packed, true, true, budget, friction), scalar = copy_of(packed, true, false, budget, friction);
-      const auto opened = [](const Simulation& s) {
-        std::size_t n = 0;
-        for (std::size_t e = 0; e < s.pairs().size(); ++e) n += s.pairs().fn[e] > 0.0;
-        return n;
-      };
-      const std::size_t touching_before = opened(vec);
+      const std::size_t touching_before = touching(vec);
       vec.run(2000);
       scalar.run(2000);
       ASSERT_GT(vec.stress().n_contacts, 300);
       if (friction > 0) {
         ASSERT_GT(vec.stress().n_sliding, 0) << "friction is exercised";
       }
-      EXPECT_NE(opened(vec), touching_before) << "contacts open and close";
-      EXPECT_GT(vec.path_counts().vector_passes, 2000) << "every contact pass by the kernel";
-      EXPECT_EQ(scalar.path_counts().vector_passes, 0);
+      EXPECT_NE(touching(vec), touching_before) << "contacts open and close";
+      EXPECT_GT(vec.path_counts().vector_pair_passes, 2000) << "every contact pass by the kernel";
+      EXPECT_EQ(vec.path_counts().vector_grain_passes, 2000) << "every grain pass by the kernel";
+      EXPECT_EQ(scalar.path_counts().vector_pair_passes + scalar.path_counts().vector_grain_passes, 0);
+      if (budget) {
+        ASSERT_GT(vec.energy().local_damping_J, 0.0) << "the local damping is exercised";
+      }
+      EXPECT_EQ(vec.energy().local_damping_J, scalar.energy().local_damping_J);
       expect_same_bits(vec, scalar);
     }
   }
+  // a few grains turning by more than 1e-3 rad a step: the turn's sincos, lane by lane
+  Simulation vec = copy_of(packed, true, true), scalar = copy_of(packed, true, false);
+  for (Simulation* s : {&vec, &scalar}) {
+    s->edit_state([&](ParticleState& st) {
+      for (std::size_t p = 5; p < st.size(); p += 37) st.omega[p] = 3e-3 / s->dt();
+    });
+  }
+  vec.run(20);
+  scalar.run(20);
+  expect_same_bits(vec, scalar);
+  EXPECT_EQ(vec.energy().local_damping_J, scalar.energy().local_damping_J);
 }
 
 TEST(FastPaths, DiskContactIsTheFourArcContactOfACircle) {

@@ -16,7 +16,7 @@ struct PackingSpec {
   int threads = 2;
   bool fast_paths = true;              // EngineOptions::fast_paths
   bool energy_budget = true;           // EngineOptions::energy_budget
-  bool vector_pairs = true;            // EngineOptions::vector_pairs
+  bool vector_kernels = true;            // EngineOptions::vector_kernels
 };
 
 // The grid sample under the isotropic servo, not yet stepped.

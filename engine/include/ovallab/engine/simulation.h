@@ -50,9 +50,10 @@ struct EngineOptions {
   // about 8 % of a step (docs/speed.md). Off: the trajectory has the same bits, the budget holds
   // only the boundary work and the kinetic energy
   bool energy_budget = true;
-  // the linear law's pair pass four pairs at a time where the processor has AVX2 and every
-  // grain is an oval: the same bits as the scalar loop (a test); off for the side-by-side bench
-  bool vector_pairs = true;
+  // the AVX2 kernels where the processor has AVX2: the pair pass of the linear law (ovals), the
+  // grain pass (no global damping), four at a time with the scalar loops' bits (a test); off:
+  // the scalar loops alone (the side-by-side bench)
+  bool vector_kernels = true;
 };
 
 // Critical time step of the leapfrog: min over grains of sqrt(m / k) (translation) and
@@ -65,8 +66,8 @@ struct CriticalStep {
 };
 CriticalStep critical_time_step(const ParticleTable& particles, const Material& material);
 
-// the processor runs the AVX2 pair kernel (EngineOptions::vector_pairs)
-bool vector_pair_kernel_runs();
+// the processor runs the AVX2 kernels (EngineOptions::vector_kernels)
+bool vector_kernels_run();
 
 // Accumulated natural strains of the cell, sum of dL/L, compression positive.
 struct CellStrains {
@@ -136,7 +137,8 @@ class Simulation {
   // assert that the general one really ran); not part of the state
   struct PathCounts {
     std::int64_t rectangular_passes = 0, general_passes = 0;
-    std::int64_t vector_passes = 0;  // of the rectangular ones, by the AVX2 kernel
+    // of the rectangular ones, by the AVX2 kernels: contact passes, grain passes
+    std::int64_t vector_pair_passes = 0, vector_grain_passes = 0;
   };
   const PathCounts& path_counts() const { return path_counts_; }
   ThreadPool::Stats pool_stats() const { return pool_->stats(); }
@@ -246,7 +248,8 @@ class Simulation {
   Eigen::Matrix2d H_build_ = Eigen::Matrix2d::Identity();
   bool need_build_ = true;
   bool fast_paths_ = true;  // EngineOptions::fast_paths
-  bool vector_pairs_ = false;  // EngineOptions::vector_pairs, where it applies
+  bool vector_kernels_ = false;  // EngineOptions::vector_kernels, and the processor runs them
+  bool all_ovals_ = false;       // the pair kernel's shape
   bool energy_budget_ = true;  // EngineOptions::energy_budget
   PathCounts path_counts_;
   bool evaluated_ = false;  // contacts, forces and stress are those of the current positions

@@ -1,7 +1,8 @@
-// The pair pass's kernels: the scalar geometry of one pair (contact_pass.cpp and the vector
-// kernel's fallback) and the AVX2 kernel of the linear law (pair_kernel_avx2.cpp), which
-// computes four pairs at once with the scalar code's operations in its order, lane by lane,
-// so that both give the same bits.
+// The kernels of a step: the scalar geometry of one pair (contact_pass.cpp and the vector
+// kernel's fallback), the AVX2 kernel of the linear law's pair pass (pair_kernel_avx2.cpp)
+// and of the grain pass (grain_kernel_avx2.cpp). A kernel computes four pairs or grains at
+// once with the scalar loop's operations in its order, lane by lane, and adds the chunk's
+// sums in the scalar loop's order, so that both give the same bits.
 #pragma once
 
 #include <cstddef>
@@ -47,12 +48,31 @@ struct PairKernelArgs {
 };
 
 // the processor runs AVX2 (the kernel is compiled for it alone and called only then)
-bool avx2_pair_kernel_runs();
+bool avx2_kernels_run();
 
 // Pairs [e0, e1) of a chunk, four at a time, in a rectangular cell, ovals only; adds to the
 // chunk's sums in pair order. Returns the first pair it left (fewer than four remain).
 template <bool kEnergy>
 std::size_t avx2_pairs(const PairKernelArgs& a, std::size_t e0, std::size_t e1, StressSum& stress,
                        ContactEnergy& energy, std::int32_t& deep);
+
+// What the grain pass's kernel reads and writes (Simulation::integrate)
+struct GrainKernelArgs {
+  double *sx, *sy, *theta, *cos_t, *sin_t, *vx, *vy, *w;
+  const double *fx, *fy, *tq;
+  double *disp_x, *disp_y;
+  double* hot;  // 8 per grain, as PairKernelArgs::hot
+  const double *inv_mass, *inv_inertia, *mass, *runaway2;
+  double h00, h11;  // a rectangular cell's H^-1
+  double dt, alpha;  // alpha: the local damping (0: none); no global damping
+};
+
+// Grains [p0, p1) of a chunk, four at a time: local damping, kick, drift, turn and watch, as
+// Simulation::integrate's loop. worst and damped go on as the loop's; suspect is set when a
+// lane may have blown up (the loop's search of the chunk then decides). Returns the first
+// grain it left (fewer than four remain).
+template <bool kEnergy>
+std::size_t avx2_grains(const GrainKernelArgs& a, std::size_t p0, std::size_t p1, double& worst, double& damped,
+                        bool& suspect);
 
 }  // namespace ovallab::detail
