@@ -16,14 +16,18 @@ rounds=${1:-5} steps=${2:-2000}
 bench=build/bench/engine_bench
 command -v lmp >/dev/null || { echo "LAMMPS is missing: apt-get install -y lammps" >&2; exit 2; }
 [ -x "$bench" ] || { echo "$bench is missing: cmake --build build --target engine_bench" >&2; exit 2; }
-work=${TMPDIR:-/tmp}/ovallab_lammps_compare
+# each binary keeps its prepared states in its own directory: checkpoint formats differ
+# between versions (preparing is deterministic, so every binary times the same state)
+cache_of() { echo "${TMPDIR:-/tmp}/ovallab_lammps_compare/$(md5sum "$1" | cut -c1-12)"; }
+work=$(cache_of "$bench")
 mkdir -p "$work"
 "$bench" 10 1 1 "$work/disks" "$work/disks.data" >/dev/null   # prepares the packing once
 "$bench" 10 1 1.43 "$work/ovals" >/dev/null
 old=${OLD:-}
 if [ -n "$old" ]; then
   [ -x "$old" ] || { echo "OLD=$old is not an engine_bench" >&2; exit 2; }
-  mkdir -p "$work/old"   # its own caches: the checkpoint format may differ
+  mkdir -p "$(cache_of "$old")"
+  ln -sfn "$(cache_of "$old")" "$work/old"
   "$old" 10 1 1 "$work/old/disks" >/dev/null
   "$old" 10 1 1.43 "$work/old/ovals" >/dev/null
 fi
