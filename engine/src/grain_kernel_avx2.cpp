@@ -27,12 +27,12 @@ OVALLAB_AVX2 V damp_local(V f, V v, V alpha) {
 
 OVALLAB_AVX2 V finite(V x) { return _mm256_cmp_pd(_mm256_sub_pd(x, x), _mm256_setzero_pd(), _CMP_EQ_OQ); }
 
-template <bool kEnergy>
+template <bool kRect, bool kEnergy>
 __attribute__((target("avx2"))) std::size_t grains_avx2(const GrainKernelArgs& a, std::size_t p0, std::size_t p1,
                                                         double& worst_out, double& damped, bool& suspect) {
   const V one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5), three_halves = _mm256_set1_pd(1.5);
   const V dt = _mm256_set1_pd(a.dt), half_dt = _mm256_set1_pd(0.5 * a.dt), alpha = _mm256_set1_pd(a.alpha);
-  const V h00 = _mm256_set1_pd(a.h00), h11 = _mm256_set1_pd(a.h11);
+  const V h00 = _mm256_set1_pd(a.h00), h01 = _mm256_set1_pd(a.h01), h10 = _mm256_set1_pd(a.h10), h11 = _mm256_set1_pd(a.h11);
   const V small = _mm256_set1_pd(1e-3);
   const V c24 = _mm256_set1_pd(1.0 / 24.0), c6 = _mm256_set1_pd(1.0 / 6.0), c120 = _mm256_set1_pd(1.0 / 120.0);
   const bool damp = a.alpha > 0.0;
@@ -70,8 +70,8 @@ __attribute__((target("avx2"))) std::size_t grains_avx2(const GrainKernelArgs& a
     _mm256_storeu_pd(a.w + p, w);
     // drift and turn
     const V dx = _mm256_mul_pd(vx, dt), dy = _mm256_mul_pd(vy, dt);
-    const V x = _mm256_add_pd(_mm256_loadu_pd(a.sx + p), _mm256_mul_pd(h00, dx));
-    const V y = _mm256_add_pd(_mm256_loadu_pd(a.sy + p), _mm256_mul_pd(h11, dy));
+    const V x = _mm256_add_pd(_mm256_loadu_pd(a.sx + p), kRect ? _mm256_mul_pd(h00, dx) : _mm256_add_pd(_mm256_mul_pd(h00, dx), _mm256_mul_pd(h01, dy)));
+    const V y = _mm256_add_pd(_mm256_loadu_pd(a.sy + p), kRect ? _mm256_mul_pd(h11, dy) : _mm256_add_pd(_mm256_mul_pd(h10, dx), _mm256_mul_pd(h11, dy)));
     _mm256_storeu_pd(a.sx + p, x);
     _mm256_storeu_pd(a.sy + p, y);
     const V angle = _mm256_mul_pd(w, dt);
@@ -130,12 +130,17 @@ __attribute__((target("avx2"))) std::size_t grains_avx2(const GrainKernelArgs& a
 
 }  // namespace
 
-template <bool kEnergy>
+template <bool kRect, bool kEnergy>
 std::size_t avx2_grains(const GrainKernelArgs& a, std::size_t p0, std::size_t p1, double& worst, double& damped,
                         bool& suspect) {
-  return grains_avx2<kEnergy>(a, p0, p1, worst, damped, suspect);
+  return grains_avx2<kRect, kEnergy>(a, p0, p1, worst, damped, suspect);
 }
-template std::size_t avx2_grains<true>(const GrainKernelArgs&, std::size_t, std::size_t, double&, double&, bool&);
-template std::size_t avx2_grains<false>(const GrainKernelArgs&, std::size_t, std::size_t, double&, double&, bool&);
+#define OVALLAB_GRAINS(R, E) \
+  template std::size_t avx2_grains<R, E>(const GrainKernelArgs&, std::size_t, std::size_t, double&, double&, bool&);
+OVALLAB_GRAINS(true, true)
+OVALLAB_GRAINS(true, false)
+OVALLAB_GRAINS(false, true)
+OVALLAB_GRAINS(false, false)
+#undef OVALLAB_GRAINS
 
 }  // namespace ovallab::detail

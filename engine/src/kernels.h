@@ -42,7 +42,7 @@ struct PairKernelArgs {
   double* force;             // 4 per pair: fx, fy on j, torques on i and j
   const double* hot;         // 8 per grain: sx, sy, cos, sin, vx, vy, omega, mass
   const GrainGeometry* geometry;
-  double h00, h11, l00, l11;  // a rectangular cell's H and L
+  double h00, h01, h10, h11, l00, l01, l10, l11;  // the cell's H and L
   LinearSpringSlider law;     // without a dashpot
   double dt, half_inv_kt, inv_kt;
 };
@@ -50,9 +50,10 @@ struct PairKernelArgs {
 // the processor runs AVX2 (the kernel is compiled for it alone and called only then)
 bool avx2_kernels_run();
 
-// Pairs [e0, e1) of a chunk, four at a time, in a rectangular cell, ovals only; adds to the
-// chunk's sums in pair order. Returns the first pair it left (fewer than four remain).
-template <bool kEnergy>
+// Pairs [e0, e1) of a chunk, four at a time, ovals only; adds to the chunk's sums in pair
+// order. kRect: the terms in H's and L's off-diagonal entries dropped (zeros), as the scalar
+// loop drops them. Returns the first pair it left (fewer than four remain).
+template <bool kRect, bool kEnergy>
 std::size_t avx2_pairs(const PairKernelArgs& a, std::size_t e0, std::size_t e1, StressSum& stress,
                        ContactEnergy& energy, std::int32_t& deep);
 
@@ -63,15 +64,16 @@ struct GrainKernelArgs {
   double *disp_x, *disp_y;
   double* hot;  // 8 per grain, as PairKernelArgs::hot
   const double *inv_mass, *inv_inertia, *mass, *runaway2;
-  double h00, h11;  // a rectangular cell's H^-1
+  double h00, h01, h10, h11;  // the deformed cell's H^-1
   double dt, alpha;  // alpha: the local damping (0: none); no global damping
 };
 
-// Grains [p0, p1) of a chunk, four at a time: local damping, kick, drift, turn and watch, as
+// Grains [p0, p1) of a chunk, four at a time (kRect as for avx2_pairs): local damping, kick,
+// drift, turn and watch, as
 // Simulation::integrate's loop. worst and damped go on as the loop's; suspect is set when a
 // lane may have blown up (the loop's search of the chunk then decides). Returns the first
 // grain it left (fewer than four remain).
-template <bool kEnergy>
+template <bool kRect, bool kEnergy>
 std::size_t avx2_grains(const GrainKernelArgs& a, std::size_t p0, std::size_t p1, double& worst, double& damped,
                         bool& suspect);
 

@@ -1,4 +1,5 @@
-// The pair pass of the linear law, four pairs at a time in AVX2 registers. Each lane does the
+// The pair pass of the linear law, four pairs at a time in AVX2 registers (a rectangular cell
+// with H's and L's off-diagonal terms dropped, as the scalar loop drops them, or a general one). Each lane does the
 // scalar loop's operations in its order (no fused multiply-add: the target is avx2 alone), so
 // every force, torque and stored value has the scalar code's bits; the chunk's stress and
 // energy sums are then added lane by lane in pair order, as the scalar loop adds them. A pair
@@ -61,13 +62,13 @@ OVALLAB_AVX2 V in_range(V ch, V du, V D2) {
   return _mm256_or_pd(wide, cone);
 }
 
-template <bool kEnergy>
+template <bool kRect, bool kEnergy>
 __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, std::size_t e0, std::size_t e1,
                                                        StressSum& stress, ContactEnergy& energy,
                                                        std::int32_t& deep) {
   const V zero = _mm256_setzero_pd(), half = _mm256_set1_pd(0.5), minus_one = _mm256_set1_pd(-1.0);
-  const V h00 = _mm256_set1_pd(a.h00), h11 = _mm256_set1_pd(a.h11);
-  const V l00 = _mm256_set1_pd(a.l00), l11 = _mm256_set1_pd(a.l11);
+  const V h00 = _mm256_set1_pd(a.h00), h01 = _mm256_set1_pd(a.h01), h10 = _mm256_set1_pd(a.h10), h11 = _mm256_set1_pd(a.h11);
+  const V l00 = _mm256_set1_pd(a.l00), l01 = _mm256_set1_pd(a.l01), l10 = _mm256_set1_pd(a.l10), l11 = _mm256_set1_pd(a.l11);
   const double kn_s = a.law.kn;
   const V kn = _mm256_set1_pd(kn_s), half_kn = _mm256_set1_pd(0.5 * kn_s), kt = _mm256_set1_pd(a.law.kt);
   const V mu = _mm256_set1_pd(a.law.friction), dt = _mm256_set1_pd(a.dt);
@@ -88,8 +89,9 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
     // the geometry: the branch vector, the reach test, then the remembered arcs (kept_arc_contact)
     const V kx = _mm256_cvtepi32_pd(_mm_loadu_si128(reinterpret_cast<const __m128i*>(a.pkx + e)));
     const V ky = _mm256_cvtepi32_pd(_mm_loadu_si128(reinterpret_cast<const __m128i*>(a.pky + e)));
-    const V lx = _mm256_mul_pd(h00, _mm256_sub_pd(_mm256_add_pd(sxj, kx), sxi));
-    const V ly = _mm256_mul_pd(h11, _mm256_sub_pd(_mm256_add_pd(syj, ky), syi));
+    const V dsx = _mm256_sub_pd(_mm256_add_pd(sxj, kx), sxi), dsy = _mm256_sub_pd(_mm256_add_pd(syj, ky), syi);
+    const V lx = kRect ? _mm256_mul_pd(h00, dsx) : _mm256_add_pd(_mm256_mul_pd(h00, dsx), _mm256_mul_pd(h01, dsy));
+    const V ly = kRect ? _mm256_mul_pd(h11, dsy) : _mm256_add_pd(_mm256_mul_pd(h10, dsx), _mm256_mul_pd(h11, dsy));
     const __m256i hint = bytes4(a.arcs + e);
     const __m256i ia = _mm256_srli_epi64(hint, 2), ib = _mm256_and_si256(hint, _mm256_set1_epi64x(3));
     const V hinted = _mm256_xor_pd(eq(hint, kNoArcs), all_ones());
@@ -132,9 +134,9 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
         const double* hi = hot + 8 * i[k];
         const double* hj = hot + 8 * j[k];
         double plx, ply;
-        const ContactGeometry g = pair_geometry<true>(hi[0], hi[1], hi[2], hi[3], hj[0], hj[1], hj[2], hj[3],
+        const ContactGeometry g = pair_geometry<kRect>(hi[0], hi[1], hi[2], hi[3], hj[0], hj[1], hj[2], hj[3],
                                                       a.geometry[i[k]], a.geometry[j[k]], a.pkx[e + k], a.pky[e + k],
-                                                      a.h00, 0.0, 0.0, a.h11, &a.arcs[e + k], plx, ply);
+                                                      a.h00, a.h01, a.h10, a.h11, &a.arcs[e + k], plx, ply);
         a.overlap[e + k] = g.overlap;
         a.nx[e + k] = g.nx;
         a.ny[e + k] = g.ny;
@@ -162,8 +164,8 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
     const V ft_stored = _mm256_loadu_pd(a.ft + e);
     const V ft_old = _mm256_and_pd(ft_stored, was_touching);
     const V rjx = _mm256_sub_pd(cx, lx), rjy = _mm256_sub_pd(cy, ly);
-    const V vrx = _mm256_add_pd(_mm256_add_pd(_mm256_sub_pd(_mm256_sub_pd(vxj, _mm256_mul_pd(wj, rjy)), vxi), _mm256_mul_pd(wi, cy)), _mm256_mul_pd(l00, lx));
-    const V vry = _mm256_add_pd(_mm256_sub_pd(_mm256_sub_pd(_mm256_add_pd(vyj, _mm256_mul_pd(wj, rjx)), vyi), _mm256_mul_pd(wi, cx)), _mm256_mul_pd(l11, ly));
+    const V vrx = _mm256_add_pd(_mm256_add_pd(_mm256_sub_pd(_mm256_sub_pd(vxj, _mm256_mul_pd(wj, rjy)), vxi), _mm256_mul_pd(wi, cy)), kRect ? _mm256_mul_pd(l00, lx) : _mm256_add_pd(_mm256_mul_pd(l00, lx), _mm256_mul_pd(l01, ly)));
+    const V vry = _mm256_add_pd(_mm256_sub_pd(_mm256_sub_pd(_mm256_add_pd(vyj, _mm256_mul_pd(wj, rjx)), vyi), _mm256_mul_pd(wi, cx)), kRect ? _mm256_mul_pd(l11, ly) : _mm256_add_pd(_mm256_mul_pd(l10, lx), _mm256_mul_pd(l11, ly)));
     const V vt = _mm256_add_pd(_mm256_mul_pd(neg(vrx), ny), _mm256_mul_pd(vry, nx));
     const V fn_spring = _mm256_mul_pd(kn, overlap);
     const V fn = _mm256_and_pd(fn_spring, gt(fn_spring, zero));
@@ -242,12 +244,17 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
 }  // namespace
 
 // the entry points are compiled for the baseline processor: a caller checks avx2_kernels_run()
-template <bool kEnergy>
+template <bool kRect, bool kEnergy>
 std::size_t avx2_pairs(const PairKernelArgs& a, std::size_t e0, std::size_t e1, StressSum& stress,
                        ContactEnergy& energy, std::int32_t& deep) {
-  return pairs_avx2<kEnergy>(a, e0, e1, stress, energy, deep);
+  return pairs_avx2<kRect, kEnergy>(a, e0, e1, stress, energy, deep);
 }
-template std::size_t avx2_pairs<true>(const PairKernelArgs&, std::size_t, std::size_t, StressSum&, ContactEnergy&, std::int32_t&);
-template std::size_t avx2_pairs<false>(const PairKernelArgs&, std::size_t, std::size_t, StressSum&, ContactEnergy&, std::int32_t&);
+#define OVALLAB_PAIRS(R, E) \
+  template std::size_t avx2_pairs<R, E>(const PairKernelArgs&, std::size_t, std::size_t, StressSum&, ContactEnergy&, std::int32_t&);
+OVALLAB_PAIRS(true, true)
+OVALLAB_PAIRS(true, false)
+OVALLAB_PAIRS(false, true)
+OVALLAB_PAIRS(false, false)
+#undef OVALLAB_PAIRS
 
 }  // namespace ovallab::detail

@@ -296,11 +296,11 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
   const bool rectangular = fast_paths_ && h01 == 0.0 && h10 == 0.0;  // no bit changes without its zeros
   ++(rectangular ? path_counts_.rectangular_passes : path_counts_.general_passes);
   // four grains at a time (grain_kernel_avx2.cpp), the same bits
-  const bool vector = rectangular && vector_kernels_ && c_half == 0.0;
+  const bool vector = vector_kernels_ && c_half == 0.0;
   path_counts_.vector_grain_passes += vector;
   const detail::GrainKernelArgs kernel{sx, sy, theta, cos_t, sin_t, vx_of, vy_of, w_of, fx_of, fy_of, tq_of,
                                        disp_x, disp_y, reinterpret_cast<double*>(hot), inv_mass, inv_inertia,
-                                       mass, runaway2, h00, h11, dt, alpha};
+                                       mass, runaway2, h00, h01, h10, h11, dt, alpha};
   const auto chunk = [&](auto rectangular_cell, auto energy_budget, std::size_t c) {
     constexpr bool kRect = decltype(rectangular_cell)::value;
     constexpr bool kEnergy = decltype(energy_budget)::value;  // the damping's energy, when asked for
@@ -309,12 +309,10 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
     double all = 0.0, jump = -1.0;
     const std::size_t p1 = std::min(n, (c + 1) * kChunk);
     std::size_t p_start = c * kChunk;
-    if constexpr (kRect) {
-      if (vector) {
-        bool suspect = false;
-        p_start = detail::avx2_grains<kEnergy>(kernel, p_start, p1, worst, damped, suspect);
-        if (suspect) jump = 1.0;  // the search below decides
-      }
+    if (vector) {
+      bool suspect = false;
+      p_start = detail::avx2_grains<kRect, kEnergy>(kernel, p_start, p1, worst, damped, suspect);
+      if (suspect) jump = 1.0;  // the search below decides
     }
     for (std::size_t p = p_start; p < p1; ++p) {
       // the net force of the current positions

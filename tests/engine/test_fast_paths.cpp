@@ -108,6 +108,24 @@ TEST(FastPaths, VectorKernelsKeepEveryBit) {
       expect_same_bits(vec, scalar);
     }
   }
+  {
+    // simple shear: a cell that is no longer rectangular takes the kernels' general terms
+    SCOPED_TRACE("simple shear");
+    Simulation vec = copy_of(packed, true, true), scalar = copy_of(packed, true, false);
+    for (Simulation* s : {&vec, &scalar}) {
+      BoundaryControl c;
+      c.x = AxisControl::strain(0.0);
+      c.y = AxisControl::strain(0.0);
+      c.shear_increment = 2e-6;
+      s->set_control(c);
+    }
+    vec.run(2000);
+    scalar.run(2000);
+    ASSERT_GT(vec.cell().H(0, 1), 0.0) << "the cell is sheared";
+    EXPECT_GT(vec.path_counts().general_passes, 2000);
+    EXPECT_EQ(vec.path_counts().vector_grain_passes, 2000);
+    expect_same_bits(vec, scalar);
+  }
   // a few grains turning by more than 1e-3 rad a step: the turn's sincos, lane by lane
   Simulation vec = copy_of(packed, true, true), scalar = copy_of(packed, true, false);
   for (Simulation* s : {&vec, &scalar}) {

@@ -137,7 +137,7 @@ class Simulation {
   // assert that the general one really ran); not part of the state
   struct PathCounts {
     std::int64_t rectangular_passes = 0, general_passes = 0;
-    // of the rectangular ones, by the AVX2 kernels: contact passes, grain passes
+    // by the AVX2 kernels: contact passes, grain passes
     std::int64_t vector_pair_passes = 0, vector_grain_passes = 0;
   };
   const PathCounts& path_counts() const { return path_counts_; }
