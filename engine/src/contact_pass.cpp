@@ -77,14 +77,14 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
   // zeros, and dropping them changes no bit
   const bool rectangular = fast_paths_ && h01 == 0.0 && h10 == 0.0 && l01 == 0.0 && l10 == 0.0;
   ++(rectangular ? path_counts_.rectangular_passes : path_counts_.general_passes);
-  const bool vector = vector_kernels_ && all_ovals_ && !Law::kRolling && law.dashpot_ratio == 0.0;
+  const bool vector = vector_kernels_ && (all_ovals_ || all_disks_) && !Law::kRolling && law.dashpot_ratio == 0.0;
   path_counts_.vector_pair_passes += vector;
   detail::PairKernelArgs kernel{};
   if (vector) {
     static_assert(sizeof(GrainHot) == 8 * sizeof(double) && sizeof(PairForce) == 4 * sizeof(double));
     kernel = {pi, pj, pkx, pky, arcs, touching, sliding, ft_of, fn_of, overlap_of, nx_of, ny_of, cx_of, cy_of,
               lx_of, ly_of, reinterpret_cast<double*>(force_of), reinterpret_cast<const double*>(hot), geometry,
-              h00, h01, h10, h11, l00, l01, l10, l11, law, dt, half_inv_kt, inv_kt};
+              h00, h01, h10, h11, l00, l01, l10, l11, law, dt, half_inv_kt, inv_kt, all_disks_};
   }
   // pairs are independent; each chunk of pairs adds its contacts' stress in pair order
   const auto chunk = [&](auto rectangular_cell, auto energy_budget, std::size_t c) {
@@ -96,7 +96,7 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
     std::int32_t deep = -1;  // the first pair of the chunk that overlaps beyond the guard
     const std::size_t e_end = std::min(m, (c + 1) * kStressChunk);
     std::size_t e_start = c * kStressChunk;
-    // the linear law, ovals only: four pairs at a time, the same bits
+    // the linear law, a sample of one shape: four pairs at a time, the same bits
     if constexpr (!Law::kRolling)
       if (vector) e_start = detail::avx2_pairs<kRect, kEnergy>(kernel, e_start, e_end, stress, energy, deep);
     // two loops over each block of pairs: the geometry, then the contact law. Each pair's

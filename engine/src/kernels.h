@@ -45,12 +45,13 @@ struct PairKernelArgs {
   double h00, h01, h10, h11, l00, l01, l10, l11;  // the cell's H and L
   LinearSpringSlider law;     // without a dashpot
   double dt, half_inv_kt, inv_kt;
+  bool disks;  // every grain a disk (else every grain an oval)
 };
 
 // the processor runs AVX2 (the kernel is compiled for it alone and called only then)
 bool avx2_kernels_run();
 
-// Pairs [e0, e1) of a chunk, four at a time, ovals only; adds to the chunk's sums in pair
+// Pairs [e0, e1) of a chunk, four at a time, all ovals or all disks; adds to the chunk's sums in pair
 // order. kRect: the terms in H's and L's off-diagonal entries dropped (zeros), as the scalar
 // loop drops them. Returns the first pair it left (fewer than four remain).
 template <bool kRect, bool kEnergy>

@@ -62,7 +62,72 @@ OVALLAB_AVX2 V in_range(V ch, V du, V D2) {
   return _mm256_or_pd(wide, cone);
 }
 
-template <bool kRect, bool kEnergy>
+// the bounding and end radii of four grains: the first half of each GrainGeometry row
+OVALLAB_AVX2 void disk_radii(const GrainGeometry* g, const int* idx, V& bound, V& end) {
+  const auto* g0 = reinterpret_cast<const double*>(g);
+  V r1, o0;
+  gather4(g0 + 8 * idx[0], g0 + 8 * idx[1], g0 + 8 * idx[2], g0 + 8 * idx[3], bound, end, r1, o0);
+}
+
+// The contact of four pairs, as the scalar narrow phase gives it where `found` (the other
+// lanes take the scalar narrow phase). Ovals: the remembered arc pair (kept_arc_contact),
+// which holds for nearly every contact from one step to the next. Disks: disk_contact.
+struct LaneContact {
+  V overlap, nx, ny, cx, cy, found;
+  V bound_a, bound_b, end_a, end_b;  // bounding and end radii of the two grains
+};
+template <bool kDisks>
+OVALLAB_AVX2 LaneContact lane_contact(const PairKernelArgs& a, const int* i, const int* j, V lx, V ly, V ci, V si,
+                                      V cj, V sj, __m256i hint) {
+  const V zero = _mm256_setzero_pd(), half = _mm256_set1_pd(0.5);
+  LaneContact g;
+  if constexpr (kDisks) {
+    disk_radii(a.geometry, i, g.bound_a, g.end_a);
+    disk_radii(a.geometry, j, g.bound_b, g.end_b);
+    const V l = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(lx, lx), _mm256_mul_pd(ly, ly)));
+    g.found = _mm256_cmp_pd(l, zero, _CMP_NEQ_UQ);
+    g.nx = _mm256_div_pd(lx, l);
+    g.ny = _mm256_div_pd(ly, l);
+    g.overlap = _mm256_sub_pd(_mm256_add_pd(g.end_a, g.end_b), l);
+    const V s = _mm256_mul_pd(half, _mm256_sub_pd(_mm256_add_pd(g.end_a, l), g.end_b));
+    g.cx = _mm256_mul_pd(s, g.nx);
+    g.cy = _mm256_mul_pd(s, g.ny);
+  } else {
+      const __m256i ia = _mm256_srli_epi64(hint, 2), ib = _mm256_and_si256(hint, _mm256_set1_epi64x(3));
+      const V hinted = _mm256_xor_pd(eq(hint, kNoArcs), all_ones());
+      const ArcsOf A = arcs_of(a.geometry, i, eq(_mm256_and_si256(ia, _mm256_set1_epi64x(1)), 1));
+      const ArcsOf B = arcs_of(a.geometry, j, eq(_mm256_and_si256(ib, _mm256_set1_epi64x(1)), 1));
+      V uax, uay, ubx, uby;
+      arc_axis(ia, ci, si, uax, uay);
+      arc_axis(ib, cj, sj, ubx, uby);
+      const V acx = _mm256_add_pd(zero, _mm256_mul_pd(A.offset, uax)), acy = _mm256_add_pd(zero, _mm256_mul_pd(A.offset, uay));
+      const V bcx = _mm256_add_pd(lx, _mm256_mul_pd(B.offset, ubx)), bcy = _mm256_add_pd(ly, _mm256_mul_pd(B.offset, uby));
+      const V Dx = _mm256_sub_pd(bcx, acx), Dy = _mm256_sub_pd(bcy, acy);
+      const V D2 = _mm256_add_pd(_mm256_mul_pd(Dx, Dx), _mm256_mul_pd(Dy, Dy));
+      const V dua = _mm256_add_pd(_mm256_mul_pd(Dx, uax), _mm256_mul_pd(Dy, uay));
+      const V dub = _mm256_add_pd(_mm256_mul_pd(neg(Dx), ubx), _mm256_mul_pd(neg(Dy), uby));
+      const V dist = _mm256_sqrt_pd(D2);
+      const V kept_overlap = _mm256_sub_pd(_mm256_add_pd(A.radius, B.radius), dist);
+      V kept = _mm256_and_pd(hinted, gt(D2, zero));
+      kept = _mm256_and_pd(kept, _mm256_and_pd(in_range(A.cos_half, dua, D2), in_range(B.cos_half, dub, D2)));
+      kept = _mm256_and_pd(kept, le(kept_overlap, _mm256_add_pd(A.r_end, B.r_end)));
+      const V knx = _mm256_div_pd(Dx, dist), kny = _mm256_div_pd(Dy, dist);
+      const V s = _mm256_mul_pd(half, _mm256_sub_pd(_mm256_add_pd(A.radius, dist), B.radius));
+    g.overlap = kept_overlap;
+    g.nx = knx;
+    g.ny = kny;
+    g.cx = _mm256_add_pd(acx, _mm256_mul_pd(s, knx));
+    g.cy = _mm256_add_pd(acy, _mm256_mul_pd(s, kny));
+    g.found = kept;
+    g.bound_a = A.bounding;
+    g.bound_b = B.bounding;
+    g.end_a = A.r_end;
+    g.end_b = B.r_end;
+  }
+  return g;
+}
+
+template <bool kRect, bool kEnergy, bool kDisks>
 __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, std::size_t e0, std::size_t e1,
                                                        StressSum& stress, ContactEnergy& energy,
                                                        std::int32_t& deep) {
@@ -92,34 +157,13 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
     const V dsx = _mm256_sub_pd(_mm256_add_pd(sxj, kx), sxi), dsy = _mm256_sub_pd(_mm256_add_pd(syj, ky), syi);
     const V lx = kRect ? _mm256_mul_pd(h00, dsx) : _mm256_add_pd(_mm256_mul_pd(h00, dsx), _mm256_mul_pd(h01, dsy));
     const V ly = kRect ? _mm256_mul_pd(h11, dsy) : _mm256_add_pd(_mm256_mul_pd(h10, dsx), _mm256_mul_pd(h11, dsy));
-    const __m256i hint = bytes4(a.arcs + e);
-    const __m256i ia = _mm256_srli_epi64(hint, 2), ib = _mm256_and_si256(hint, _mm256_set1_epi64x(3));
-    const V hinted = _mm256_xor_pd(eq(hint, kNoArcs), all_ones());
-    const ArcsOf A = arcs_of(a.geometry, i, eq(_mm256_and_si256(ia, _mm256_set1_epi64x(1)), 1));
-    const ArcsOf B = arcs_of(a.geometry, j, eq(_mm256_and_si256(ib, _mm256_set1_epi64x(1)), 1));
-    const V reach = _mm256_add_pd(A.bounding, B.bounding);
+    const LaneContact g = lane_contact<kDisks>(a, i, j, lx, ly, ci, si, cj, sj, bytes4(a.arcs + e));
+    const V reach = _mm256_add_pd(g.bound_a, g.bound_b);
     const V in_reach = lt(_mm256_add_pd(_mm256_mul_pd(lx, lx), _mm256_mul_pd(ly, ly)), _mm256_mul_pd(reach, reach));
-    V uax, uay, ubx, uby;
-    arc_axis(ia, ci, si, uax, uay);
-    arc_axis(ib, cj, sj, ubx, uby);
-    const V acx = _mm256_add_pd(zero, _mm256_mul_pd(A.offset, uax)), acy = _mm256_add_pd(zero, _mm256_mul_pd(A.offset, uay));
-    const V bcx = _mm256_add_pd(lx, _mm256_mul_pd(B.offset, ubx)), bcy = _mm256_add_pd(ly, _mm256_mul_pd(B.offset, uby));
-    const V Dx = _mm256_sub_pd(bcx, acx), Dy = _mm256_sub_pd(bcy, acy);
-    const V D2 = _mm256_add_pd(_mm256_mul_pd(Dx, Dx), _mm256_mul_pd(Dy, Dy));
-    const V dua = _mm256_add_pd(_mm256_mul_pd(Dx, uax), _mm256_mul_pd(Dy, uay));
-    const V dub = _mm256_add_pd(_mm256_mul_pd(neg(Dx), ubx), _mm256_mul_pd(neg(Dy), uby));
-    const V dist = _mm256_sqrt_pd(D2);
-    const V kept_overlap = _mm256_sub_pd(_mm256_add_pd(A.radius, B.radius), dist);
-    V kept = _mm256_and_pd(hinted, gt(D2, zero));
-    kept = _mm256_and_pd(kept, _mm256_and_pd(in_range(A.cos_half, dua, D2), in_range(B.cos_half, dub, D2)));
-    kept = _mm256_and_pd(kept, le(kept_overlap, _mm256_add_pd(A.r_end, B.r_end)));
-    const V knx = _mm256_div_pd(Dx, dist), kny = _mm256_div_pd(Dy, dist);
-    const V s = _mm256_mul_pd(half, _mm256_sub_pd(_mm256_add_pd(A.radius, dist), B.radius));
     // out of reach: overlap -1 and a zero normal, as the scalar loop leaves them
-    V overlap = pick(minus_one, kept_overlap, in_reach);
-    V nx = _mm256_and_pd(knx, in_reach), ny = _mm256_and_pd(kny, in_reach);
-    V cx = _mm256_and_pd(_mm256_add_pd(acx, _mm256_mul_pd(s, knx)), in_reach);
-    V cy = _mm256_and_pd(_mm256_add_pd(acy, _mm256_mul_pd(s, kny)), in_reach);
+    V overlap = pick(minus_one, g.overlap, in_reach);
+    V nx = _mm256_and_pd(g.nx, in_reach), ny = _mm256_and_pd(g.ny, in_reach);
+    V cx = _mm256_and_pd(g.cx, in_reach), cy = _mm256_and_pd(g.cy, in_reach);
     _mm256_storeu_pd(a.lx + e, lx);
     _mm256_storeu_pd(a.ly + e, ly);
     _mm256_storeu_pd(a.overlap + e, overlap);
@@ -127,21 +171,21 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
     _mm256_storeu_pd(a.ny + e, ny);
     _mm256_storeu_pd(a.cx + e, cx);
     _mm256_storeu_pd(a.cy + e, cy);
-    // in reach without a kept arc pair: the scalar search, then the vector law goes on with it
-    if (const int search = _mm256_movemask_pd(_mm256_andnot_pd(kept, in_reach))) {
+    // in reach without a contact from the lanes: the scalar narrow phase, then the vector law
+    if (const int search = _mm256_movemask_pd(_mm256_andnot_pd(g.found, in_reach))) {
       for (int k = 0; k < 4; ++k) {
         if (!(search >> k & 1)) continue;
         const double* hi = hot + 8 * i[k];
         const double* hj = hot + 8 * j[k];
         double plx, ply;
-        const ContactGeometry g = pair_geometry<kRect>(hi[0], hi[1], hi[2], hi[3], hj[0], hj[1], hj[2], hj[3],
+        const ContactGeometry c = pair_geometry<kRect>(hi[0], hi[1], hi[2], hi[3], hj[0], hj[1], hj[2], hj[3],
                                                       a.geometry[i[k]], a.geometry[j[k]], a.pkx[e + k], a.pky[e + k],
                                                       a.h00, a.h01, a.h10, a.h11, &a.arcs[e + k], plx, ply);
-        a.overlap[e + k] = g.overlap;
-        a.nx[e + k] = g.nx;
-        a.ny[e + k] = g.ny;
-        a.cx[e + k] = g.cx;
-        a.cy[e + k] = g.cy;
+        a.overlap[e + k] = c.overlap;
+        a.nx[e + k] = c.nx;
+        a.ny[e + k] = c.ny;
+        a.cx[e + k] = c.cx;
+        a.cy[e + k] = c.cy;
       }
       overlap = _mm256_loadu_pd(a.overlap + e);
       nx = _mm256_loadu_pd(a.nx + e);
@@ -151,7 +195,7 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
     }
     // beyond half the smaller end radius the four-arc contact loses its meaning
     if (deep < 0) {
-      const int too_deep = _mm256_movemask_pd(gt(overlap, _mm256_mul_pd(half, _mm256_min_pd(B.r_end, A.r_end))));
+      const int too_deep = _mm256_movemask_pd(gt(overlap, _mm256_mul_pd(half, _mm256_min_pd(g.end_b, g.end_a))));
       if (too_deep) deep = static_cast<std::int32_t>(e) + std::countr_zero(static_cast<unsigned>(too_deep));
     }
 
@@ -247,7 +291,8 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
 template <bool kRect, bool kEnergy>
 std::size_t avx2_pairs(const PairKernelArgs& a, std::size_t e0, std::size_t e1, StressSum& stress,
                        ContactEnergy& energy, std::int32_t& deep) {
-  return pairs_avx2<kRect, kEnergy>(a, e0, e1, stress, energy, deep);
+  return a.disks ? pairs_avx2<kRect, kEnergy, true>(a, e0, e1, stress, energy, deep)
+                 : pairs_avx2<kRect, kEnergy, false>(a, e0, e1, stress, energy, deep);
 }
 #define OVALLAB_PAIRS(R, E) \
   template std::size_t avx2_pairs<R, E>(const PairKernelArgs&, std::size_t, std::size_t, StressSum&, ContactEnergy&, std::int32_t&);

@@ -73,6 +73,8 @@ Simulation::Simulation(ParticleTable particles, ParticleState state, const Perio
   vector_kernels_ = options.vector_kernels && fast_paths_ && vector_kernels_run();
   all_ovals_ = std::all_of(particles_.geometry.begin(), particles_.geometry.end(),
                            [](const GrainGeometry& g) { return g.kind == ShapeKind::Oval; });
+  all_disks_ = std::all_of(particles_.geometry.begin(), particles_.geometry.end(),
+                           [](const GrainGeometry& g) { return g.kind == ShapeKind::Disk; });
   law_ = contact_law_of(material_);
   pairs_.rolling = law_.kind == ContactLawKind::RollingResistance;
   set_damping(material_.damping, material_.damping_coefficient);

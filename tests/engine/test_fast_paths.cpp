@@ -73,23 +73,27 @@ TEST(FastPaths, RectangularCellShortcutKeepsEveryBit) {
 }
 
 // The AVX2 kernels (the pair pass, the grain pass) do each lane's operations in the scalar
-// loops' order and add the chunks' sums in pair and grain order: the same bits, sheared
-// (sliding, contacts opening and closing, new contacts searched) and frictionless, with the
-// energy budget and without, and with grains spun fast enough to take sincos.
+// loops' order and add the chunks' sums in pair and grain order: the same bits, for ovals and
+// disks, sheared (sliding, contacts opening and closing, new contacts searched) and
+// frictionless, with the energy budget and without, in simple shear, and with grains spun
+// fast enough to take sincos.
 TEST(FastPaths, VectorKernelsKeepEveryBit) {
   if (!vector_kernels_run()) {
     GTEST_SKIP() << "this processor has no AVX2: only the scalar loops run";
   }
   const Simulation packed = test::dense_packing(12, 24, 1.43, 1e5);
+  const Simulation disks = test::dense_packing(12, 24, 1.0, 1e5);
   const auto touching = [](const Simulation& s) {
     std::size_t n = 0;
     for (std::size_t e = 0; e < s.pairs().size(); ++e) n += s.pairs().fn[e] > 0.0;
     return n;
   };
+  for (const Simulation* sample : {&packed, &disks}) {
   for (const bool budget : {true, false}) {
     for (const double friction : {0.5, 0.0}) {
-      SCOPED_TRACE(::testing::Message() << "energy budget " << budget << ", friction " << friction);
-      Simulation vec = copy_of(packed, true, true, budget, friction), scalar = copy_of(packed, true, false, budget, friction);
+      SCOPED_TRACE(::testing::Message() << (sample == &disks ? "disks" : "ovals") << ", energy budget " << budget
+                                        << ", friction " << friction);
+      Simulation vec = copy_of(*sample, true, true, budget, friction), scalar = copy_of(*sample, true, false, budget, friction);
       const std::size_t touching_before = touching(vec);
       vec.run(2000);
       scalar.run(2000);
@@ -108,6 +112,8 @@ TEST(FastPaths, VectorKernelsKeepEveryBit) {
       expect_same_bits(vec, scalar);
     }
   }
+  }
+  ASSERT_EQ(disks.particles().geometry[0].kind, ShapeKind::Disk) << "the disk kernel is exercised";
   {
     // simple shear: a cell that is no longer rectangular takes the kernels' general terms
     SCOPED_TRACE("simple shear");

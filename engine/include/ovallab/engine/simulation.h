@@ -249,7 +249,7 @@ class Simulation {
   bool need_build_ = true;
   bool fast_paths_ = true;  // EngineOptions::fast_paths
   bool vector_kernels_ = false;  // EngineOptions::vector_kernels, and the processor runs them
-  bool all_ovals_ = false;       // the pair kernel's shape
+  bool all_ovals_ = false, all_disks_ = false;  // the pair kernel's shapes
   bool energy_budget_ = true;  // EngineOptions::energy_budget
   PathCounts path_counts_;
   bool evaluated_ = false;  // contacts, forces and stress are those of the current positions
