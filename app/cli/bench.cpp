@@ -170,9 +170,10 @@ int bench(const BenchOptions& o) {
   Protocol protocol(one, tile);
   tile.restore(prep.snapshot);
   protocol.resume(prep.protocol);
-  std::printf("scene %s: %zu grains, Z = %.2f, %zu candidate pairs; machine: %u hardware threads\n",
+  std::printf("scene %s: %zu grains, Z = %.2f, %zu candidate pairs; machine: %u hardware threads, %s\n",
               scene_title(prep.scene).c_str(), tile.particles().size(),
-              coordination(tile.state(), tile.stress().n_contacts).Z, tile.pairs().size(), std::thread::hardware_concurrency());
+              coordination(tile.state(), tile.stress().n_contacts).Z, tile.pairs().size(), std::thread::hardware_concurrency(),
+              vector_kernels_run() ? "AVX2 kernels" : "no AVX2: the scalar loops");
   std::printf("| tiles | grains | pairs | contacts | engine bytes/grain | bytes/pair | threads | particle-steps/s (median) | min .. max | builds/1000 steps | peak RSS (MB) | grain order | pair gap |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [kx, ky] : tiles) {
