@@ -84,7 +84,7 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
     static_assert(sizeof(GrainHot) == 8 * sizeof(double) && sizeof(PairForce) == 4 * sizeof(double));
     kernel = {pi, pj, pkx, pky, arcs, touching, sliding, ft_of, fn_of, overlap_of, nx_of, ny_of, cx_of, cy_of,
               lx_of, ly_of, reinterpret_cast<double*>(force_of), reinterpret_cast<const double*>(hot), geometry,
-              h00, h01, h10, h11, l00, l01, l10, l11, law, dt, half_inv_kt, inv_kt, all_disks_};
+              h00, h01, h10, h11, l00, l01, l10, l11, law, dt, half_inv_kt, inv_kt, all_disks_, false};
   }
   // pairs are independent; each chunk of pairs adds its contacts' stress in pair order
   const auto chunk = [&](auto rectangular_cell, auto energy_budget, std::size_t c) {
@@ -194,8 +194,13 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
       detail::with_pass_flags(rectangular, energy_budget_, c, chunk);
     }
   }, 2);
+  // the kernel kept the geometry in registers: pairs() computes it again when it is read
+  pair_geometry_stale_ = vector;
+  pair_geometry_rect_ = rectangular;
+  pair_geometry_H_ = H;
   for (std::size_t c = 0; c < chunks; ++c) {
     if (chunk_deep_[c] < 0) continue;
+    if (pair_geometry_stale_) refresh_pair_geometry();
     const auto e = static_cast<std::size_t>(chunk_deep_[c]);
     const auto i = static_cast<std::size_t>(pi[e]), j = static_cast<std::size_t>(pj[e]);
     const double r = std::min(geometry[i].radius[0], geometry[j].radius[0]);
@@ -217,6 +222,37 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
     if constexpr (Law::kRolling) energy_.rolling_J += ce.rolling;
   }
   energy_.elastic_J = elastic;
+}
+
+// The geometry of every pair as the last contact pass computed it: its inputs (the grains'
+// rows, the cell, the arc pairs it remembered) are unchanged until the next step, and the
+// narrow phase is a function of them, so this has the pass's bits (a test).
+void Simulation::refresh_pair_geometry() const {
+  const GrainHot* hot = hot_.data();
+  const GrainGeometry* geometry = particles_.geometry.data();
+  const Eigen::Matrix2d& H = pair_geometry_H_;
+  pool_->parallel_for(pairs_.size(), [&](std::size_t b, std::size_t e1) {
+    for (std::size_t e = b; e < e1; ++e) {
+      const int i = pairs_.i[e], j = pairs_.j[e];
+      const GrainHot &hi = hot[i], &hj = hot[j];
+      const auto narrow = [&](auto rect) {
+        double lx, ly;
+        const ContactGeometry g = detail::pair_geometry<decltype(rect)::value>(
+            hi.sx, hi.sy, hi.cos_t, hi.sin_t, hj.sx, hj.sy, hj.cos_t, hj.sin_t, geometry[i], geometry[j], pairs_.kx[e],
+            pairs_.ky[e], H(0, 0), H(0, 1), H(1, 0), H(1, 1), &pairs_.arcs[e], lx, ly);
+        pairs_.lx[e] = lx;
+        pairs_.ly[e] = ly;
+        pairs_.overlap[e] = g.overlap;
+        pairs_.nx[e] = g.nx;
+        pairs_.ny[e] = g.ny;
+        pairs_.cx[e] = g.cx;
+        pairs_.cy[e] = g.cy;
+      };
+      if (pair_geometry_rect_) narrow(std::true_type{});
+      else narrow(std::false_type{});
+    }
+  }, ThreadPool::kMinItems);
+  pair_geometry_stale_ = false;
 }
 
 template void Simulation::contact_pass_with(const LinearSpringSlider&);

@@ -46,6 +46,9 @@ struct PairKernelArgs {
   LinearSpringSlider law;     // without a dashpot
   double dt, half_inv_kt, inv_kt;
   bool disks;  // every grain a disk (else every grain an oval)
+  // the geometry arrays (lx, ly, overlap, nx, ny, cx, cy) stored, or kept in registers alone
+  // (Simulation::pairs() computes them again when they are read)
+  bool store_geometry;
 };
 
 // the processor runs AVX2 (the kernel is compiled for it alone and called only then)

@@ -164,15 +164,14 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
     V overlap = pick(minus_one, g.overlap, in_reach);
     V nx = _mm256_and_pd(g.nx, in_reach), ny = _mm256_and_pd(g.ny, in_reach);
     V cx = _mm256_and_pd(g.cx, in_reach), cy = _mm256_and_pd(g.cy, in_reach);
-    _mm256_storeu_pd(a.lx + e, lx);
-    _mm256_storeu_pd(a.ly + e, ly);
-    _mm256_storeu_pd(a.overlap + e, overlap);
-    _mm256_storeu_pd(a.nx + e, nx);
-    _mm256_storeu_pd(a.ny + e, ny);
-    _mm256_storeu_pd(a.cx + e, cx);
-    _mm256_storeu_pd(a.cy + e, cy);
     // in reach without a contact from the lanes: the scalar narrow phase, then the vector law
     if (const int search = _mm256_movemask_pd(_mm256_andnot_pd(g.found, in_reach))) {
+      alignas(32) double ov[4], gx[4], gy[4], px[4], py[4];
+      _mm256_store_pd(ov, overlap);
+      _mm256_store_pd(gx, nx);
+      _mm256_store_pd(gy, ny);
+      _mm256_store_pd(px, cx);
+      _mm256_store_pd(py, cy);
       for (int k = 0; k < 4; ++k) {
         if (!(search >> k & 1)) continue;
         const double* hi = hot + 8 * i[k];
@@ -181,17 +180,26 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
         const ContactGeometry c = pair_geometry<kRect>(hi[0], hi[1], hi[2], hi[3], hj[0], hj[1], hj[2], hj[3],
                                                       a.geometry[i[k]], a.geometry[j[k]], a.pkx[e + k], a.pky[e + k],
                                                       a.h00, a.h01, a.h10, a.h11, &a.arcs[e + k], plx, ply);
-        a.overlap[e + k] = c.overlap;
-        a.nx[e + k] = c.nx;
-        a.ny[e + k] = c.ny;
-        a.cx[e + k] = c.cx;
-        a.cy[e + k] = c.cy;
+        ov[k] = c.overlap;
+        gx[k] = c.nx;
+        gy[k] = c.ny;
+        px[k] = c.cx;
+        py[k] = c.cy;
       }
-      overlap = _mm256_loadu_pd(a.overlap + e);
-      nx = _mm256_loadu_pd(a.nx + e);
-      ny = _mm256_loadu_pd(a.ny + e);
-      cx = _mm256_loadu_pd(a.cx + e);
-      cy = _mm256_loadu_pd(a.cy + e);
+      overlap = _mm256_load_pd(ov);
+      nx = _mm256_load_pd(gx);
+      ny = _mm256_load_pd(gy);
+      cx = _mm256_load_pd(px);
+      cy = _mm256_load_pd(py);
+    }
+    if (a.store_geometry) {
+      _mm256_storeu_pd(a.lx + e, lx);
+      _mm256_storeu_pd(a.ly + e, ly);
+      _mm256_storeu_pd(a.overlap + e, overlap);
+      _mm256_storeu_pd(a.nx + e, nx);
+      _mm256_storeu_pd(a.ny + e, ny);
+      _mm256_storeu_pd(a.cx + e, cx);
+      _mm256_storeu_pd(a.cy + e, cy);
     }
     // beyond half the smaller end radius the four-arc contact loses its meaning
     if (deep < 0) {

@@ -147,6 +147,7 @@ void Simulation::rebuild_if_needed() {
     throw Error(m.str());
   }
   build_pairs(particles_, state_, cell_, skin_, pairs_, neighbour_stats_);  // wraps positions
+  pair_geometry_stale_ = false;  // a new list: its geometry comes with the next pass
   hot_stale_ = true;
   std::fill(disp_x_.begin(), disp_x_.end(), 0.0);
   std::fill(disp_y_.begin(), disp_y_.end(), 0.0);
@@ -398,8 +399,9 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
 double Simulation::sparse_strain_increment() const {
   if (stress_.n_contacts > 0) return 0.0;
   double ratio = INFINITY;  // the smallest gap over its branch
-  for (std::size_t e = 0; e < pairs_.size(); ++e) {
-    const double lx = pairs_.lx[e], ly = pairs_.ly[e], l = std::sqrt(lx * lx + ly * ly);
+  const PairList& pairs = this->pairs();  // the geometry, if the pass kept it in registers
+  for (std::size_t e = 0; e < pairs.size(); ++e) {
+    const double lx = pairs.lx[e], ly = pairs.ly[e], l = std::sqrt(lx * lx + ly * ly);
     if (!(l > 0.0)) return 0.0;
     const auto i = static_cast<std::size_t>(pairs_.i[e]), j = static_cast<std::size_t>(pairs_.j[e]);
     const double ux = lx / l, uy = ly / l;
@@ -455,7 +457,7 @@ Simulation::Snapshot Simulation::save() const {
   Snapshot s;
   s.state = state_;
   s.cell = cell_;
-  s.pairs = pairs_;
+  s.pairs = pairs();
   s.strains = strains_;
   s.stress = stress_;
   s.disp_x = disp_x_;
@@ -478,6 +480,7 @@ void Simulation::restore(const Snapshot& s) {
   state_ = s.state;
   cell_ = s.cell;
   pairs_ = s.pairs;
+  pair_geometry_stale_ = false;
   strains_ = s.strains;
   stress_ = s.stress;
   disp_x_ = s.disp_x;

@@ -47,6 +47,11 @@ void expect_same_bits(const Simulation& fast, const Simulation& general) {
   EXPECT_EQ(p.overlap, q.overlap);
   EXPECT_EQ(p.nx, q.nx);
   EXPECT_EQ(p.ny, q.ny);
+  // the AVX2 pair kernel keeps these in registers; pairs() computes them again when read
+  EXPECT_EQ(p.lx, q.lx);
+  EXPECT_EQ(p.ly, q.ly);
+  EXPECT_EQ(p.cx, q.cx);
+  EXPECT_EQ(p.cy, q.cy);
   EXPECT_EQ(p.sliding, q.sliding);
   EXPECT_EQ(fast.cell().H, general.cell().H);
   EXPECT_EQ(fast.strains().eps_xx, general.strains().eps_xx);

@@ -119,7 +119,12 @@ class Simulation {
     evaluate();
   }
   const PeriodicCell& cell() const { return cell_; }
-  const PairList& pairs() const { return pairs_; }
+  // the pairs of the last contact pass; their geometry (branch vectors, normals, contact
+  // points, overlaps) is computed again here when the pass kept it in registers alone
+  const PairList& pairs() const {
+    if (pair_geometry_stale_) refresh_pair_geometry();
+    return pairs_;
+  }
   const Material& material() const { return material_; }
   const BoundaryControl& control() const { return control_; }
   const CellStrains& strains() const { return strains_; }
@@ -210,7 +215,13 @@ class Simulation {
   Material material_;
   ContactLawParams law_;
   BoundaryControl control_;
-  PairList pairs_;
+  // mutable: pairs() fills in the geometry the AVX2 pair kernel does not store (the pass's
+  // inputs are unchanged until the next step, so it has the pass's bits)
+  mutable PairList pairs_;
+  mutable bool pair_geometry_stale_ = false;
+  bool pair_geometry_rect_ = false;  // the last pass dropped the cell's off-diagonal terms
+  Eigen::Matrix2d pair_geometry_H_ = Eigen::Matrix2d::Identity();  // and its cell
+  void refresh_pair_geometry() const;  // contact_pass.cpp
   NeighbourStats neighbour_stats_;
   std::unique_ptr<ThreadPool> pool_;
   CriticalStep critical_;
