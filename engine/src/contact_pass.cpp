@@ -82,9 +82,9 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
   detail::PairKernelArgs kernel{};
   if (vector) {
     static_assert(sizeof(GrainHot) == 8 * sizeof(double) && sizeof(PairForce) == 4 * sizeof(double));
-    kernel = {pi, pj, pkx, pky, arcs, touching, sliding, ft_of, fn_of, overlap_of, nx_of, ny_of, cx_of, cy_of,
-              lx_of, ly_of, reinterpret_cast<double*>(force_of), reinterpret_cast<const double*>(hot), geometry,
-              h00, h01, h10, h11, l00, l01, l10, l11, law, dt, half_inv_kt, inv_kt, all_disks_, false};
+    kernel = {pi, pj, pkx, pky, arcs, touching, sliding, ft_of, fn_of, reinterpret_cast<double*>(force_of),
+              reinterpret_cast<const double*>(hot), geometry, h00, h01, h10, h11, l00, l01, l10, l11, law, dt,
+              half_inv_kt, inv_kt, all_disks_};
   }
   // pairs are independent; each chunk of pairs adds its contacts' stress in pair order
   const auto chunk = [&](auto rectangular_cell, auto energy_budget, std::size_t c) {

@@ -38,7 +38,7 @@ template <bool kRect>
 struct PairKernelArgs {
   const std::int32_t *pi, *pj, *pkx, *pky;
   std::uint8_t *arcs, *touching, *sliding;
-  double *ft, *fn, *overlap, *nx, *ny, *cx, *cy, *lx, *ly;
+  double *ft, *fn;  // the pair's geometry is not stored: Simulation::pairs() computes it again
   double* force;             // 4 per pair: fx, fy on j, torques on i and j
   const double* hot;         // 8 per grain: sx, sy, cos, sin, vx, vy, omega, mass
   const GrainGeometry* geometry;
@@ -46,9 +46,6 @@ struct PairKernelArgs {
   LinearSpringSlider law;     // without a dashpot
   double dt, half_inv_kt, inv_kt;
   bool disks;  // every grain a disk (else every grain an oval)
-  // the geometry arrays (lx, ly, overlap, nx, ny, cx, cy) stored, or kept in registers alone
-  // (Simulation::pairs() computes them again when they are read)
-  bool store_geometry;
 };
 
 // the processor runs AVX2 (the kernel is compiled for it alone and called only then)
@@ -73,8 +70,7 @@ struct GrainKernelArgs {
 };
 
 // Grains [p0, p1) of a chunk, four at a time (kRect as for avx2_pairs): local damping, kick,
-// drift, turn and watch, as
-// Simulation::integrate's loop. worst and damped go on as the loop's; suspect is set when a
+// drift, turn and watch, as Simulation::integrate's loop. worst and damped go on as the loop's; suspect is set when a
 // lane may have blown up (the loop's search of the chunk then decides). Returns the first
 // grain it left (fewer than four remain).
 template <bool kRect, bool kEnergy>

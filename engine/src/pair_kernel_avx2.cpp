@@ -192,15 +192,7 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
       cx = _mm256_load_pd(px);
       cy = _mm256_load_pd(py);
     }
-    if (a.store_geometry) {
-      _mm256_storeu_pd(a.lx + e, lx);
-      _mm256_storeu_pd(a.ly + e, ly);
-      _mm256_storeu_pd(a.overlap + e, overlap);
-      _mm256_storeu_pd(a.nx + e, nx);
-      _mm256_storeu_pd(a.ny + e, ny);
-      _mm256_storeu_pd(a.cx + e, cx);
-      _mm256_storeu_pd(a.cy + e, cy);
-    }
+    // the geometry stays in registers: Simulation::pairs() computes it again when it is read
     // beyond half the smaller end radius the four-arc contact loses its meaning
     if (deep < 0) {
       const int too_deep = _mm256_movemask_pd(gt(overlap, _mm256_mul_pd(half, _mm256_min_pd(g.end_b, g.end_a))));
