@@ -266,7 +266,13 @@ py::dict read_snapshot(const std::string& dir) {
 // steps with the GIL released, looking for Ctrl-C (a KeyboardInterrupt) every few steps, so a
 // notebook kernel can stop a long call; the run stays at the step it reached
 template <class Step>
-void step_checking_signals(Step&& one_step) {
+void step_checking_signals(const Simulation& sim, Step&& one_step) {
+  // the views handed out before follow the run however the loop ends: the engine's arrays
+  // are brought up to date from its grain pass's rows (Simulation::state())
+  struct Follow {
+    const Simulation& sim;
+    ~Follow() { sim.state(); }
+  } follow{sim};
   using Clock = std::chrono::steady_clock;
   auto last = Clock::now();
   for (;;) {
@@ -350,7 +356,7 @@ PYBIND11_MODULE(_ovallab, m) {
          "Continues the run in dir from its checkpoint (in memory unless write=True)")
       .def("step", [](Run& r, std::int64_t n) {
         std::int64_t k = 0;
-        step_checking_signals([&] {
+        step_checking_signals(r.sim(), [&] {
           if (k >= n || r.done()) return false;
           r.step();
           ++k;
@@ -362,7 +368,7 @@ PYBIND11_MODULE(_ovallab, m) {
           throw Error("until(\"" + what + "\"): give \"reversal\", \"cycle_end\", \"stage_end\" or \"done\"");
         std::int64_t k = 0;
         bool seen = false;
-        step_checking_signals([&] {
+        step_checking_signals(r.sim(), [&] {
           if (k >= max_steps || r.done()) return false;
           r.step();
           ++k;

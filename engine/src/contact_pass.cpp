@@ -82,7 +82,7 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
   detail::PairKernelArgs kernel{};
   if (vector) {
     static_assert(sizeof(GrainHot) == 8 * sizeof(double) && sizeof(PairForce) == 4 * sizeof(double));
-    kernel = {pi, pj, pkx, pky, arcs, touching, sliding, ft_of, fn_of, reinterpret_cast<double*>(force_of),
+    kernel = {pi, pj, pkx, pky, arcs, touching, sliding, ft_of, reinterpret_cast<double*>(force_of),
               reinterpret_cast<const double*>(hot), geometry, h00, h01, h10, h11, l00, l01, l10, l11, law, dt,
               half_inv_kt, inv_kt, all_disks_};
   }
@@ -198,6 +198,7 @@ template <class Law> void Simulation::contact_pass_with(const Law& law_in) {
   pair_geometry_stale_ = vector;
   pair_geometry_rect_ = rectangular;
   pair_geometry_H_ = H;
+  pair_geometry_kn_ = kn;
   for (std::size_t c = 0; c < chunks; ++c) {
     if (chunk_deep_[c] < 0) continue;
     if (pair_geometry_stale_) refresh_pair_geometry();
@@ -247,6 +248,9 @@ void Simulation::refresh_pair_geometry() const {
         pairs_.ny[e] = g.ny;
         pairs_.cx[e] = g.cx;
         pairs_.cy[e] = g.cy;
+        // the linear law's normal force without a dashpot, as the kernel has it in its lanes
+        const double fn = pair_geometry_kn_ * g.overlap;
+        pairs_.fn[e] = g.overlap > 0.0 && fn > 0.0 ? fn : 0.0;
       };
       if (pair_geometry_rect_) narrow(std::true_type{});
       else narrow(std::false_type{});

@@ -2,7 +2,10 @@
 // its operations in its order in every lane (no fused multiply-add), so that every velocity,
 // position and orientation has the scalar loop's bits. The damping's energy is added lane by
 // lane in grain order; the largest displacement is a maximum, the same in any order. A grain
-// that turns by more than 1e-3 rad in a step (not quasi-static) takes the scalar sincos.
+// that turns by more than 1e-3 rad in a step (not quasi-static) takes the scalar sincos. A
+// grain's state is read from and written to its row of 8 doubles, one cache line: at a million
+// grains the pass waits on memory, and the rows alone are half the bytes of seven arrays and
+// the rows; the net force is summed here (kSum), so the forces make no trip through memory.
 #include <cmath>
 
 #include "avx2.h"
@@ -27,7 +30,7 @@ OVALLAB_AVX2 V damp_local(V f, V v, V alpha) {
 
 OVALLAB_AVX2 V finite(V x) { return _mm256_cmp_pd(_mm256_sub_pd(x, x), _mm256_setzero_pd(), _CMP_EQ_OQ); }
 
-template <bool kRect, bool kEnergy>
+template <bool kRect, bool kEnergy, bool kSum>
 __attribute__((target("avx2"))) std::size_t grains_avx2(const GrainKernelArgs& a, std::size_t p0, std::size_t p1,
                                                         double& worst_out, double& damped, bool& suspect) {
   const V one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5), three_halves = _mm256_set1_pd(1.5);
@@ -39,8 +42,25 @@ __attribute__((target("avx2"))) std::size_t grains_avx2(const GrainKernelArgs& a
   V worst = _mm256_set1_pd(worst_out), all = _mm256_setzero_pd(), jump = _mm256_set1_pd(-1.0);
   std::size_t p = p0;
   for (; p + 4 <= p1; p += 4) {
-    V fx = _mm256_loadu_pd(a.fx + p), fy = _mm256_loadu_pd(a.fy + p), tq = _mm256_loadu_pd(a.tq + p);
-    const V vx0 = _mm256_loadu_pd(a.vx + p), vy0 = _mm256_loadu_pd(a.vy + p), w0 = _mm256_loadu_pd(a.w + p);
+    V fx, fy, tq;
+    if constexpr (kSum) {
+      alignas(32) double f[3][4];
+      for (int k = 0; k < 4; ++k)
+        net_force(p + k, a.i_start, a.j_start, a.j_pairs, a.force, a.touching, f[0][k], f[1][k], f[2][k]);
+      fx = _mm256_load_pd(f[0]);
+      fy = _mm256_load_pd(f[1]);
+      tq = _mm256_load_pd(f[2]);
+    } else {
+      fx = _mm256_loadu_pd(a.fx + p);
+      fy = _mm256_loadu_pd(a.fy + p);
+      tq = _mm256_loadu_pd(a.tq + p);
+    }
+    // the four rows, as columns: x, y, cos, sin and vx, vy, omega, mass
+    double* h = a.hot + 8 * p;
+    V x0 = _mm256_loadu_pd(h), y0 = _mm256_loadu_pd(h + 8), c_old = _mm256_loadu_pd(h + 16), s_old = _mm256_loadu_pd(h + 24);
+    transpose(x0, y0, c_old, s_old);
+    V vx0 = _mm256_loadu_pd(h + 4), vy0 = _mm256_loadu_pd(h + 12), w0 = _mm256_loadu_pd(h + 20), mass = _mm256_loadu_pd(h + 28);
+    transpose(vx0, vy0, w0, mass);
     const V fx0 = fx, fy0 = fy, tq0 = tq;
     if (damp) {
       fx = damp_local(fx, vx0, alpha);
@@ -65,15 +85,10 @@ __attribute__((target("avx2"))) std::size_t grains_avx2(const GrainKernelArgs& a
         damped += d[3];
       }
     }
-    _mm256_storeu_pd(a.vx + p, vx);
-    _mm256_storeu_pd(a.vy + p, vy);
-    _mm256_storeu_pd(a.w + p, w);
     // drift and turn
     const V dx = _mm256_mul_pd(vx, dt), dy = _mm256_mul_pd(vy, dt);
-    const V x = _mm256_add_pd(_mm256_loadu_pd(a.sx + p), kRect ? _mm256_mul_pd(h00, dx) : _mm256_add_pd(_mm256_mul_pd(h00, dx), _mm256_mul_pd(h01, dy)));
-    const V y = _mm256_add_pd(_mm256_loadu_pd(a.sy + p), kRect ? _mm256_mul_pd(h11, dy) : _mm256_add_pd(_mm256_mul_pd(h10, dx), _mm256_mul_pd(h11, dy)));
-    _mm256_storeu_pd(a.sx + p, x);
-    _mm256_storeu_pd(a.sy + p, y);
+    const V x = _mm256_add_pd(x0, kRect ? _mm256_mul_pd(h00, dx) : _mm256_add_pd(_mm256_mul_pd(h00, dx), _mm256_mul_pd(h01, dy)));
+    const V y = _mm256_add_pd(y0, kRect ? _mm256_mul_pd(h11, dy) : _mm256_add_pd(_mm256_mul_pd(h10, dx), _mm256_mul_pd(h11, dy)));
     const V angle = _mm256_mul_pd(w, dt);
     _mm256_storeu_pd(a.theta + p, _mm256_add_pd(_mm256_loadu_pd(a.theta + p), angle));
     const V t2 = _mm256_mul_pd(angle, angle);
@@ -89,22 +104,18 @@ __attribute__((target("avx2"))) std::size_t grains_avx2(const GrainKernelArgs& a
       ct = _mm256_load_pd(c);
       st = _mm256_load_pd(s);
     }
-    const V c_old = _mm256_loadu_pd(a.cos_t + p), s_old = _mm256_loadu_pd(a.sin_t + p);
     const V cn = _mm256_sub_pd(_mm256_mul_pd(c_old, ct), _mm256_mul_pd(s_old, st));
     const V sn = _mm256_add_pd(_mm256_mul_pd(s_old, ct), _mm256_mul_pd(c_old, st));
     const V k = _mm256_sub_pd(three_halves, _mm256_mul_pd(half, _mm256_add_pd(_mm256_mul_pd(cn, cn), _mm256_mul_pd(sn, sn))));
     V c = _mm256_mul_pd(cn, k), s = _mm256_mul_pd(sn, k);
-    _mm256_storeu_pd(a.cos_t + p, c);
-    _mm256_storeu_pd(a.sin_t + p, s);
     // the next contact pass reads the grain from here: rows of 8
     V x_row = x, y_row = y;
     transpose(x_row, y_row, c, s);
-    double* h = a.hot + 8 * p;
     _mm256_storeu_pd(h, x_row);
     _mm256_storeu_pd(h + 8, y_row);
     _mm256_storeu_pd(h + 16, c);
     _mm256_storeu_pd(h + 24, s);
-    V r0 = vx, r1 = vy, r2 = w, r3 = _mm256_loadu_pd(a.mass + p);
+    V r0 = vx, r1 = vy, r2 = w, r3 = mass;
     transpose(r0, r1, r2, r3);
     _mm256_storeu_pd(h + 4, r0);
     _mm256_storeu_pd(h + 12, r1);
@@ -130,17 +141,21 @@ __attribute__((target("avx2"))) std::size_t grains_avx2(const GrainKernelArgs& a
 
 }  // namespace
 
-template <bool kRect, bool kEnergy>
+template <bool kRect, bool kEnergy, bool kSum>
 std::size_t avx2_grains(const GrainKernelArgs& a, std::size_t p0, std::size_t p1, double& worst, double& damped,
                         bool& suspect) {
-  return grains_avx2<kRect, kEnergy>(a, p0, p1, worst, damped, suspect);
+  return grains_avx2<kRect, kEnergy, kSum>(a, p0, p1, worst, damped, suspect);
 }
-#define OVALLAB_GRAINS(R, E) \
-  template std::size_t avx2_grains<R, E>(const GrainKernelArgs&, std::size_t, std::size_t, double&, double&, bool&);
-OVALLAB_GRAINS(true, true)
-OVALLAB_GRAINS(true, false)
-OVALLAB_GRAINS(false, true)
-OVALLAB_GRAINS(false, false)
+#define OVALLAB_GRAINS(R, E, S) \
+  template std::size_t avx2_grains<R, E, S>(const GrainKernelArgs&, std::size_t, std::size_t, double&, double&, bool&);
+OVALLAB_GRAINS(true, true, true)
+OVALLAB_GRAINS(true, false, true)
+OVALLAB_GRAINS(false, true, true)
+OVALLAB_GRAINS(false, false, true)
+OVALLAB_GRAINS(true, true, false)
+OVALLAB_GRAINS(true, false, false)
+OVALLAB_GRAINS(false, true, false)
+OVALLAB_GRAINS(false, false, false)
 #undef OVALLAB_GRAINS
 
 }  // namespace ovallab::detail

@@ -38,7 +38,7 @@ template <bool kRect>
 struct PairKernelArgs {
   const std::int32_t *pi, *pj, *pkx, *pky;
   std::uint8_t *arcs, *touching, *sliding;
-  double *ft, *fn;  // the pair's geometry is not stored: Simulation::pairs() computes it again
+  double* ft;  // the pair's geometry and normal force are not stored: Simulation::pairs() computes them again
   double* force;             // 4 per pair: fx, fy on j, torques on i and j
   const double* hot;         // 8 per grain: sx, sy, cos, sin, vx, vy, omega, mass
   const GrainGeometry* geometry;
@@ -58,22 +58,61 @@ template <bool kRect, bool kEnergy>
 std::size_t avx2_pairs(const PairKernelArgs& a, std::size_t e0, std::size_t e1, StressSum& stress,
                        ContactEnergy& energy, std::int32_t& deep);
 
-// What the grain pass's kernel reads and writes (Simulation::integrate)
+// A grain's net force and torque from its pairs' forces (4 per pair: fx, fy on j, torques on
+// i and j): the pairs where it is j, then those where it is i, each in increasing pair order,
+// so that the sum has the same bits for any thread count and in either pass that does it.
+// Returns how many of those pairs are in contact.
+[[gnu::always_inline]] inline std::int32_t net_force(std::size_t p, const std::int32_t* i_start,
+                                                     const std::int32_t* j_start, const std::int32_t* j_pairs,
+                                                     const double* force, const std::uint8_t* touching,
+                                                     double& fx, double& fy, double& tq) {
+  // a pair out of contact holds a zero force: no test, only a count of those in contact
+  double sx = 0.0, sy = 0.0, st = 0.0;
+  std::int32_t count = 0;
+  for (std::int32_t k = j_start[p], k1 = j_start[p + 1]; k < k1; ++k) {
+    const std::int32_t e = j_pairs[k];
+    const double* f = force + 4 * static_cast<std::size_t>(e);
+    count += touching[e];
+    sx += f[0];
+    sy += f[1];
+    st += f[3];
+  }
+  for (std::int32_t e = i_start[p], e1 = i_start[p + 1]; e < e1; ++e) {
+    const double* f = force + 4 * static_cast<std::size_t>(e);
+    count += touching[e];
+    sx -= f[0];
+    sy -= f[1];
+    st += f[2];
+  }
+  fx = sx;
+  fy = sy;
+  tq = st;
+  return count;
+}
+
+// What the grain pass's kernel reads and writes (Simulation::integrate). The grain's state
+// comes from and goes to its row of 8 (as PairKernelArgs::hot: sx, sy, cos, sin, vx, vy,
+// omega, mass), one cache line, instead of seven arrays: the arrays of ParticleState follow
+// when the state is read (Simulation::state()).
 struct GrainKernelArgs {
-  double *sx, *sy, *theta, *cos_t, *sin_t, *vx, *vy, *w;
+  double* theta;
+  double* hot;  // 8 per grain
+  // the net force: summed here from the pairs' forces (kSum), or read from these arrays
   const double *fx, *fy, *tq;
+  const std::int32_t *i_start, *j_start, *j_pairs;
+  const double* force;  // 4 per pair, as PairKernelArgs::force
+  const std::uint8_t* touching;
   double *disp_x, *disp_y;
-  double* hot;  // 8 per grain, as PairKernelArgs::hot
-  const double *inv_mass, *inv_inertia, *mass, *runaway2;
+  const double *inv_mass, *inv_inertia, *runaway2;
   double h00, h01, h10, h11;  // the deformed cell's H^-1
   double dt, alpha;  // alpha: the local damping (0: none); no global damping
 };
 
-// Grains [p0, p1) of a chunk, four at a time (kRect as for avx2_pairs): local damping, kick,
-// drift, turn and watch, as Simulation::integrate's loop. worst and damped go on as the loop's; suspect is set when a
-// lane may have blown up (the loop's search of the chunk then decides). Returns the first
-// grain it left (fewer than four remain).
-template <bool kRect, bool kEnergy>
+// Grains [p0, p1) of a chunk, four at a time (kRect as for avx2_pairs): the net force (kSum),
+// local damping, kick, drift, turn and watch, as Simulation::integrate's loop. worst and
+// damped go on as the loop's; suspect is set when a lane may have blown up (the loop's search
+// of the chunk then decides). Returns the first grain it left (fewer than four remain).
+template <bool kRect, bool kEnergy, bool kSum>
 std::size_t avx2_grains(const GrainKernelArgs& a, std::size_t p0, std::size_t p1, double& worst, double& damped,
                         bool& suspect);
 

@@ -226,7 +226,6 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
     V f0 = _mm256_and_pd(fx, touch), f1 = _mm256_and_pd(fy, touch);
     V f2 = _mm256_and_pd(neg(_mm256_sub_pd(_mm256_mul_pd(cx, fy), _mm256_mul_pd(cy, fx))), touch);
     V f3 = _mm256_and_pd(_mm256_sub_pd(_mm256_mul_pd(rjx, fy), _mm256_mul_pd(rjy, fx)), touch);
-    _mm256_storeu_pd(a.fn + e, _mm256_and_pd(fn, touch));
     _mm256_storeu_pd(a.ft + e, _mm256_and_pd(ft, touch));
     transpose(f0, f1, f2, f3);
     _mm256_storeu_pd(a.force + 4 * e, f0);

@@ -146,6 +146,7 @@ void Simulation::rebuild_if_needed() {
       << H0_width_ << " m)";
     throw Error(m.str());
   }
+  if (rows_ahead_) scatter_rows();  // the build reads and wraps the arrays
   build_pairs(particles_, state_, cell_, skin_, pairs_, neighbour_stats_);  // wraps positions
   pair_geometry_stale_ = false;  // a new list: its geometry comes with the next pass
   hot_stale_ = true;
@@ -159,55 +160,49 @@ void Simulation::evaluate() {
   if (evaluated_) return;
   rebuild_if_needed();
   contact_pass();
-  sum_grain_forces();
+  forces_unsummed_ = true;  // summed by the next grain pass, or when the state is read
   evaluated_ = true;
   if (!energy_started_) {
     // the budget counts from the first evaluated state
-    energy_.initial_J = energy_.elastic_J + kinetic_energy(particles_, state_);
+    energy_.initial_J = energy_.elastic_J + kinetic_energy(particles_, state());
     energy_started_ = true;
   }
 }
 
 EnergyBudget Simulation::energy() const {
   EnergyBudget e = energy_;
-  e.kinetic_J = kinetic_energy(particles_, state_);
+  e.kinetic_J = kinetic_energy(particles_, state());
   return e;
 }
 
 inline void Simulation::net_force(std::size_t p, double& fx, double& fy, double& tq,
                                   std::int32_t& touching) const {
-  // a pair out of contact holds a zero force: no test, only a count of those in contact
-  double sx = 0.0, sy = 0.0, st = 0.0;
-  std::int32_t count = 0;
-  const std::uint8_t* in_contact = pairs_.touching.data();
-  const PairForce* force = pair_force_.data();
-  const std::int32_t* j_pairs = pairs_.j_pairs.data();
-  for (std::int32_t k = pairs_.j_start[p], k1 = pairs_.j_start[p + 1]; k < k1; ++k) {
-    const std::int32_t e = j_pairs[k];
-    const PairForce& f = force[e];
-    count += in_contact[e];
-    sx += f.fx;
-    sy += f.fy;
-    st += f.tq[1];
-  }
-  for (std::int32_t e = pairs_.i_start[p], e1 = pairs_.i_start[p + 1]; e < e1; ++e) {
-    const PairForce& f = force[e];
-    count += in_contact[e];
-    sx -= f.fx;
-    sy -= f.fy;
-    st += f.tq[0];
-  }
-  fx = sx;
-  fy = sy;
-  tq = st;
-  touching = count;
+  touching = detail::net_force(p, pairs_.i_start.data(), pairs_.j_start.data(), pairs_.j_pairs.data(),
+                               reinterpret_cast<const double*>(pair_force_.data()), pairs_.touching.data(), fx, fy, tq);
 }
 
-void Simulation::sum_grain_forces() {
+void Simulation::sum_grain_forces() const {
   pool_->parallel_for(particles_.size(), [&](std::size_t b, std::size_t e) {
     for (std::size_t p = b; p < e; ++p)
       net_force(p, state_.fx[p], state_.fy[p], state_.torque[p], state_.n_contacts[p]);
   }, ThreadPool::kMinItems);
+  forces_unsummed_ = false;
+}
+
+void Simulation::scatter_rows() const {
+  pool_->parallel_for(particles_.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t p = b; p < e; ++p) {
+      const GrainHot& h = hot_[p];
+      state_.sx[p] = h.sx;
+      state_.sy[p] = h.sy;
+      state_.cos_theta[p] = h.cos_t;
+      state_.sin_theta[p] = h.sin_t;
+      state_.vx[p] = h.vx;
+      state_.vy[p] = h.vy;
+      state_.omega[p] = h.omega;
+    }
+  }, ThreadPool::kMinItems);
+  rows_ahead_ = false;
 }
 
 namespace {
@@ -275,6 +270,18 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
   const double global_rate = damping_.global_rate;
   const double alpha = damping_.local_alpha;
   const double c_half = 0.5 * damping_.global_rate * dt;
+  // four grains at a time (grain_kernel_avx2.cpp), the same bits. The vector pass reads and
+  // writes each grain's row (hot_) and sums its net force itself; the state's arrays follow
+  // when they are read (state()). The scalar loop works on the arrays.
+  const bool vector = vector_kernels_ && c_half == 0.0;
+  path_counts_.vector_grain_passes += vector;
+  if (vector) {
+    if (hot_stale_) gather_hot();
+  } else {
+    if (rows_ahead_) scatter_rows();
+    if (forces_unsummed_) sum_grain_forces();
+  }
+  const bool sum_here = vector && forces_unsummed_;
   // raw pointers: the loop is long, and the compiler keeps them in registers only when it
   // need not reload them through this after each store
   double* __restrict sx = state_.sx.data();
@@ -298,12 +305,10 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
   const double h00 = H_new_inv(0, 0), h01 = H_new_inv(0, 1), h10 = H_new_inv(1, 0), h11 = H_new_inv(1, 1);
   const bool rectangular = fast_paths_ && h01 == 0.0 && h10 == 0.0;  // no bit changes without its zeros
   ++(rectangular ? path_counts_.rectangular_passes : path_counts_.general_passes);
-  // four grains at a time (grain_kernel_avx2.cpp), the same bits
-  const bool vector = vector_kernels_ && c_half == 0.0;
-  path_counts_.vector_grain_passes += vector;
-  const detail::GrainKernelArgs kernel{sx, sy, theta, cos_t, sin_t, vx_of, vy_of, w_of, fx_of, fy_of, tq_of,
-                                       disp_x, disp_y, reinterpret_cast<double*>(hot), inv_mass, inv_inertia,
-                                       mass, runaway2, h00, h01, h10, h11, dt, alpha};
+  const detail::GrainKernelArgs kernel{theta, reinterpret_cast<double*>(hot), fx_of, fy_of, tq_of,
+                                       pairs_.i_start.data(), pairs_.j_start.data(), pairs_.j_pairs.data(),
+                                       reinterpret_cast<const double*>(pair_force_.data()), pairs_.touching.data(),
+                                       disp_x, disp_y, inv_mass, inv_inertia, runaway2, h00, h01, h10, h11, dt, alpha};
   const auto chunk = [&](auto rectangular_cell, auto energy_budget, std::size_t c) {
     constexpr bool kRect = decltype(rectangular_cell)::value;
     constexpr bool kEnergy = decltype(energy_budget)::value;  // the damping's energy, when asked for
@@ -314,13 +319,23 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
     std::size_t p_start = c * kChunk;
     if (vector) {
       bool suspect = false;
-      p_start = detail::avx2_grains<kRect, kEnergy>(kernel, p_start, p1, worst, damped, suspect);
+      p_start = sum_here ? detail::avx2_grains<kRect, kEnergy, true>(kernel, p_start, p1, worst, damped, suspect)
+                         : detail::avx2_grains<kRect, kEnergy, false>(kernel, p_start, p1, worst, damped, suspect);
       if (suspect) jump = 1.0;  // the search below decides
     }
     for (std::size_t p = p_start; p < p1; ++p) {
       // the net force of the current positions
-      double fx = fx_of[p], fy = fy_of[p], tq = tq_of[p];
-      double vx = vx_of[p], vy = vy_of[p], w = w_of[p];
+      double fx, fy, tq;
+      if (sum_here) {
+        std::int32_t touching;
+        net_force(p, fx, fy, tq, touching);
+      } else {
+        fx = fx_of[p], fy = fy_of[p], tq = tq_of[p];
+      }
+      const GrainHot& row = hot[p];
+      double vx = vector ? row.vx : vx_of[p], vy = vector ? row.vy : vy_of[p], w = vector ? row.omega : w_of[p];
+      double cos_p = vector ? row.cos_t : cos_t[p], sin_p = vector ? row.sin_t : sin_t[p];
+      const double x0 = vector ? row.sx : sx[p], y0 = vector ? row.sy : sy[p];
       const double fx0 = fx, fy0 = fy, tq0 = tq, vx0 = vx, vy0 = vy, w0 = w;
       // damping
       if (alpha > 0.0) damp_local(fx, fy, tq, vx, vy, w, alpha);
@@ -333,20 +348,24 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
         const double mx = 0.5 * (vx0 + vx), my = 0.5 * (vy0 + vy), mw = 0.5 * (w0 + w);
         damped += global_rate * dt * (mass[p] * (mx * mx + my * my) + mw * mw / inv_inertia[p]);
       }
-      vx_of[p] = vx;
-      vy_of[p] = vy;
-      w_of[p] = w;
       // drift and turn, in the deformed cell's fractional coordinates
       const double dx = vx * dt, dy = vy * dt;
-      const double x = sx[p] + (kRect ? h00 * dx : h00 * dx + h01 * dy);
-      const double y = sy[p] + (kRect ? h11 * dy : h10 * dx + h11 * dy);
-      sx[p] = x;
-      sy[p] = y;
+      const double x = x0 + (kRect ? h00 * dx : h00 * dx + h01 * dy);
+      const double y = y0 + (kRect ? h11 * dy : h10 * dx + h11 * dy);
       const double angle = w * dt;
       theta[p] += angle;
-      turn(cos_t[p], sin_t[p], angle);
+      turn(cos_p, sin_p, angle);
+      if (!vector) {
+        vx_of[p] = vx;
+        vy_of[p] = vy;
+        w_of[p] = w;
+        sx[p] = x;
+        sy[p] = y;
+        cos_t[p] = cos_p;
+        sin_t[p] = sin_p;
+      }
       // the next contact pass reads the grain from here
-      hot[p] = {x, y, cos_t[p], sin_t[p], vx, vy, w, mass[p]};
+      hot[p] = {x, y, cos_p, sin_p, vx, vy, w, mass[p]};
       // watch: the displacement since the last build, and signs of a blow-up
       const double ux = disp_x[p] + dx, uy = disp_y[p] + dy;
       disp_x[p] = ux;
@@ -362,8 +381,9 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
     bad[c] = -1;
     if (!std::isfinite(all) || !(jump <= 0.0)) {
       for (std::size_t p = c * kChunk; p < p1; ++p) {
-        const double dx = vx_of[p] * dt, dy = vy_of[p] * dt;
-        if (!std::isfinite(vx_of[p] + vy_of[p] + w_of[p] + sx[p] + sy[p]) || dx * dx + dy * dy > runaway2[p]) {
+        const GrainHot& row = hot[p];  // the new state in either pass
+        const double dx = row.vx * dt, dy = row.vy * dt;
+        if (!std::isfinite(row.vx + row.vy + row.omega + row.sx + row.sy) || dx * dx + dy * dy > runaway2[p]) {
           bad[c] = static_cast<std::int32_t>(p);
           break;
         }
@@ -375,13 +395,15 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
       detail::with_pass_flags(rectangular, energy_budget_, c, chunk);
     }
   }, 2);
+  if (vector) rows_ahead_ = true;
   for (std::size_t c = 0; c < chunks; ++c) {
     if (bad[c] < 0) continue;
     const auto p = static_cast<std::size_t>(bad[c]);
+    const ParticleState& st = state();  // the arrays, from the rows
     std::ostringstream m;
     m << "the run blew up at step " << step_ << " (t = " << time_ << " s): grain " << p
-      << " has velocity (" << state_.vx[p] << ", " << state_.vy[p] << ") m/s, spin "
-      << state_.omega[p] << " rad/s, net force (" << state_.fx[p] << ", " << state_.fy[p]
+      << " has velocity (" << st.vx[p] << ", " << st.vy[p] << ") m/s, spin "
+      << st.omega[p] << " rad/s, net force (" << st.fx[p] << ", " << st.fy[p]
       << ") N. The time step " << dt_ << " s is " << dt_ / critical_.dt_s
       << " of the critical step " << critical_.dt_s
       << " s: reduce dt, the strain rate or the servo cap";
@@ -405,8 +427,9 @@ double Simulation::sparse_strain_increment() const {
     if (!(l > 0.0)) return 0.0;
     const auto i = static_cast<std::size_t>(pairs_.i[e]), j = static_cast<std::size_t>(pairs_.j[e]);
     const double ux = lx / l, uy = ly / l;
-    const double gap = l - support_distance(particles_.geometry[i], state_.cos_theta[i], state_.sin_theta[i], ux, uy) -
-                       support_distance(particles_.geometry[j], state_.cos_theta[j], state_.sin_theta[j], -ux, -uy);
+    const ParticleState& st = state();
+    const double gap = l - support_distance(particles_.geometry[i], st.cos_theta[i], st.sin_theta[i], ux, uy) -
+                       support_distance(particles_.geometry[j], st.cos_theta[j], st.sin_theta[j], -ux, -uy);
     ratio = std::min(ratio, gap / l);
   }
   return std::clamp(0.5 * ratio, 0.0, 0.02);
@@ -451,11 +474,12 @@ void Simulation::step() {
 
 void Simulation::run(std::int64_t steps) {
   for (std::int64_t s = 0; s < steps; ++s) step();
+  state();  // a reference to the arrays taken before the run follows it
 }
 
 Simulation::Snapshot Simulation::save() const {
   Snapshot s;
-  s.state = state_;
+  s.state = state();
   s.cell = cell_;
   s.pairs = pairs();
   s.strains = strains_;
@@ -478,6 +502,7 @@ void Simulation::restore(const Snapshot& s) {
                 ", this scene's contact law " + (pairs_.rolling ? "does" : "does not") +
                 ": resume with the scene the state was saved with (material.contact_law)");
   state_ = s.state;
+  rows_ahead_ = forces_unsummed_ = false;  // the saved arrays are the state
   cell_ = s.cell;
   pairs_ = s.pairs;
   pair_geometry_stale_ = false;

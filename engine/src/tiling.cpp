@@ -21,7 +21,7 @@ template <class ToOld> void Simulation::carry_history(const Simulation& from, Si
   using PairKey = std::tuple<std::int32_t, std::int32_t, std::int32_t, std::int32_t>;
   std::map<PairKey, PairHistory> history;
   const PairList& pr = from.pairs_;
-  const ParticleState& s = from.state_;
+  const ParticleState& s = from.state();
   for (std::size_t e = 0; e < pr.size(); ++e) {
     if (!pr.touching[e]) continue;
     const auto i = static_cast<std::size_t>(pr.i[e]), j = static_cast<std::size_t>(pr.j[e]);
@@ -53,7 +53,7 @@ Simulation Simulation::tiled(const Simulation& tile, int kx, int ky, const Engin
   for (auto* v : {&particles.mass_kg, &particles.inv_mass, &particles.inertia_kg_m2, &particles.inv_inertia}) v->reserve(n * kk);
   ParticleState state;
   state.resize(n * kk);
-  const ParticleState& s = tile.state_;
+  const ParticleState& s = tile.state();
   // tile-major order: a tile's grains keep their order, so a grain's neighbours stay near it in
   // memory except across the tiles' edges
   for (std::size_t t = 0; t < kk; ++t) {
@@ -115,7 +115,7 @@ Simulation Simulation::reordered(const Simulation& from, const std::vector<std::
     new_of[static_cast<std::size_t>(old)] = static_cast<std::int32_t>(g);
   }
   const ParticleTable& pt = from.particles_;
-  const ParticleState& s = from.state_;
+  const ParticleState& s = from.state();
   ParticleTable particles;
   ParticleState state;
   state.resize(n);

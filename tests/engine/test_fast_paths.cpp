@@ -77,6 +77,36 @@ TEST(FastPaths, RectangularCellShortcutKeepsEveryBit) {
   expect_same_bits(fast, general);
 }
 
+// The vector grain pass keeps the newest state in its rows and sums each grain's net force
+// itself; the state's arrays and the forces follow only when they are read. Reading them
+// after every step, or steering the run through the scalar grain pass for a while (global
+// damping), changes no bit; a reference taken before run() follows it.
+TEST(FastPaths, ReadingTheStateBetweenStepsChangesNoBit) {
+  if (!vector_kernels_run()) {
+    GTEST_SKIP() << "this processor has no AVX2: only the scalar loops run";
+  }
+  const Simulation packed = test::dense_packing(12, 24, 1.43, 1e5);
+  Simulation lazy = copy_of(packed, true), read = copy_of(packed, true);
+  const ParticleState& held = lazy.state();
+  double seen = 0.0;
+  for (int s = 0; s < 600; ++s) {
+    read.step();
+    seen += read.state().fx[s % read.state().size()] + read.state().sx[0] + read.pairs().fn[0];
+    if (s == 200) read.set_damping(DampingMode::Global, 0.05);  // the scalar grain pass
+    if (s == 300) read.set_damping(DampingMode::Local, 0.05);   // and back
+  }
+  lazy.run(201);
+  lazy.set_damping(DampingMode::Global, 0.05);
+  lazy.run(100);
+  lazy.set_damping(DampingMode::Local, 0.05);
+  lazy.run(299);
+  EXPECT_TRUE(std::isfinite(seen));
+  EXPECT_EQ(lazy.path_counts().vector_grain_passes, 500) << "the global damping's steps by the scalar pass";
+  expect_same_bits(lazy, read);
+  EXPECT_EQ(held.sx, read.state().sx) << "the reference follows run()";
+  EXPECT_EQ(held.fx, read.state().fx);
+}
+
 // The AVX2 kernels (the pair pass, the grain pass) do each lane's operations in the scalar
 // loops' order and add the chunks' sums in pair and grain order: the same bits, for ovals and
 // disks, sheared (sliding, contacts opening and closing, new contacts searched) and

@@ -97,11 +97,20 @@ class Simulation {
   void set_time_step(double dt_s, bool force_unstable = false);
 
   const ParticleTable& particles() const { return particles_; }
-  const ParticleState& state() const { return state_; }
+  // the grain pass may keep the newest positions, orientations and velocities in its rows and
+  // leave the net forces to the next pass: they are brought to the arrays here, with the bits
+  // an eager copy would have (a reference or a view of these arrays follows the run only
+  // when state() is called again after stepping)
+  const ParticleState& state() const {
+    if (rows_ahead_) scatter_rows();
+    if (forces_unsummed_) sum_grain_forces();
+    return state_;
+  }
   // for edits by hand between steps (tests, the trade's noise floor): call it before each
   // batch of edits, since the engine re-reads the state it returns at the next evaluation.
   // Reading the state goes through state(): a call here is an edit, even if nothing changes
   ParticleState& mutable_state() {
+    state();
     hot_stale_ = true;
     evaluated_ = false;
     return state_;
@@ -120,7 +129,7 @@ class Simulation {
   }
   const PeriodicCell& cell() const { return cell_; }
   // the pairs of the last contact pass; their geometry (branch vectors, normals, contact
-  // points, overlaps) is computed again here when the pass kept it in registers alone
+  // points, overlaps) and normal forces are computed again here when the pass kept them in registers
   const PairList& pairs() const {
     if (pair_geometry_stale_) refresh_pair_geometry();
     return pairs_;
@@ -201,7 +210,8 @@ class Simulation {
   void gather_hot();        // hot_ from the state, after a build or an edit
   void contact_pass();      // every pair's contact and force, and the stress, at time t, by the law
   template <class Law> void contact_pass_with(const Law& law);  // contact_pass.cpp
-  void sum_grain_forces();  // each grain's net force and torque, from the pair forces
+  void sum_grain_forces() const;  // each grain's net force and torque, from the pair forces
+  void scatter_rows() const;      // the arrays of the state from the grain pass's rows
   // grain p's pairs summed in increasing pair order: the same bits for any thread count
   void net_force(std::size_t p, double& fx, double& fy, double& tq, std::int32_t& touching) const;
   // the grain pass: each grain's damping, kick, drift and turn into the cell of inverse
@@ -210,17 +220,20 @@ class Simulation {
   double integrate(const Eigen::Matrix2d& H_new_inv);
 
   ParticleTable particles_;
-  ParticleState state_;
+  mutable ParticleState state_;  // mutable: state() brings it up to date
+  mutable bool rows_ahead_ = false;       // hot_ holds newer sx, sy, cos, sin, vx, vy, omega
+  mutable bool forces_unsummed_ = false;  // fx, fy, torque, n_contacts not yet summed from pair_force_
   PeriodicCell cell_;
   Material material_;
   ContactLawParams law_;
   BoundaryControl control_;
-  // mutable: pairs() fills in the geometry the AVX2 pair kernel does not store (the pass's
+  // mutable: pairs() fills in the geometry and normal forces the AVX2 pair kernel does not store (the pass's
   // inputs are unchanged until the next step, so it has the pass's bits)
   mutable PairList pairs_;
   mutable bool pair_geometry_stale_ = false;
   bool pair_geometry_rect_ = false;  // the last pass dropped the cell's off-diagonal terms
   Eigen::Matrix2d pair_geometry_H_ = Eigen::Matrix2d::Identity();  // and its cell
+  double pair_geometry_kn_ = 0;  // and its normal stiffness (the normal forces follow the geometry)
   void refresh_pair_geometry() const;  // contact_pass.cpp
   NeighbourStats neighbour_stats_;
   std::unique_ptr<ThreadPool> pool_;
