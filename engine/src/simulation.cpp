@@ -422,12 +422,12 @@ double Simulation::sparse_strain_increment() const {
   if (stress_.n_contacts > 0) return 0.0;
   double ratio = INFINITY;  // the smallest gap over its branch
   const PairList& pairs = this->pairs();  // the geometry, if the pass kept it in registers
+  const ParticleState& st = state();       // the orientations, if the grain pass kept them in its rows
   for (std::size_t e = 0; e < pairs.size(); ++e) {
     const double lx = pairs.lx[e], ly = pairs.ly[e], l = std::sqrt(lx * lx + ly * ly);
     if (!(l > 0.0)) return 0.0;
-    const auto i = static_cast<std::size_t>(pairs_.i[e]), j = static_cast<std::size_t>(pairs_.j[e]);
+    const auto i = static_cast<std::size_t>(pairs.i[e]), j = static_cast<std::size_t>(pairs.j[e]);
     const double ux = lx / l, uy = ly / l;
-    const ParticleState& st = state();
     const double gap = l - support_distance(particles_.geometry[i], st.cos_theta[i], st.sin_theta[i], ux, uy) -
                        support_distance(particles_.geometry[j], st.cos_theta[j], st.sin_theta[j], -ux, -uy);
     ratio = std::min(ratio, gap / l);

@@ -245,7 +245,8 @@ class Simulation {
   double wanted_skin_ = 0;   // EngineOptions::skin_fraction of the mean bounding radius
   double H0_width_ = 0;      // the cell's smaller width when the engine was built (m)
   DampingTerms damping_;
-  // what the pair loop reads of a grain, gathered once per step into one cache line
+  // a grain in one cache line: what the pair loop reads of it, and the vector grain pass's
+  // state (newer than the arrays while rows_ahead_)
   struct GrainHot {
     double sx, sy, cos_t, sin_t, vx, vy, omega, mass;
   };
