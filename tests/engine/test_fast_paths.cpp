@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "helpers.h"
 #include "ovallab/engine/packing.h"
@@ -24,9 +25,27 @@ Simulation copy_of(const Simulation& sim, bool fast_paths, bool vector_kernels =
   return s;
 }
 
-// every array of the state, the pairs and the cell, and the energy budget: the same bits
+// the same bits, signed zeros included (EXPECT_EQ on doubles holds -0.0 == +0.0)
+::testing::AssertionResult same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return ::testing::AssertionFailure() << "sizes " << a.size() << " and " << b.size();
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (std::memcmp(&a[k], &b[k], sizeof(double)) != 0)
+      return ::testing::AssertionFailure() << "entry " << k << ": " << a[k] << " and " << b[k];
+  return ::testing::AssertionSuccess();
+}
+
+// every array of the state, the pairs and the cell, and the energy budget: the same bits (the
+// forces and velocities to the sign of a zero)
 void expect_same_bits(const Simulation& fast, const Simulation& general) {
   const ParticleState &a = fast.state(), &b = general.state();
+  EXPECT_TRUE(same_bits(a.fx, b.fx)) << "fx";
+  EXPECT_TRUE(same_bits(a.fy, b.fy)) << "fy";
+  EXPECT_TRUE(same_bits(a.torque, b.torque)) << "torque";
+  EXPECT_TRUE(same_bits(a.vx, b.vx)) << "vx";
+  EXPECT_TRUE(same_bits(a.vy, b.vy)) << "vy";
+  EXPECT_TRUE(same_bits(a.omega, b.omega)) << "omega";
+  EXPECT_TRUE(same_bits(fast.pairs().fn, general.pairs().fn)) << "fn";
+  EXPECT_TRUE(same_bits(fast.pairs().ft, general.pairs().ft)) << "ft";
   EXPECT_EQ(a.sx, b.sx);
   EXPECT_EQ(a.sy, b.sy);
   EXPECT_EQ(a.theta, b.theta);
