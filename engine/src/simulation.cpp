@@ -278,8 +278,7 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
   if (vector) {
     if (hot_stale_) gather_hot();
   } else {
-    if (rows_ahead_) scatter_rows();
-    if (forces_unsummed_) sum_grain_forces();
+    state();  // the arrays from the rows, the net forces summed
   }
   const bool sum_here = vector && forces_unsummed_;
   // raw pointers: the loop is long, and the compiler keeps them in registers only when it
