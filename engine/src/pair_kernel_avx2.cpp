@@ -18,6 +18,12 @@ namespace {
 
 using namespace avx2;
 
+// Grain j's rows are prefetched this many pairs ahead. Past the caches (a million grains) a
+// pair's j is often a row of the packing or a tile away in memory, where the hardware's stream
+// prefetchers do not reach: 1.05-1.2x at 991 232 grains, nothing at 8 192 (docs/speed.md); the
+// bits are untouched. i runs through memory in order and needs none.
+constexpr std::size_t kAhead = 32;
+
 // a mask of four lanes as four bytes 0 or 1 (lane k in byte k)
 constexpr std::uint32_t lane_bytes(int m) {
   return static_cast<std::uint32_t>((m & 1) | (m >> 1 & 1) << 8 | (m >> 2 & 1) << 16 | (m >> 3 & 1) << 24);
@@ -148,6 +154,13 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
   for (; e + 4 <= e1; e += 4) {
     const int i[4] = {a.pi[e], a.pi[e + 1], a.pi[e + 2], a.pi[e + 3]};
     const int j[4] = {a.pj[e], a.pj[e + 1], a.pj[e + 2], a.pj[e + 3]};
+    if (e + kAhead + 4 <= e1) {  // within the chunk: no read past the list's end
+      for (int k = 0; k < 4; ++k) {
+        const int jf = a.pj[e + kAhead + k];
+        _mm_prefetch(reinterpret_cast<const char*>(hot + 8 * jf), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(a.geometry + jf), _MM_HINT_T0);
+      }
+    }
     V sxi, syi, ci, si, sxj, syj, cj, sj;
     gather4(hot + 8 * i[0], hot + 8 * i[1], hot + 8 * i[2], hot + 8 * i[3], sxi, syi, ci, si);
     gather4(hot + 8 * j[0], hot + 8 * j[1], hot + 8 * j[2], hot + 8 * j[3], sxj, syj, cj, sj);
