@@ -18,9 +18,10 @@ namespace {
 
 using namespace avx2;
 
-// Grain j's rows are prefetched this many pairs ahead. Past the caches (a million grains) a
-// pair's j is often a row of the packing or a tile away in memory, where the hardware's stream
-// prefetchers do not reach: 1.05-1.2x at 991 232 grains, nothing at 8 192 (docs/speed.md); the
+// Grain j's rows are prefetched this many pairs ahead, both cache lines of each (a row of 64
+// bytes in a vector aligned to 16 mostly spans two). Past the caches (a million grains) a pair's
+// j is often a row of the packing or a tile away in memory, where the hardware's stream
+// prefetchers do not reach: 1.1-1.25x at 991 232 grains, nothing at 8 192 (docs/speed.md); the
 // bits are untouched. i runs through memory in order and needs none.
 constexpr std::size_t kAhead = 32;
 
@@ -158,7 +159,9 @@ __attribute__((target("avx2"))) std::size_t pairs_avx2(const PairKernelArgs& a, 
       for (int k = 0; k < 4; ++k) {
         const int jf = a.pj[e + kAhead + k];
         _mm_prefetch(reinterpret_cast<const char*>(hot + 8 * jf), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(hot + 8 * jf + 7), _MM_HINT_T0);
         _mm_prefetch(reinterpret_cast<const char*>(a.geometry + jf), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(a.geometry + jf) + 63, _MM_HINT_T0);
       }
     }
     V sxi, syi, ci, si, sxj, syj, cj, sj;
