@@ -389,11 +389,13 @@ double Simulation::integrate(const Eigen::Matrix2d& H_new_inv) {
       }
     }
   };
-  pool_->parallel_for(chunks, [&](std::size_t c0, std::size_t c1) {  // chunks of 1024 grains
+  // chunks of 1024 grains, one a thread at least: at 2 048 grains both threads step a chunk
+  // (the pair pass, three pairs a grain, splits there already)
+  pool_->parallel_for(chunks, [&](std::size_t c0, std::size_t c1) {
     for (std::size_t c = c0; c < c1; ++c) {
       detail::with_pass_flags(rectangular, energy_budget_, c, chunk);
     }
-  }, 2);
+  }, 1);
   if (vector) rows_ahead_ = true;
   for (std::size_t c = 0; c < chunks; ++c) {
     if (bad[c] < 0) continue;
