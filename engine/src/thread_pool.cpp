@@ -5,6 +5,32 @@
 
 namespace ovallab {
 
+namespace {
+
+// A wait on a flag that the other threads set within microseconds. First the processor's pause
+// instruction, which notices the flag within a fraction of a microsecond; then
+// std::this_thread::yield(), which gives the core away if another thread needs it but is a
+// system call (a few microseconds in a virtual machine, twice a step at 8 192 grains).
+constexpr auto kPauseFor = std::chrono::microseconds(50);
+
+inline void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
+// spins until done() or for `pause_for`, then yields until done() or `until`; returns done()
+template <class Done>
+bool spin(Done done, std::chrono::steady_clock::time_point until) {
+  const auto pause_until = std::chrono::steady_clock::now() + kPauseFor;
+  while (!done() && std::chrono::steady_clock::now() < pause_until)
+    for (int k = 0; k < 32 && !done(); ++k) pause();
+  while (!done() && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+  return done();
+}
+
+}  // namespace
+
 ThreadPool::ThreadPool(int threads) : ranges_(static_cast<std::size_t>(std::max(1, threads)), 0) {
   for (int i = 1; i < threads; ++i) workers_.emplace_back([this, i] { worker_loop(i); });
 }
@@ -52,19 +78,17 @@ void ThreadPool::parallel_for(std::size_t n, const std::function<void(std::size_
   }
   wake_.notify_all();
   run_range(0);
-  // the other ranges take about as long as ours: spin briefly, then yield
-  while (pending_.load(std::memory_order_acquire) != 0) std::this_thread::yield();
+  // the other ranges take about as long as ours
+  const auto done = [this] { return pending_.load(std::memory_order_acquire) == 0; };
+  spin(done, std::chrono::steady_clock::time_point::max());
 }
 
 void ThreadPool::worker_loop(int index) {
   std::uint64_t seen = 0;
   for (;;) {
     // spin a little before sleeping: steps come back to back, a sleep costs a wake-up
-    const auto spin_until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
-    while (generation_.load(std::memory_order_acquire) == seen &&
-           std::chrono::steady_clock::now() < spin_until) {
-      std::this_thread::yield();
-    }
+    spin([&] { return generation_.load(std::memory_order_acquire) != seen; },
+         std::chrono::steady_clock::now() + std::chrono::microseconds(200));
     {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [&] { return generation_.load(std::memory_order_acquire) != seen; });
