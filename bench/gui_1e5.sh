@@ -2,13 +2,13 @@
 # The GUI at 1e5 grains against headless, in turns: the quick scene's state 1000 steps into the
 # shear, tiled 14 x 14 (100 352 grains), stepped STEPS steps on 2 threads (1) headless by
 # `ovallab bench --tile 14`, (2) in the window at its default redraw rate, (3) in the window
-# with --window-share SHARE, (4) in the window redrawing once in 10 s; ROUNDS rounds, each
+# with --window-share SHARE (0.08: twice the default), (4) in the window redrawing once in 10 s; ROUNDS rounds, each
 # figure's median. Software GL under Xvfb (apt-get install -y xvfb).
 #   bash bench/gui_1e5.sh [ROUNDS [STEPS [SHARE]]]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source bench/lib.sh
-rounds=${1:-4} steps=${2:-1200} share=${3:-0.04}
+rounds=${1:-3} steps=${2:-8000} share=${3:-0.08}
 work=${TMPDIR:-/tmp}/ovallab_gui_1e5
 mkdir -p "$work"
 [ -f "$work/q/checkpoint.bin" ] || build/app/ovallab run assets/scenes/quick.toml --out "$work/q" --stop-after 71250 \

@@ -42,7 +42,7 @@ struct Args {
   double refresh_hz = 10;  // window redraws while the engine runs and the user is idle
   // the largest share of the wall time the idle redraws may take (software GL draws with every
   // core, so it is taken from the engine); a GPU's frames are cheap, so 1 there costs nothing
-  double window_share = 0.08;
+  double window_share = 0.04;
 };
 
 // a whole number or a real, all of the argument, or false ("--refresh 5x" is no 5)
