@@ -2,8 +2,8 @@
 # The GUI at 1e5 grains against headless, in turns: the quick scene's state 1000 steps into the
 # shear, tiled 14 x 14 (100 352 grains), stepped STEPS steps on 2 threads (1) headless by
 # `ovallab bench --tile 14`, (2) in the window at its default redraw rate, (3) in the window
-# with --window-share SHARE (0.08: twice the default), (4) in the window redrawing once in 10 s; ROUNDS rounds, each
-# figure's median. Software GL under Xvfb (apt-get install -y xvfb).
+# with --window-share SHARE (0.08: twice the default), (4) in the window redrawing once in 10 s;
+# ROUNDS rounds, each figure's median. Software GL under Xvfb (apt-get install -y xvfb).
 #   bash bench/gui_1e5.sh [ROUNDS [STEPS [SHARE]]]
 set -euo pipefail
 cd "$(dirname "$0")/.."

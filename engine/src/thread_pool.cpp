@@ -13,20 +13,19 @@ namespace {
 // system call (a few microseconds in a virtual machine, twice a step at 8 192 grains).
 constexpr auto kPauseFor = std::chrono::microseconds(50);
 
-inline void pause() {
+inline void cpu_relax() {
 #if defined(__x86_64__) || defined(__i386__)
   __builtin_ia32_pause();
 #endif
 }
 
-// spins until done() or for `pause_for`, then yields until done() or `until`; returns done()
+// until done(): the pause instruction for kPauseFor, then yields until `until`
 template <class Done>
-bool spin(Done done, std::chrono::steady_clock::time_point until) {
+void spin(Done done, std::chrono::steady_clock::time_point until) {
   const auto pause_until = std::chrono::steady_clock::now() + kPauseFor;
   while (!done() && std::chrono::steady_clock::now() < pause_until)
-    for (int k = 0; k < 32 && !done(); ++k) pause();
+    for (int k = 0; k < 32 && !done(); ++k) cpu_relax();
   while (!done() && std::chrono::steady_clock::now() < until) std::this_thread::yield();
-  return done();
 }
 
 }  // namespace
