@@ -175,18 +175,22 @@ int bench(const BenchOptions& o) {
               scene_title(prep.scene).c_str(), tile.particles().size(),
               coordination(tile.state(), tile.stress().n_contacts).Z, tile.data().pairs.size(), std::thread::hardware_concurrency(),
               (std::string("lanes ") + tile.lane_target() + " (" + std::to_string(tile.lanes()) + " doubles)").c_str());
-  std::printf("| tiles | grains | pairs | contacts | engine bytes/grain | bytes/pair | threads | particle-steps/s (median) | min .. max | builds/1000 steps | peak RSS (MB) | grain order | pair gap |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| tiles | grains | pairs | contacts | engine bytes/grain | bytes/pair | threads | particle-steps/s (median) | min .. max | builds/1000 steps | peak RSS (MB) | grain order | pair gap | lanes |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [kx, ky] : tiles) {
     const std::string name = std::to_string(kx) + "x" + std::to_string(ky);
+    const std::vector<std::string> lane_list = o.lanes.empty() ? std::vector<std::string>{""} : o.lanes;
+    for (const std::string& lanes : lane_list)
     for (const std::string& order : o.orders)
     for (const int threads : o.threads) {
       std::vector<double> rates;
       std::size_t grains = 0, pairs = 0, contacts = 0, bytes = 0;
       double builds = 0, gap = 0;
+      std::string lane_name;
       for (int r = 0; r < o.repeats; ++r) {
         EngineOptions eo;
         eo.threads = threads;
+        eo.lanes = lanes;
         // 1 x 1 is the tile itself, rebuilt the same way, so every size is timed alike
         Simulation sim = in_order(Simulation::tiled(tile, kx, ky, eo), order, eo);
         sim.evaluate();  // the tiled state's first evaluation is not timed
@@ -200,13 +204,14 @@ int bench(const BenchOptions& o) {
         pairs = sim.data().pairs.size();
         contacts = static_cast<std::size_t>(sim.stress().n_contacts);
         bytes = sim.memory_bytes();
+        lane_name = sim.lane_target();
         builds = 1000.0 * static_cast<double>(sim.neighbour_stats().builds - b0) / o.steps;
       }
       std::sort(rates.begin(), rates.end());
-      std::printf("| %s | %zu | %zu | %zu | %.0f | %.0f | %d | %.3g | %.3g .. %.3g | %.1f | %.0f | %s | %.0f |\n", name.c_str(), grains, pairs,
-                  contacts, static_cast<double>(bytes) / static_cast<double>(grains),
+      std::printf("| %s | %zu | %zu | %zu | %.0f | %.0f | %d | %.3g | %.3g .. %.3g | %.1f | %.0f | %s | %.0f | %s |\n", name.c_str(), grains,
+                  pairs, contacts, static_cast<double>(bytes) / static_cast<double>(grains),
                   static_cast<double>(bytes) / static_cast<double>(std::max<std::size_t>(1, pairs)), threads,
-                  rates[rates.size() / 2], rates.front(), rates.back(), builds, peak_rss_mb(), order.c_str(), gap);
+                  rates[rates.size() / 2], rates.front(), rates.back(), builds, peak_rss_mb(), order.c_str(), gap, lane_name.c_str());
       std::fflush(stdout);
     }
     if (!o.snapshot_dir.empty() || !o.frame_dir.empty()) {

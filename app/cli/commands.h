@@ -50,6 +50,7 @@ struct BenchOptions {
   std::vector<std::string> tiles;  // "K" (K x K) or "KXxKY" copies of the sheared state (empty: the scene itself)
   std::vector<int> threads{1, 2};
   std::vector<std::string> orders{"as-is"};  // grain orders to time: as-is, hilbert, shuffled
+  std::vector<std::string> lanes;            // lane widths to time (empty: the default)
   std::string cache_dir;         // keeps the prepared state between runs
   std::string snapshot_dir;      // times one snapshot of each size in every file form here
   std::string frame_dir;         // renders a frame of each size here, timed

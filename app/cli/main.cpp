@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "frames.h"
 #include "ovallab/engine/error.h"
+#include "ovallab/engine/simulation.h"
 #include "ovallab/protocol/output.h"
 #include "ovallab/protocol/schema.h"
 #include "ovallab/protocol/sweep_file.h"
@@ -41,6 +42,19 @@ int main(int argc, char** argv) {
                                   "(e.g. --set material.kn_N_m=5e7 --set stage.2.cycles=1); the run's scene.toml records it. With "
                                   "--resume: threads, name, [output] and the keys of a stage not begun yet, recorded in the "
                                   "manifest (docs/running.md)");
+  // the lanes of the engine's passes: every choice gives the same bits (docs/engine.md)
+  std::string lanes;
+  const auto lane_names = [] {
+    std::vector<std::string> l = ovallab::lane_targets();
+    l.insert(l.begin(), "best");
+    return l;
+  }();
+  const std::string lanes_doc = "the engine's lanes: best (default), or one of " + [&] {
+    std::string s;
+    for (std::size_t k = 1; k < lane_names.size(); ++k) s += (k > 1 ? ", " : "") + lane_names[k];
+    return s;
+  }() + " (the same bits on every one; OVALLAB_LANES sets the default)";
+  r->add_option("--lanes", lanes, lanes_doc)->check(CLI::IsMember(lane_names));
   std::string run_preset;
   r->add_option("--preset", run_preset, "fast, balanced or paper: measured settings over the scene's own (docs/trade.md)")
       ->check(CLI::IsMember({"none", "paper", "balanced", "fast"}))
@@ -108,6 +122,8 @@ int main(int argc, char** argv) {
   b->add_option("--frame-height", bench.frame_height, "pixels")->check(CLI::Range(16, 16384));
   b->add_flag("--frame-strong", bench.frame_strong_only, "the frame's chains: the strong network only (fn > <fn>)");
   b->add_option("--cache", bench.cache_dir, "keep the prepared state in this directory and read it next time");
+  b->add_option("--lanes", bench.lanes, "lane widths to time, side by side (repeatable; default: best): " + lanes_doc)
+      ->check(CLI::IsMember(lane_names));
 
   std::string render_dir;
   ovallab::cli::FrameSettings rs;
@@ -171,6 +187,7 @@ int main(int argc, char** argv) {
   }
   CLI11_PARSE(app, argc, argv);
   try {
+    if (!lanes.empty()) ovallab::set_default_lanes(lanes);
     if (*r) {
       run.resume = r->count("--resume") > 0;
       if (run.out_dir.empty() || (!run.resume && run.scene_path.empty())) {

@@ -15,14 +15,12 @@ constexpr std::size_t kChunk = 1024;  // fixed chunks for reductions over grains
 
 template <class Law> const void* params_of(const Material& m) { return &m.params<Law>(); }
 
-LawStiffness stiffness_of(const Material& m, std::size_t law, double a, double largest_arc) {
+LawStiffness stiffness_of(const Material& m, std::size_t law, const GrainGeometry& g) {
   return with_law(law, [&](auto l) {
     using Law = decltype(l);
-    return Law::stiffness(m, m.params<Law>(), a, largest_arc);
+    return Law::stiffness(m, m.params<Law>(), g);
   });
 }
-
-double largest_arc(const GrainGeometry& g) { return std::max(g.radius[0], g.radius[1]); }
 
 }  // namespace
 
@@ -46,7 +44,7 @@ CriticalStep critical_time_step(const ParticleTable& particles, const Material& 
   const std::size_t law = material.law();
   for (std::size_t p = 0; p < particles.size(); ++p) {
     const GrainGeometry& g = particles.geometry[p];
-    const LawStiffness k = stiffness_of(material, law, g.bounding_radius, largest_arc(g));
+    const LawStiffness k = stiffness_of(material, law, g);
     const double t = std::sqrt(particles.mass_kg[p] / k.translation_N_m);
     const double r = std::sqrt(particles.inertia_kg_m2[p] / k.rotation_N_m_rad);
     c.translation_s = std::min(c.translation_s, t);
@@ -170,11 +168,8 @@ void Simulation::set_friction(double mu) {
 void Simulation::set_damping(DampingMode mode, double coefficient) {
   model_.material.damping = mode;
   model_.material.damping_coefficient = coefficient;
-  // the law's normal stiffness at the mean grain sets the global mode's rate
-  double a = 0.0, arc = 0.0;
-  for (const auto& g : model_.particles.geometry) a += g.bounding_radius, arc += largest_arc(g);
-  const double n = static_cast<double>(std::max<std::size_t>(1, model_.particles.size()));
-  const double kn = stiffness_of(model_.material, model_.law, a / n, arc / n).normal_N_m;
+  // the law's normal stiffness (at the first grain: the linear laws' kn) sets the global mode's rate
+  const double kn = stiffness_of(model_.material, model_.law, model_.particles.geometry.front()).normal_N_m;
   model_.damping = DampingTerms::of(mode, coefficient, kn, model_.mean_mass);
 }
 
@@ -535,6 +530,7 @@ void Simulation::apply_edit(const ParticleState& before, const ParticleState& af
   const Data kept = data_;  // all or nothing
   const EnergyBudget e0 = energy();
   const double energy_before = e0.elastic_J + e0.kinetic_J;
+  const bool counting = data_.energy_started;  // else the first evaluation, below, starts the budget
   bool moved = false, changed = false;
   const Eigen::Matrix2d& H = data_.cell.H;
   for (std::size_t p = 0; p < n; ++p) {
@@ -571,8 +567,10 @@ void Simulation::apply_edit(const ParticleState& before, const ParticleState& af
     data_ = kept;
     throw;
   }
-  const EnergyBudget e1 = energy();
-  data_.energy.initial_J += e1.elastic_J + e1.kinetic_J - energy_before;  // the edit's energy is energy put in
+  if (counting) {  // the edit's energy is energy put in
+    const EnergyBudget e1 = energy();
+    data_.energy.initial_J += e1.elastic_J + e1.kinetic_J - energy_before;
+  }
 }
 
 void Simulation::restore(const Data& d) {

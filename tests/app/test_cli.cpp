@@ -425,7 +425,8 @@ TEST(Cli, BenchTimesEachGrainOrder) {
     std::vector<std::string> cells;
     std::istringstream cs(line.substr(1));
     for (std::string c; std::getline(cs, c, '|');) cells.push_back(c.substr(1, c.size() - 2));
-    ASSERT_EQ(cells.size(), 13u) << line;
+    ASSERT_EQ(cells.size(), 14u) << line;
+    EXPECT_FALSE(cells[13].empty()) << line;  // the lanes the row was timed on
     rows[cells[11]] = cells;
   }
   ASSERT_EQ(rows.size(), 3u) << o.text;
@@ -434,6 +435,24 @@ TEST(Cli, BenchTimesEachGrainOrder) {
     EXPECT_EQ(rows[order][3], rows["as-is"][3]) << order;  // contacts
   }
   EXPECT_GT(std::stod(rows["shuffled"][12]), 5 * std::stod(rows["hilbert"][12])) << o.text;
+  // --lanes: a row per width asked for, named, with the same contacts (the same bits)
+  const Output lanes = capture(bin() + " bench " + tiny() + " --steps 20 --repeats 1 --threads 1 --lanes scalar --lanes best");
+  ASSERT_EQ(lanes.code, 0) << lanes.text;
+  std::vector<std::vector<std::string>> lane_rows;
+  std::istringstream lin(lanes.text);
+  for (std::string line; std::getline(lin, line);) {
+    if (line.rfind("| 1x1 |", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::istringstream cs(line.substr(1));
+    for (std::string c; std::getline(cs, c, '|');) cells.push_back(c.substr(1, c.size() - 2));
+    lane_rows.push_back(cells);
+  }
+  ASSERT_EQ(lane_rows.size(), 2u) << lanes.text;
+  EXPECT_EQ(lane_rows[0][13], "scalar") << lanes.text;
+  EXPECT_EQ(lane_rows[0][3], lane_rows[1][3]) << lanes.text;
+  const Output bad_lanes = capture(bin() + " bench " + tiny() + " --lanes avx9");
+  EXPECT_NE(bad_lanes.code, 0);
+  EXPECT_NE(bad_lanes.text.find("--lanes"), std::string::npos) << bad_lanes.text;
   const Output bad = capture(bin() + " bench " + tiny() + " --order random");
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.text.find("--order"), std::string::npos) << bad.text;
@@ -530,3 +549,40 @@ TEST(Cli, BenchTimesTiledCopiesAndWritesTheirFiles) {
     EXPECT_NE(b.text.find("--tile '" + std::string(bad) + "'"), std::string::npos) << b.text;
   }
 }
+
+namespace ovallab::test {
+namespace {
+
+// The lane widths through the command line: the quick scene (ovals) and a mixed sample of ovals
+// and disks, run on one lane and on the widest this processor has, give the same series.csv
+// and checkpoint.bin, byte for byte (issue 31); a width this build does not have is refused
+TEST(Cli, EveryLaneWidthWritesTheSameRun) {
+  const Output listed = capture(bin() + " run --help");
+  ASSERT_NE(listed.text.find("--lanes"), std::string::npos) << listed.text;
+  // the widest: the first target the help lists after "best"
+  const auto at = listed.text.find("or one of ");
+  ASSERT_NE(at, std::string::npos) << listed.text;
+  const std::string widest = listed.text.substr(at + 10, listed.text.find_first_of(", ", at + 10) - (at + 10));
+  ASSERT_NE(widest, "scalar") << "a vector target to compare with";
+  const fs::path d = fresh("lanes");
+  const std::string quick = std::string(OVALLAB_ASSETS) + "/scenes/quick.toml";
+  const std::string mixed = " --set 'sample.aspect_ratios=[1.43, 1.0]' --set 'sample.number_fractions=[0.6, 0.4]' --stop-after 60000";
+  for (const auto& [name, extra] : {std::pair<std::string, std::string>{"quick", ""}, {"mixed", mixed}}) {
+    SCOPED_TRACE(name);
+    for (const std::string& lanes : {std::string("scalar"), widest})
+      ASSERT_EQ(sh(bin() + " run " + quick + " --out " + (d / (name + "-" + lanes)).string() + " --lanes " + lanes +
+                   " --no-figures --no-frames --quiet" + extra),
+                0);
+    const fs::path one = d / (name + "-scalar"), wide = d / (name + "-" + widest);
+    EXPECT_EQ(slurp(one / "series.csv"), slurp(wide / "series.csv"));
+    EXPECT_EQ(slurp(one / "checkpoint.bin"), slurp(wide / "checkpoint.bin"));
+    EXPECT_GT(slurp(one / "series.csv").size(), 10000u);
+  }
+  const Output bad = capture(bin() + " run " + quick + " --out " + (d / "bad").string() + " --lanes avx9");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.text.find("--lanes"), std::string::npos) << bad.text;
+  EXPECT_FALSE(fs::exists(d / "bad"));
+}
+
+}  // namespace
+}  // namespace ovallab::test

@@ -90,4 +90,16 @@ inline Simulation dense_packing(int columns, int rows, double aspect, double pre
   return sim;
 }
 
+// The grains' kinetic energy at the middle of the step from `before` to `after` (leapfrog: the
+// velocities the springs' energy at the step's start pairs with)
+inline double midstep_kinetic_J(const Simulation& sim, const ParticleState& before, const ParticleState& after) {
+  double K = 0;
+  for (std::size_t p = 0; p < after.size(); ++p) {
+    const double vx = 0.5 * (before.vx[p] + after.vx[p]), vy = 0.5 * (before.vy[p] + after.vy[p]);
+    const double w = 0.5 * (before.omega[p] + after.omega[p]);
+    K += 0.5 * sim.particles().mass_kg[p] * (vx * vx + vy * vy) + 0.5 * sim.particles().inertia_kg_m2[p] * w * w;
+  }
+  return K;
+}
+
 }  // namespace ovallab::test

@@ -31,14 +31,7 @@ TEST(Assembly, DenseFrictionlessUndampedAssemblyConservesEnergy) {
     const ParticleState before = sim.state();
     const double U = elastic_energy(sim.contacts(), sim.material().kn_N_m, 0.0);  // the overlaps at t
     sim.step();  // on to t + dt
-    const auto& after = sim.state();
-    double K = 0;
-    for (std::size_t p = 0; p < after.size(); ++p) {
-      const double vx = 0.5 * (before.vx[p] + after.vx[p]), vy = 0.5 * (before.vy[p] + after.vy[p]);
-      const double w = 0.5 * (before.omega[p] + after.omega[p]);
-      K += 0.5 * sim.particles().mass_kg[p] * (vx * vx + vy * vy) + 0.5 * sim.particles().inertia_kg_m2[p] * w * w;
-    }
-    return U + K;
+    return U + test::midstep_kinetic_J(sim, before, sim.state());
   };
   const double e0 = energy_now();
   double worst = 0.0;

@@ -91,6 +91,9 @@ std::optional<std::string> other_value(const schema::Key& k, const schema::Value
     }
     case schema::Type::Numbers: {
       std::vector<double> v = std::get<std::vector<double>>(now);
+      // an empty list here is a mixture's key the tiny scene leaves out: setting it alone
+      // conflicts with aspect_ratio (refused on load, tested in test_scene)
+      if (v.empty()) return std::nullopt;
       v.front() = v.front() * 0.9 >= k.lo ? v.front() * 0.9 : v.front() * 1.1;
       return schema::toml_literal(v);
     }

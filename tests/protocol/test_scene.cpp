@@ -223,6 +223,31 @@ TEST(Schema, OverridesAreRecordedAndTitleTheScene) {
   EXPECT_EQ(scene_title(live), "quick [sample.aspect_ratio=1.25; seed=4; time.dt_s=2e-06]");
 }
 
+// a mixture of shapes: one way to give the shape, one fraction per shape adding up to 1, and the
+// resolved scene reads back to the same mixture (it wrote `aspect_ratios = []` once, which it
+// then refused)
+TEST(Scene, MixtureOfShapesIsCheckedAndRoundTrips) {
+  const std::string both = error_of(std::string("[sample]\naspect_ratio = 1.43\naspect_ratios = [1.43, 1.0]\n") + kStages);
+  EXPECT_NE(both.find("keep one"), std::string::npos) << both;
+  const std::string alone = error_of(std::string("[sample]\nnumber_fractions = [0.5, 0.5]\n") + kStages);
+  EXPECT_NE(alone.find("give the mixture's aspect ratios too"), std::string::npos) << alone;
+  const std::string count = error_of(std::string("[sample]\naspect_ratios = [1.43, 1.0]\nnumber_fractions = [1.0]\n") + kStages);
+  EXPECT_NE(count.find("one fraction per aspect ratio"), std::string::npos) << count;
+  const std::string sum = error_of(std::string("[sample]\naspect_ratios = [1.43, 1.0]\nnumber_fractions = [0.5, 0.4]\n") + kStages);
+  EXPECT_NE(sum.find("make them add up to 1"), std::string::npos) << sum;
+  const Scene mix = parse_scene(std::string("[sample]\naspect_ratios = [1.43, 1.0]\nnumber_fractions = [0.6, 0.4]\n") + kStages, "mix.toml");
+  const std::string text = scene_to_toml(mix);
+  EXPECT_EQ(text.find("aspect_ratio = "), std::string::npos) << text;
+  const Scene again = parse_scene(text, "again.toml");
+  EXPECT_EQ(again.sample.aspect_ratios, (std::vector<double>{1.43, 1.0}));
+  EXPECT_EQ(again.sample.number_fractions, (std::vector<double>{0.6, 0.4}));
+  // one shape: neither mixture key in the resolved scene
+  const std::string one = scene_to_toml(parse_scene(kStages, "one.toml"));
+  EXPECT_EQ(one.find("aspect_ratios"), std::string::npos) << one;
+  EXPECT_EQ(one.find("number_fractions"), std::string::npos) << one;
+  EXPECT_NO_THROW(parse_scene(one, "one-again.toml"));
+}
+
 TEST(Scene, BothTimeStepsAreRefused) {
   const std::string m = error_of(std::string("[time]\ndt_s = 1e-6\ndt_fraction = 0.1\n") + kStages);
   EXPECT_NE(m.find("both dt_s and dt_fraction"), std::string::npos) << m;

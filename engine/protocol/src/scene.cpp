@@ -121,7 +121,7 @@ void apply_override(toml::table& root, const std::string& o, const std::string& 
     }
     // a key with an alternative replaces it: dt_fraction for dt_s, and a stage kind's own
     // (a reversal at a stress for one at a strain)
-    std::vector<std::pair<std::string, std::string>> alternatives = {{"dt_s", "dt_fraction"}};
+    std::vector<std::pair<std::string, std::string>> alternatives = {{"dt_s", "dt_fraction"}, {"aspect_ratio", "aspect_ratios"}};
     if (StageParams kind; make_stage_params(table, kind))
       for (const auto& a : std::visit([](const auto& k) { return k.alternatives(); }, kind)) alternatives.push_back(a);
     for (const auto& [one, other] : alternatives) {
@@ -213,6 +213,18 @@ Scene parse_scene(const std::string& text, const std::string& path, const std::v
       }
       if (!s.import_csv.empty() && (s.import_cell_x_m <= 0 || s.import_cell_y_m <= 0))
         fail_at(path, *t, "[sample] import_csv needs the periodic cell size: cell_x_m and cell_y_m (m)");
+      // a mixture: one list of shapes, one fraction per shape, the fractions a whole
+      if (!g.aspect_ratios.empty() && r.has("aspect_ratio"))
+        fail_at(path, *t, "[sample] gives aspect_ratio and aspect_ratios: keep one (aspect_ratios is a mixture of shapes)");
+      if (g.aspect_ratios.empty() && !g.number_fractions.empty())
+        fail_at(path, *t, "[sample] number_fractions without aspect_ratios: give the mixture's aspect ratios too");
+      if (!g.number_fractions.empty() && g.number_fractions.size() != g.aspect_ratios.size())
+        fail_at(path, *t, "[sample] gives " + std::to_string(g.aspect_ratios.size()) + " aspect_ratios and " +
+                              std::to_string(g.number_fractions.size()) + " number_fractions: give one fraction per aspect ratio");
+      double total = 0.0;
+      for (double f : g.number_fractions) total += f;
+      if (!g.number_fractions.empty() && std::fabs(total - 1.0) > 1e-9)
+        fail_at(path, *t, "[sample] number_fractions add up to " + std::to_string(total) + ": make them add up to 1");
     }
     if (table == "material")  // a law's own keys with that law only
       for (const Key* k : schema::keys_of("material"))
@@ -328,6 +340,10 @@ std::string scene_to_toml(const Scene& s) {
       // a law's own keys with that law only
       if (!k->law.empty() && k->law != s.material.contact_law) continue;
       if (k->name == (s.dt_fraction > 0 ? "dt_s" : "dt_fraction")) continue;
+      // one shape, or a mixture of them
+      const bool mixture = !s.sample.aspect_ratios.empty();
+      if (k->name == (mixture ? "aspect_ratio" : "aspect_ratios")) continue;
+      if (k->name == "number_fractions" && !mixture) continue;
       write_key(o, *k, s, nullptr);
     }
   }

@@ -21,6 +21,7 @@ template <class L> struct ContactIn {
   V spin;           // omega_i - omega_j (rad/s): kUsesSpin
   V m_eff;          // reduced mass m_i m_j / (m_i + m_j) (kg): kUsesMass (and only when the law says so at run time)
   V r_i, r_j;       // radii of the two arcs that touch, a disk's radius (m): kUsesArcRadii
+  V R_i, R_j;       // the grains' radii sqrt(a b) (a disk's radius) (m): kUsesGrainRadii
   V I_i, I_j;       // moments of inertia about the contact point, I + m |r|^2 (kg m^2): kUsesInertia
 };
 

@@ -181,6 +181,10 @@ HWY_NOINLINE void pair_chunk(const PairPassArgs& a, const LawKernel<L, Law>& law
         in.r_j = L::select(L::eq(L::load(ob), one), B[kSideR], B[kEndR]);
       }
     }
+    if constexpr (LawKernel<L, Law>::kUsesGrainRadii) {  // sqrt(a b), b the side arc's offset plus its radius
+      in.R_i = L::sqrt(A[kBound] * (A[kSideOffset] + A[kSideR]));
+      in.R_j = L::sqrt(B[kBound] * (B[kSideOffset] + B[kSideR]));
+    }
     if constexpr (LawKernel<L, Law>::kUsesInertia) {
       alignas(64) double Ii[N], Ij[N];
       for (std::size_t k = 0; k < N; ++k) Ii[k] = a.inertia[i[k]], Ij[k] = a.inertia[j[k]];

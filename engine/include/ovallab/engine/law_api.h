@@ -14,6 +14,8 @@
 #include <string>
 #include <string_view>
 
+#include "ovallab/engine/particles.h"
+
 #include "ovallab/engine/damping.h"
 
 namespace ovallab {
@@ -57,10 +59,9 @@ enum EnergyChannel : unsigned { kFriction = 1u, kDashpot = 2u, kRolling = 4u };
 // The largest history a law may keep per pair (doubles)
 inline constexpr int kMaxHistory = 4;
 
-// The stiffness a law gives a grain of bounding radius a whose largest arc has radius R (a
-// law's `stiffness(material, params, a, R)`): for the critical step, the translation's and
-// the rotation's through a force at the grain's tip (N m / rad); the normal stiffness, at the
-// mean grain, sets the global damping's rate.
+// The stiffness a law gives a grain (a law's `stiffness(material, params, grain)`): for the
+// critical step, the translation's and the rotation's through a force at the grain's tip
+// (N m / rad); the normal stiffness, at the first grain, sets the global damping's rate.
 struct LawStiffness {
   double normal_N_m = 0;
   double translation_N_m = 0;

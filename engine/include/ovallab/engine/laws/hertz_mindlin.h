@@ -1,8 +1,11 @@
 // Hertz-Mindlin, as LAMMPS's `pair granular hertz/material E eta nu tangential mindlin_rescale`:
 // a normal force (4/3) E* sqrt(R*) delta^(3/2) from Young's modulus E and Poisson's ratio nu
-// (E* = E / (2 (1 - nu^2)) for two grains of one material, R* = R_i R_j / (R_i + R_j) from the
-// radii of the two arcs that touch: the local curvature, so an oval's flat side is stiffer
-// than its end); Mindlin's tangential stiffness 8 G* a growing with the contact radius
+// (E* = E / (2 (1 - nu^2)) for two grains of one material, R* = R_i R_j / (R_i + R_j) from each
+// grain's radius sqrt(a b), the disk of the same area for an ellipse; LAMMPS takes the
+// particles' radii too. The radii of the arcs that touch would make an oval's flat side stiffer,
+// but the force would jump where its arcs meet, and a frictionless packing without damping
+// lost 1.2 % of its energy in 10^4 steps at AR 1.43 (under 1e-4 with sqrt(a b), a test));
+// Mindlin's tangential stiffness 8 G* a growing with the contact radius
 // a = sqrt(R* delta) (G* = E / (4 (2 - nu) (1 + nu))), an incremental tangential force capped
 // at mu fn, rescaled by a / a_old as the contact unloads (a shrinking contact cannot hold the
 // force it held: without it the spring would give back energy it never stored). The 3D
@@ -12,12 +15,13 @@
 // current normal stiffness kn = 2 E* a (Tsuji et al. 1992's form: the restitution depends on
 // zeta alone). History: the tangential force and the contact radius of the last evaluation.
 // Energy: (2/5) fn delta + ft^2 / (2 kt) stored; the cap times the plastic slip, the spring
-// energy a rescale lets go and released springs as friction; the dashpot's force fe - fn, whose
-// work the pass counts.
+// energy a change of the contact's radius lets go and released springs as friction; the
+// dashpot's force fe - fn, whose work the pass counts.
 //
-// Defaults: E = 2.4e9 Pa, nu = 0.2 give the linear law's mean overlap (kn = 1e8 N/m) at the
-// paper's 100 kPa on the quick scene (docs/engine.md, measured). Quartz (E = 95 GPa, nu =
-// 0.08) on these grains of unit thickness would overlap about 1/11 of that.
+// Defaults: E = 3.2e12 Pa, nu = 0.2 give the linear law's mean overlap (kn = 1e8 N/m) at the
+// paper's 100 kPa on the quick scene (docs/engine.md, measured): contacts this small on a grain
+// of unit thickness carry p d t; quartz (E = 95 GPa, nu = 0.08) would let them overlap about ten
+// times as much.
 #ifndef OVALLAB_ENGINE_LAWS_HERTZ_MINDLIN_H_
 #define OVALLAB_ENGINE_LAWS_HERTZ_MINDLIN_H_
 
@@ -33,7 +37,7 @@ struct HertzMindlin {
   static constexpr const char* kDescription =
       "Hertz normal force and Mindlin tangential stiffness from E and nu, Coulomb cap (LAMMPS hertz/material, mindlin_rescale)";
   struct Params {
-    double youngs_modulus_Pa = 2.4e9;  // E
+    double youngs_modulus_Pa = 3.2e12;  // E
     double poisson_ratio = 0.2;        // nu
     // the overlap, over the grain's half-width, whose stiffness sets the critical step
     double critical_overlap = 0.01;
@@ -52,9 +56,12 @@ struct HertzMindlin {
   static double g_star(const Params& p) {
     return p.youngs_modulus_Pa / (4.0 * (2.0 - p.poisson_ratio) * (1.0 + p.poisson_ratio));
   }
-  // at an overlap of critical_overlap a, on the grain's own largest arc (R* <= it)
-  static LawStiffness stiffness(const MaterialBase&, const Params& p, double a, double largest_arc) {
-    const double contact_radius = std::sqrt(largest_arc * p.critical_overlap * a);
+  // a grain's radius for R*: sqrt(a b) (the side arc's centre sits at b - R)
+  static double grain_radius(const GrainGeometry& g) { return std::sqrt(g.bounding_radius * (g.offset[1] + g.radius[1])); }
+  // at an overlap of critical_overlap a against a grain of its own size (R* = R / 2)
+  static LawStiffness stiffness(const MaterialBase&, const Params& p, const GrainGeometry& g) {
+    const double a = g.bounding_radius;
+    const double contact_radius = std::sqrt(0.5 * grain_radius(g) * p.critical_overlap * a);
     const double kn = 2.0 * e_star(p) * contact_radius, kt = 8.0 * g_star(p) * contact_radius;
     const double k = std::max(kn, kt);
     return {kn, k, k * a * a};
@@ -78,7 +85,8 @@ namespace ovallab::HWY_NAMESPACE {
 
 template <class L> struct LawKernel<L, HertzMindlin> {
   using V = typename L::V;
-  static constexpr bool kUsesMass = true, kUsesSpin = false, kUsesArcRadii = true, kUsesInertia = false;
+  static constexpr bool kUsesMass = true, kUsesSpin = false, kUsesArcRadii = false, kUsesInertia = false;
+  static constexpr bool kUsesGrainRadii = true;
   static constexpr bool kMoment = false;
   V four_thirds_e, two_e, eight_g, mu, dt, inv_dt, two_zeta, two_fifths, half, zero;
   bool friction, dashpot;
@@ -99,7 +107,7 @@ template <class L> struct LawKernel<L, HertzMindlin> {
   template <bool kAdvance, bool kEnergy>
   HWY_INLINE void contact(const ContactIn<L>& in, V* hist, ContactOut<L>& out) const {
     const V delta = L::max(in.overlap, zero);
-    const V R = in.r_i * in.r_j / (in.r_i + in.r_j);
+    const V R = in.R_i * in.R_j / (in.R_i + in.R_j);
     const V a = L::sqrt(R * delta);
     const V fe = four_thirds_e * a * delta;  // (4/3) E* sqrt(R*) delta^(3/2)
     const V kn = two_e * a;                   // d fe / d delta
@@ -125,8 +133,12 @@ template <class L> struct LawKernel<L, HertzMindlin> {
     out.moment = zero;
     if constexpr (kEnergy) {
       out.elastic = two_fifths * fe * delta + spring_energy(ft, kt);
-      // what a rescale lets go: the spring's energy before less after (ft and kt both scale with a)
-      const V let_go = L::zero_unless(shrinks, spring_energy(ft_stored, kt_old) - spring_energy(ft_old, kt));
+      // what the contact's change of radius lets go before this step's increment: the spring's
+      // energy ft^2 / (2 kt) with the last radius less with this one. A shrinking contact scales
+      // its force with a (so its energy with a); a growing one stiffens with the force held (its
+      // energy falls as 1 / a): Mindlin-Deresiewicz's microslip, counted as friction. Without it
+      // the budget of the quick scene missed 1.1 % of the energy put in
+      const V let_go = spring_energy(ft_stored, kt_old) - spring_energy(ft_old, kt);
       const V held = L::abs(ft);
       const V slip = friction ? L::zero_unless(L::gt(kt, zero), L::max(zero, L::abs(trial) - held) * held / kt)
                               : spring_energy(ft_old, kt);

@@ -22,8 +22,8 @@ struct LinearSpringSlider {
   static constexpr std::array<LawKey<Params>, 0> kKeys{};
   static constexpr HistorySlot kSlots[] = {{"ft", +1, "N"}};
   static constexpr unsigned kChannels = kFriction | kDashpot;
-  static LawStiffness stiffness(const MaterialBase& m, const Params&, double a, double) {
-    const double k = std::max(m.kn_N_m, m.kt_N_m);
+  static LawStiffness stiffness(const MaterialBase& m, const Params&, const GrainGeometry& g) {
+    const double k = std::max(m.kn_N_m, m.kt_N_m), a = g.bounding_radius;
     return {m.kn_N_m, k, k * a * a};
   }
 };
@@ -46,6 +46,7 @@ namespace ovallab::HWY_NAMESPACE {
 template <class L> struct LawKernel<L, LinearSpringSlider> {
   using V = typename L::V;
   static constexpr bool kUsesMass = true, kUsesSpin = false, kUsesArcRadii = false, kUsesInertia = false;
+  static constexpr bool kUsesGrainRadii = false;
   static constexpr bool kMoment = false;
   V kn, kt, mu, dt, inv_dt, half_kn, half_inv_kt, inv_kt, two_zeta, zero;
   bool friction, dashpot;

@@ -36,8 +36,9 @@ struct RollingResistance {
   static constexpr unsigned kChannels = kFriction | kDashpot | kRolling;
   // the rolling spring at the tip of a grain of bounding radius a (R_r <= a) shortens the
   // rotation's critical step: k a^2 + 2.25 kn mu_r^2 a^2
-  static LawStiffness stiffness(const MaterialBase& m, const Params& p, double a, double largest_arc) {
-    LawStiffness s = LinearSpringSlider::stiffness(m, {}, a, largest_arc);
+  static LawStiffness stiffness(const MaterialBase& m, const Params& p, const GrainGeometry& g) {
+    LawStiffness s = LinearSpringSlider::stiffness(m, {}, g);
+    const double a = g.bounding_radius;
     s.rotation_N_m_rad += 2.25 * m.kn_N_m * p.rolling_friction * p.rolling_friction * a * a;
     return s;
   }
@@ -62,6 +63,7 @@ template <class L> struct LawKernel<L, RollingResistance> {
   using V = typename L::V;
   using Linear = LawKernel<L, LinearSpringSlider>;
   static constexpr bool kUsesMass = true, kUsesSpin = true, kUsesArcRadii = true, kUsesInertia = true;
+  static constexpr bool kUsesGrainRadii = false;
   static constexpr bool kMoment = true;
   Linear linear;
   V c225kn, mu_r, neg_2eta, dt, half, zero;
