@@ -1,7 +1,11 @@
-# ovallab_render: OpenGL 3.3 core renderer of frames and report figures (OSMesa or GLFW context)
+# ovallab_render: OpenGL 3.3 core renderer of frames and report figures (OSMesa or GLFW context);
+# PDF and SVG figures through cairo (its FreeType face of the embedded font; libxml2 puts the SVG's
+# text in as <text>)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo cairo-pdf cairo-svg cairo-ft freetype2)  # libcairo2-dev (GLOBAL: tests/render sees cairo_canvas.h)
+pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)  # libxml2-dev
 
 # the ui font is compiled into the library, so binaries do not depend on the working directory
 find_file(OVALLAB_FONT_TTF DejaVuSans.ttf
@@ -17,9 +21,11 @@ add_custom_command(
   VERBATIM)
 
 add_library(ovallab_render
+  src/cairo_canvas.cpp
   src/canvas.cpp
   src/colour.cpp
   src/colormap_tables.cpp
+  src/figure_files.cpp
   src/figures.cpp
   src/font.cpp
   src/gl_functions.cpp
@@ -33,13 +39,15 @@ add_library(ovallab_render
   src/rose.cpp
   src/scene_layers.cpp
   src/shaders.cpp
+  src/svg_text.cpp
   ${OVALLAB_FONT_CPP})
 add_library(ovallab::render ALIAS ovallab_render)
 target_include_directories(ovallab_render
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(ovallab_render PUBLIC cxx_std_20)
-target_link_libraries(ovallab_render PRIVATE PkgConfig::OSMESA PkgConfig::STB ovallab_options)
+target_link_libraries(ovallab_render PRIVATE PkgConfig::OSMESA PkgConfig::STB PkgConfig::CAIRO PkgConfig::LIBXML2
+                      ovallab_options)
 
 # example and benchmark: 8192 ovals, ~12000 chains, plots at 1920x1080 (not installed)
 add_executable(render_demo demo/render_demo.cpp)

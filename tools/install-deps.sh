@@ -9,6 +9,7 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 pkgs=(build-essential cmake pkg-config libeigen3-dev
       libosmesa6-dev libgl-dev libglfw3-dev libimgui-dev libstb-dev fonts-dejavu-core
       libtomlplusplus-dev libcli11-dev nlohmann-json3-dev zlib1g-dev libhwy-dev
+      libcairo2-dev libxml2-dev
       python3-dev pybind11-dev python3-numpy)
 if [ "${1:-}" = "--test" ]; then
   pkgs+=(libgtest-dev xvfb xauth python3-pytest python3-pandas python3-matplotlib python3-meshio snakemake)

@@ -15,7 +15,7 @@ namespace ovallab::render {
 struct Renderer::Impl {
   detail::Gl gl;
   detail::Font font;
-  detail::Canvas canvas;
+  detail::GlCanvas canvas;
   detail::SceneLayers layers;
   GLuint empty_vao = 0;
 

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -156,5 +157,25 @@ void render_figure_png(const std::vector<RunSeries>& runs, FigureKind kind, int 
                        const std::string& path);
 void render_roses_png(const std::vector<RoseView>& roses, int columns, const std::string& title, int width, int height,
                       const std::string& path);
+
+// The formats a report figure is written in, named by the file's extension: .png drawn with
+// OpenGL (the pixels of the functions above, of the frames and of the GUI), .pdf and .svg drawn
+// with cairo from the same layout (vectors; text stays text: PDF text, SVG <text> elements).
+enum class FigureFormat { Png, Pdf, Svg };
+inline constexpr const char* kFigureExtensions = ".png, .pdf or .svg";
+// the format of path's extension (lower case), or nullopt
+inline std::optional<FigureFormat> figure_format(const std::string& path) {
+  const auto ends = [&](const char* e) { return path.size() > 4 && path.compare(path.size() - 4, 4, e) == 0; };
+  if (ends(".png")) return FigureFormat::Png;
+  if (ends(".pdf")) return FigureFormat::Pdf;
+  if (ends(".svg")) return FigureFormat::Svg;
+  return std::nullopt;
+}
+// A report figure into path in the format of its extension (std::runtime_error for another).
+// A PDF or SVG page is 0.75 pt a pixel: 1600 x 1200 px make a page of 1200 x 900 pt.
+void write_figure(const std::vector<RunSeries>& runs, FigureKind kind, int width, int height, const std::string& path);
+void write_chart(const std::vector<ChartPanel>& panels, int columns, int width, int height, const std::string& path);
+void write_roses(const std::vector<RoseView>& roses, int columns, const std::string& title, int width, int height,
+                 const std::string& path);
 
 }  // namespace ovallab::render
