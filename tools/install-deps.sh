@@ -2,7 +2,8 @@
 # Installs what ovallab needs from Debian 12's packages (run as root, or through sudo).
 #   bash tools/install-deps.sh          what the lab builds and runs with (the quick start)
 #   bash tools/install-deps.sh --test   also what the tests use (GoogleTest, Xvfb, pytest,
-#                                       pandas, matplotlib, meshio, Snakemake)
+#                                       pandas, matplotlib, meshio, Snakemake, poppler's
+#                                       pdftotext)
 set -euo pipefail
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
@@ -12,7 +13,8 @@ pkgs=(build-essential cmake pkg-config libeigen3-dev
       libcairo2-dev libxml2-dev
       python3-dev pybind11-dev python3-numpy)
 if [ "${1:-}" = "--test" ]; then
-  pkgs+=(libgtest-dev xvfb xauth python3-pytest python3-pandas python3-matplotlib python3-meshio snakemake)
+  pkgs+=(libgtest-dev xvfb xauth python3-pytest python3-pandas python3-matplotlib python3-meshio snakemake
+         poppler-utils)
 elif [ -n "${1:-}" ]; then
   echo "install-deps.sh: unknown option '$1' (give nothing, or --test)" >&2
   exit 2

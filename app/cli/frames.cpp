@@ -11,9 +11,9 @@
 
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/output.h"
+#include "ovallab/render/renderer.h"  // figure_format (inline): known without the renderer too
 #ifdef OVALLAB_HAVE_RENDER
 #include "ovallab/render/osmesa_context.h"
-#include "ovallab/render/renderer.h"
 #endif
 
 namespace ovallab::cli {
@@ -144,12 +144,12 @@ void FrameRecorder::wait() {
 
 void draw_chart(const std::vector<render::ChartPanel>& panels, int columns, int width, int height,
                 const std::string& path) {
-  render::render_chart_png(panels, columns, width, height, path);
+  render::write_chart(panels, columns, width, height, path);
 }
 
 void draw_roses(const std::vector<render::RoseView>& roses, int columns, const std::string& title, int width, int height,
                 const std::string& path) {
-  render::render_roses_png(roses, columns, title, width, height, path);
+  render::write_roses(roses, columns, title, width, height, path);
 }
 
 void draw_energy_figure(const std::vector<SeriesRow>& rows, const std::string& title, const std::string& path) {
@@ -190,21 +190,22 @@ void draw_energy_figure(const std::vector<SeriesRow>& rows, const std::string& t
 
 std::vector<std::string> draw_figures(const std::vector<std::string>& labels,
                                       const std::vector<std::vector<render::SeriesPoint>>& series,
-                                      const std::string& kind, const std::string& out, int w, int h) {
+                                      const std::string& kind, const std::string& out, int w, int h,
+                                      const std::string& ext) {
   std::vector<render::RunSeries> runs;
   for (std::size_t k = 0; k < labels.size(); ++k) runs.push_back({labels[k], series[k]});
   const std::pair<render::FigureKind, const char*> all[] = {
-      {render::FigureKind::StressRatioAxialStrain, "fig2_qp_eps1.png"},
-      {render::FigureKind::StressRatioShearStrain, "fig3_qp_gamma.png"},
-      {render::FigureKind::StressRatioVolumetricStrain, "fig4_qp_epsv.png"},
-      {render::FigureKind::CoordinationAxialStrain, "fig5_Z_eps1.png"},
-      {render::FigureKind::AllFour, "figs2-5.png"}};
+      {render::FigureKind::StressRatioAxialStrain, "fig2_qp_eps1"},
+      {render::FigureKind::StressRatioShearStrain, "fig3_qp_gamma"},
+      {render::FigureKind::StressRatioVolumetricStrain, "fig4_qp_epsv"},
+      {render::FigureKind::CoordinationAxialStrain, "fig5_Z_eps1"},
+      {render::FigureKind::AllFour, "figs2-5"}};
   std::vector<std::string> written;
   if (kind == "each") {
     std::filesystem::create_directories(out);
     for (const auto& [k, name] : all) {
-      const std::string path = out + "/" + name;
-      render::render_figure_png(runs, k, w, h, path);
+      const std::string path = out + "/" + name + "." + ext;
+      render::write_figure(runs, k, w, h, path);
       written.push_back(path);
     }
     return written;
@@ -216,7 +217,7 @@ std::vector<std::string> draw_figures(const std::vector<std::string>& labels,
   else if (kind == "4") k = render::FigureKind::StressRatioVolumetricStrain;
   else if (kind == "5") k = render::FigureKind::CoordinationAxialStrain;
   else throw Error("unknown figure kind '" + kind + "': use all, 2, 3, 4 or 5");
-  render::render_figure_png(runs, k, w, h, out);
+  render::write_figure(runs, k, w, h, out);
   written.push_back(out);
   return written;
 }
@@ -239,13 +240,19 @@ void draw_roses(const std::vector<render::RoseView>&, int, const std::string&, i
   throw Error("this ovallab was built without the renderer (OVALLAB_RENDER=OFF): no figures");
 }
 std::vector<std::string> draw_figures(const std::vector<std::string>&, const std::vector<std::vector<render::SeriesPoint>>&,
-                                      const std::string&, const std::string&, int, int) {
+                                      const std::string&, const std::string&, int, int, const std::string&) {
   throw Error("this ovallab was built without the renderer (OVALLAB_RENDER=OFF): no figures");
 }
 #endif
 
+std::string figure_path_error(const std::string& path) {
+  if (render::figure_format(path)) return "";
+  return "--out " + path + ": a figure is written as PNG, PDF or SVG, the format named by the file's extension: "
+         "give a file name ending in " + render::kFigureExtensions;
+}
+
 std::vector<std::string> draw_stage_figures(const Scene& scene, const std::vector<SeriesRow>& rows, const std::string& stem,
-                                            int only_stage, int width, int height) {
+                                            int only_stage, int width, int height, const std::string& ext) {
   std::vector<std::string> out;
   for (std::size_t k = 0; k < scene.stages.size(); ++k) {
     const Stage& st = scene.stages[k];
@@ -253,8 +260,8 @@ std::vector<std::string> draw_stage_figures(const Scene& scene, const std::vecto
     if (only_stage < 0 && st.traits().paper_figures) continue;
     const std::vector<SeriesRow> stage_rows = rows_of_stage(rows, static_cast<int>(k));
     if (stage_rows.empty()) continue;
-    const bool one_file = only_stage >= 0 && stem.size() > 4 && stem.compare(stem.size() - 4, 4, ".png") == 0;
-    const std::string path = one_file ? stem : stem + "stage" + std::to_string(k + 1) + "_" + st.type() + ".png";
+    const bool one_file = only_stage >= 0 && figure_path_error(stem).empty();
+    const std::string path = one_file ? stem : stem + "stage" + std::to_string(k + 1) + "_" + st.type() + "." + ext;
     if (const auto parent = std::filesystem::path(path).parent_path(); !parent.empty()) std::filesystem::create_directories(parent);
     std::vector<render::ChartPanel> panels =
         stage_panels(stage_plots(scene, static_cast<int>(k), stage_rows), stage_rows, st.traits().cyclic, false);

@@ -43,27 +43,33 @@ class FrameRecorder {
   std::unique_ptr<Impl> impl_;
 };
 
-// a chart's panels as a PNG, `columns` panels a row
+// Figures are written in the format of their file's extension: .png (OpenGL, as the frames),
+// .pdf or .svg (cairo, vectors). The message for a file name with another extension, or "".
+std::string figure_path_error(const std::string& path);
+
+// a chart's panels as a figure, `columns` panels a row
 void draw_chart(const std::vector<render::ChartPanel>& panels, int columns, int width, int height,
                 const std::string& path);
 
-// rose diagrams as a PNG, `columns` roses a row, under a title
+// rose diagrams as a figure, `columns` roses a row, under a title
 void draw_roses(const std::vector<render::RoseView>& roses, int columns, const std::string& title, int width, int height,
                 const std::string& path);
-// Each stage's own figure, its kind's plots over its rows, as "<stem>stageK_<type>.png" (K from
+// Each stage's own figure, its kind's plots over its rows, as "<stem>stageK_<type>.<ext>" (K from
 // 1); the stages whose kind draws the paper's Figs. 2-5 are left to draw_figures. only_stage >= 0:
-// that stage alone, into "<stem>.png" when stem ends in ".png". Returns the paths written.
+// that stage alone, into stem itself when it ends in a figure's extension. Returns the paths written.
 std::vector<std::string> draw_stage_figures(const Scene& scene, const std::vector<SeriesRow>& rows, const std::string& stem,
-                                            int only_stage, int width, int height);
+                                            int only_stage, int width, int height, const std::string& ext = "png");
 
 // The energy budget of a run against time: boundary work, stored, kinetic, dissipated by friction
-// and by damping, and what they leave unaccounted (the residual), into path (PNG)
+// and by damping, and what they leave unaccounted (the residual), into path
 void draw_energy_figure(const std::vector<SeriesRow>& rows, const std::string& title, const std::string& path);
 
-// Figs. 2-5 and the 2x2 panel of a set of runs into dir (fig2_qp_eps1.png, ...); returns the
-// paths written. kind: "all", "2", "3", "4", "5" or "each" (the four and the panel).
+// Figs. 2-5 and the 2x2 panel of a set of runs into out; returns the paths written. kind: "all",
+// "2", "3", "4", "5" (out is the file) or "each" (the four and the panel into the directory out:
+// fig2_qp_eps1.<ext>, ...).
 std::vector<std::string> draw_figures(const std::vector<std::string>& labels,
                                       const std::vector<std::vector<render::SeriesPoint>>& series,
-                                      const std::string& kind, const std::string& out, int w, int h);
+                                      const std::string& kind, const std::string& out, int w, int h,
+                                      const std::string& ext = "png");
 
 }  // namespace ovallab::cli

@@ -134,15 +134,10 @@ int main(int argc, char** argv) {
   int fw = 1600, fh = 1200, fig_stage = 0;
   auto* f = app.add_subcommand("figure", "the paper's Figs. 2-5 overlaying several runs, or one run's stage as its kind plots it");
   f->add_option("run_dirs", fig_dirs, "run directories")->required();
-  f->add_option("--out", fig_out, "PNG file (figures are written as PNG only)")
-      ->required()
-      ->check(CLI::Validator(
-          [](std::string& s) {
-            return s.size() > 4 && s.compare(s.size() - 4, 4, ".png") == 0
-                       ? std::string()
-                       : "figures are written as PNG: give a file name ending in .png";
-          },
-          "FILE.png"));
+  // the extension is checked in the command (figure_path_error): refused with exit 1, before anything is read
+  f->add_option("--out", fig_out, "the figure's file: .png (drawn as the frames are), .pdf or .svg (vectors, text kept as "
+                                  "text); the format from the extension")
+      ->required();
   f->add_option("--kind", fig_kind, "all, 2 (q/p-eps1), 3 (q/p-gamma), 4 (q/p-epsv), 5 (Z-eps1), rose (rose diagrams "
                                     "of the snapshots), fabric (q/p against (a_c + a_n + a_t + a_l)_yy / 2), stage (one run's "
                                     "stage as its kind plots it: a compression's p, e, Z; the stress path, r_u ...)")
@@ -198,6 +193,9 @@ int main(int argc, char** argv) {
         rs.range_max = range[1];
       }
       return ovallab::cli::render_snapshots(render_dir, rs, render_movie);
+    }
+    if (*f) {
+      if (const std::string why = ovallab::cli::figure_path_error(fig_out); !why.empty()) throw ovallab::Error(why);
     }
     if (*f && fig_kind == "rose") return ovallab::cli::rose_figure(fig_dirs, fig_labels, fig_at, fig_out, fw, fh);
     if (*f) return ovallab::cli::figure(fig_dirs, fig_labels, fig_out, fig_kind, fw, fh, fig_stage);

@@ -176,26 +176,30 @@ int run(const RunOptions& o) {
   progress.say(rate);
 
   if (o.figures && FrameRecorder::available()) {
-    // the report figures of the cyclic stages
+    // the report figures, in each of [output] figure_formats
     std::vector<render::SeriesPoint> shear;
     for (const auto& r : run->series())
       if (scene.stages[static_cast<std::size_t>(r.stage)].traits().paper_figures) shear.push_back(series_point(r));
-    if (!shear.empty())
-      for (const auto& f : draw_figures({scene_title(scene)}, {shear}, "each", dir + "/figures", 1600, 1200))
-        progress.say("  figure: " + f);
-    // each other stage's own figure: its kind's plots over its rows
-    for (const auto& f : draw_stage_figures(scene, run->series(), dir + "/figures/", -1, 1600, 1200)) progress.say("  figure: " + f);
-    if (scene.output.energy_budget) {
-      draw_energy_figure(run->series(), scene_title(scene), dir + "/figures/energy.png");
-      progress.say("  figure: " + dir + "/figures/energy.png");
-    }
-    // the fabric: roses at the start of the shear and at each reversal, and the stress-force-
-    // fabric relation over the shear
-    if (!shear.empty()) {
-      const int n = static_cast<int>(reversal_rows(run->series(), run->series().back().stage).size()) + 1;
-      rose_figure({dir}, {scene.name}, {}, dir + "/figures/roses.png", std::min(3200, 480 * n), 1040);
-      figure({dir}, {scene.name}, dir + "/figures/fabric.png", "fabric", 1600, 700);
-      progress.say("  figure: " + dir + "/figures/roses.png, " + dir + "/figures/fabric.png");
+    const std::string figures = dir + "/figures/";
+    const int reversals = shear.empty() ? 0 : static_cast<int>(reversal_rows(run->series(), run->series().back().stage).size());
+    for (const std::string& ext : scene.output.figure_formats) {
+      // the cyclic stages' Figs. 2-5
+      if (!shear.empty())
+        for (const auto& f : draw_figures({scene_title(scene)}, {shear}, "each", dir + "/figures", 1600, 1200, ext))
+          progress.say("  figure: " + f);
+      // each other stage's own figure: its kind's plots over its rows
+      for (const auto& f : draw_stage_figures(scene, run->series(), figures, -1, 1600, 1200, ext)) progress.say("  figure: " + f);
+      if (scene.output.energy_budget) {
+        draw_energy_figure(run->series(), scene_title(scene), figures + "energy." + ext);
+        progress.say("  figure: " + figures + "energy." + ext);
+      }
+      // the fabric: roses at the start of the shear and at each reversal, and the stress-force-
+      // fabric relation over the shear
+      if (!shear.empty()) {
+        rose_figure({dir}, {scene.name}, {}, figures + "roses." + ext, std::min(3200, 480 * (reversals + 1)), 1040);
+        figure({dir}, {scene.name}, figures + "fabric." + ext, "fabric", 1600, 700);
+        progress.say("  figure: " + figures + "roses." + ext + ", " + figures + "fabric." + ext);
+      }
     }
   }
   if (want_frames) {

@@ -1,5 +1,5 @@
 # the ovallab binary as a user runs it
-add_executable(app_tests test_cli.cpp test_cli_fabric.cpp test_cli_stages.cpp)
+add_executable(app_tests test_cli.cpp test_cli_fabric.cpp test_cli_figures.cpp test_cli_stages.cpp)
 target_link_libraries(app_tests PRIVATE GTest::gtest_main ovallab_options)
 target_compile_definitions(app_tests PRIVATE
   OVALLAB_TESTDATA="${PROJECT_SOURCE_DIR}/tests/protocol/data"

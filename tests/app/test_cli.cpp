@@ -287,9 +287,9 @@ TEST(Cli, CommandLineMistakesAreNamed) {
     EXPECT_GT(o.code, 0) << a << ": " << o.text;  // refused, not a crash (-1)
   }
   const fs::path ref = reference_run();
-  o = capture(bin() + " figure " + ref.string() + " --out " + (fresh("pdf") / "fig.pdf").string());
-  EXPECT_GT(o.code, 0);
-  EXPECT_NE(o.text.find(".png"), std::string::npos) << o.text;
+  o = capture(bin() + " figure " + ref.string() + " --out " + (fresh("jpg") / "fig.jpg").string());
+  EXPECT_EQ(o.code, 1);
+  EXPECT_NE(o.text.find(".png, .pdf or .svg"), std::string::npos) << o.text;
   o = capture(bin() + " render " + ref.string() + " --layout foo");
   EXPECT_GT(o.code, 0);
   EXPECT_NE(o.text.find("foo"), std::string::npos) << o.text;

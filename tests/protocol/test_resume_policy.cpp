@@ -94,6 +94,12 @@ std::optional<std::string> other_value(const schema::Key& k, const schema::Value
       v.front() = v.front() * 0.9 >= k.lo ? v.front() * 0.9 : v.front() * 1.1;
       return schema::toml_literal(v);
     }
+    case schema::Type::Texts: {
+      const std::vector<std::string> v = std::get<std::vector<std::string>>(now);
+      for (const auto& c : k.choices)
+        if (v != std::vector<std::string>{c}) return schema::toml_literal(std::vector<std::string>{c});
+      return std::nullopt;
+    }
   }
   return std::nullopt;
 }

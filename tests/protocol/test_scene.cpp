@@ -181,6 +181,31 @@ TEST(Schema, EveryKeyRoundTripsAndIsRangeChecked) {
   }
 }
 
+// [output] figure_formats: a list of the formats, each once; anything else named with the fix
+TEST(Scene, FigureFormatsAreAListOfKnownFormats) {
+  EXPECT_EQ(parse_scene(std::string("[output]\nfigure_formats = [\"pdf\", \"png\"]\n") + kStages, "ok.toml").output.figure_formats,
+            (std::vector<std::string>{"pdf", "png"}));
+  EXPECT_EQ(parse_scene(kStages, "default.toml").output.figure_formats, std::vector<std::string>{"png"});
+  const struct {
+    const char* value;
+    const char* says;
+  } bad[] = {{"[\"png\", \"eps\"]", "holds \"eps\", which is not one of \"png\", \"pdf\", \"svg\""},
+             {"[\"pdf\", \"pdf\"]", "holds \"pdf\" twice"},
+             {"[]", "must be a non-empty list of strings"},
+             {"\"pdf\"", "must be a non-empty list of strings, e.g. [\"png\", \"pdf\", \"svg\"]"},
+             {"[1]", "must hold strings only"}};
+  for (const auto& b : bad) {
+    const std::string m = error_of(std::string("[output]\nfigure_formats = ") + b.value + "\n" + kStages);
+    EXPECT_NE(m.find("bad.toml:2: [output] key 'figure_formats' "), std::string::npos) << b.value << ": " << m;
+    EXPECT_NE(m.find(b.says), std::string::npos) << b.value << ": " << m;
+  }
+  // the resolved scene writes it back as TOML
+  Scene s = parse_scene(kStages, "default.toml");
+  s.output.figure_formats = {"svg", "png"};
+  EXPECT_NE(scene_to_toml(s).find("figure_formats = [\"svg\", \"png\"]"), std::string::npos);
+  EXPECT_EQ(parse_scene(scene_to_toml(s), "again.toml").output.figure_formats, s.output.figure_formats);
+}
+
 // overrides (the trade command's --vary, the sweep's grid) set keys as the file would
 TEST(Schema, OverridesSetKeysAndNameBadOnes) {
   const Scene s = load_scene(OVALLAB_ASSETS "/scenes/quick.toml",

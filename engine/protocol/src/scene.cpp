@@ -41,6 +41,7 @@ void read_key(detail::TableReader& r, const Key& k, Scene& s, Stage* st) {
     case Type::Boolean: k.set(s, st, r.boolean(k.name, std::get<bool>(now))); break;
     case Type::Text: k.set(s, st, r.text(k.name, std::get<std::string>(now), k.choices)); break;
     case Type::Numbers: k.set(s, st, r.numbers(k.name, std::get<std::vector<double>>(now), k.lo, k.hi)); break;
+    case Type::Texts: k.set(s, st, r.texts(k.name, std::get<std::vector<std::string>>(now), k.choices)); break;
   }
 }
 

@@ -100,6 +100,27 @@ class TableReader {
     return out;
   }
 
+  // a non-empty list of strings, each one of `allowed` (when given) and each once
+  std::vector<std::string> texts(const std::string& key, const std::vector<std::string>& fallback,
+                                 const std::vector<std::string>& allowed) {
+    const toml::node* n = take(key);
+    if (!n) return fallback;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
+    const toml::array* a = n->as_array();
+    if (!a || a->empty()) fail(*n, key, "must be a non-empty list of strings" + (list.empty() ? "" : ", e.g. [" + list + "]"));
+    std::vector<std::string> out;
+    for (const auto& e : *a) {
+      auto s = e.value_exact<std::string>();
+      if (!s) fail(e, key, "must hold strings only" + (list.empty() ? "" : " (of " + list + ")"));
+      if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), *s) == allowed.end())
+        fail(e, key, "holds \"" + *s + "\", which is not one of " + list);
+      if (std::find(out.begin(), out.end(), *s) != out.end()) fail(e, key, "holds \"" + *s + "\" twice; give each once");
+      out.push_back(*s);
+    }
+    return out;
+  }
+
   const toml::table* table(const std::string& key) {
     const toml::node* n = take(key);
     if (!n) return nullptr;

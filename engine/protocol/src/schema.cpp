@@ -189,6 +189,8 @@ std::vector<Key> output_keys() {
       integer("output", "frame_width", &O::frame_width, 16, 8192, "pixels (made even for ffmpeg)"),
       integer("output", "frame_height", &O::frame_height, 16, 8192, "pixels"),
       text("output", "frame_layout", &O::frame_layout, {"scene+plots", "scene"}, "the grains alone, or with the plots"),
+      text("output", "figure_formats", &O::figure_formats, {"png", "pdf", "svg"},
+           "the formats of the run's figures (figures/): png as the frames are drawn, pdf and svg as vectors with their text kept as text"),
       number("output", "frame_force_max_N", &O::frame_force_max_N, 0.0, 1e15, "N",
              "top of the frames' force colour range, one for the whole movie; 0: 1.5 x the mean at the largest mean stress"),
   };
@@ -224,6 +226,21 @@ std::string number_text(double v) {
   return std::string(buf, r.ptr);
 }
 
+std::string string_literal(const std::string& x) {
+  std::string o = "\"";
+  for (char c : x) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) < 32 || c == 127) {  // TOML's escape: the text reads back
+      char u[8];
+      std::snprintf(u, sizeof u, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      o += u;
+      continue;
+    }
+    o += c;
+  }
+  return o + "\"";
+}
+
 }  // namespace
 
 bool is_stage_table(std::string_view table) { return table == "stage" || is_stage_kind(table); }
@@ -247,10 +264,11 @@ std::string Key::range_text() const {
     }
     case Type::Integer: return std::to_string(ilo) + " .. " + std::to_string(ihi);
     case Type::Boolean: return "true, false";
-    case Type::Text: {
+    case Type::Text:
+    case Type::Texts: {
       std::string s;
       for (const auto& c : choices) s += (s.empty() ? "" : ", ") + ("\"" + c + "\"");
-      return s;
+      return type == Type::Texts ? "a list of " + s + ", each once" : s;
     }
   }
   return "";
@@ -290,19 +308,11 @@ std::string toml_literal(const Value& v) {
         if constexpr (std::is_same_v<T, double>) return number_text(x);
         else if constexpr (std::is_same_v<T, std::int64_t>) return std::to_string(x);
         else if constexpr (std::is_same_v<T, bool>) return x ? "true" : "false";
-        else if constexpr (std::is_same_v<T, std::string>) {
-          std::string o = "\"";
-          for (char c : x) {
-            if (c == '"' || c == '\\') o += '\\';
-            if (static_cast<unsigned char>(c) < 32 || c == 127) {  // TOML's escape: the text reads back
-              char u[8];
-              std::snprintf(u, sizeof u, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-              o += u;
-              continue;
-            }
-            o += c;
-          }
-          return o + "\"";
+        else if constexpr (std::is_same_v<T, std::string>) return string_literal(x);
+        else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+          std::string o = "[";
+          for (std::size_t i = 0; i < x.size(); ++i) o += (i ? ", " : "") + string_literal(x[i]);
+          return o + "]";
         } else {
           std::string o = "[";
           for (std::size_t i = 0; i < x.size(); ++i) o += (i ? ", " : "") + number_text(x[i]);

@@ -41,6 +41,9 @@ struct OutputSpec {
   std::int64_t frame_every = 0;          // steps between PNG frames (0: no frames)
   int frame_width = 1920, frame_height = 1080;
   std::string frame_layout = "scene+plots";  // or "scene"
+  // the formats the run's figures are written in: "png" (OpenGL, as the frames), "pdf", "svg"
+  // (cairo: vectors, their text kept as text); each once, at least one
+  std::vector<std::string> figure_formats = {"png"};
   // the top of the frames' colour range of the grains' normal-force sums (N), the same in every
   // frame so that a movie's colours compare; 0: 1.5 x the mean sum at the largest mean stress
   double frame_force_max_N = 0;

@@ -20,9 +20,9 @@ struct Stage;
 
 namespace ovallab::schema {
 
-enum class Type { Number, Integer, Boolean, Text, Numbers };
+enum class Type { Number, Integer, Boolean, Text, Numbers, Texts };
 
-using Value = std::variant<double, std::int64_t, bool, std::string, std::vector<double>>;
+using Value = std::variant<double, std::int64_t, bool, std::string, std::vector<double>, std::vector<std::string>>;
 
 struct Key {
   // "" (top level), "sample", "material", "time", "output"; "stage" for keys every [[stage]]
@@ -32,7 +32,7 @@ struct Key {
   Type type = Type::Number;
   double lo = 0, hi = 0;               // Number, and each entry of Numbers
   std::int64_t ilo = 0, ihi = 0;       // Integer
-  std::vector<std::string> choices;    // Text: the allowed values (empty: any)
+  std::vector<std::string> choices;    // Text, and each entry of Texts: the allowed values (empty: any)
   std::string unit;                    // SI unit, "" for pure numbers
   std::string doc;                     // one line
   std::string law;                     // a contact law's own key ([material]): read only with that law
@@ -51,6 +51,7 @@ template <class T> constexpr Type type_of() {
   else if constexpr (std::is_same_v<T, bool>) return Type::Boolean;
   else if constexpr (std::is_same_v<T, std::string>) return Type::Text;
   else if constexpr (std::is_same_v<T, std::vector<double>>) return Type::Numbers;
+  else if constexpr (std::is_same_v<T, std::vector<std::string>>) return Type::Texts;
   else return Type::Integer;
 }
 template <class T> Value to_value(const T& v) {
