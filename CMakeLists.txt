@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(ovallab VERSION 0.1.0 LANGUAGES C CXX)
+project(ovallab VERSION 0.2.0 LANGUAGES C CXX)  # as ovallab --version says (ovallab_version)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -75,3 +75,6 @@ foreach(t ovallab ovallab-gui _ovallab)
     add_dependencies(lab ${t})
   endif()
 endforeach()
+
+# man pages, the GUI's menu entry, and the Debian package (cpack -G DEB)
+include(cmake/ovallab_package.cmake)

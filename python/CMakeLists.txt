@@ -11,13 +11,22 @@ set_target_properties(_ovallab PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${OVALLAB_PY_
 # the package's Python side beside the module, so that PYTHONPATH=build/python finds both
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/ovallab/__init__.py ${OVALLAB_PY_DIR}/ovallab/__init__.py COPYONLY)
 
-# installed where Debian's python3 finds packages: PREFIX/lib/python3/dist-packages for /usr,
-# PREFIX/lib/python3.X/dist-packages otherwise (Debian's /usr/local scheme, on sys.path)
-if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
-  set(py_default lib/python3/dist-packages)
-else()
-  set(py_default lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
+# installed where Debian's python3 finds packages: PREFIX/lib/python3/dist-packages for /usr (the
+# Debian package's), PREFIX/lib/python3.X/dist-packages otherwise (Debian's /usr/local scheme, on
+# sys.path). Chosen at install time from the prefix installed into, so that `cmake --install
+# --prefix /usr` and cpack (which installs the build into /usr) agree whatever the build's prefix.
+set(py_doc "where cmake --install puts the ovallab package, relative to the prefix (empty: chosen by the prefix)")
+set(OVALLAB_PYTHON_INSTALL_DIR "" CACHE STRING "${py_doc}")
+# the automatic choice that older build directories' caches kept: chosen at install time now
+if(OVALLAB_PYTHON_INSTALL_DIR MATCHES "^lib/python3(\\.[0-9]+)?/dist-packages$")
+  set(OVALLAB_PYTHON_INSTALL_DIR "" CACHE STRING "${py_doc}" FORCE)
 endif()
-set(OVALLAB_PYTHON_INSTALL_DIR ${py_default} CACHE STRING "where cmake --install puts the ovallab package (relative to the prefix)")
-install(TARGETS _ovallab LIBRARY DESTINATION ${OVALLAB_PYTHON_INSTALL_DIR}/ovallab)
-install(FILES ovallab/__init__.py DESTINATION ${OVALLAB_PYTHON_INSTALL_DIR}/ovallab)
+install(CODE "
+  set(ovallab_python_dir \"${OVALLAB_PYTHON_INSTALL_DIR}\")
+  if(NOT ovallab_python_dir AND CMAKE_INSTALL_PREFIX STREQUAL \"/usr\")
+    set(ovallab_python_dir lib/python3/dist-packages)
+  elseif(NOT ovallab_python_dir)
+    set(ovallab_python_dir lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
+  endif()")
+install(TARGETS _ovallab LIBRARY DESTINATION "\${ovallab_python_dir}/ovallab")
+install(FILES ovallab/__init__.py DESTINATION "\${ovallab_python_dir}/ovallab")

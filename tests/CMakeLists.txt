@@ -33,3 +33,8 @@ endif()
 add_test(NAME install_prefix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_prefix.sh ${PROJECT_BINARY_DIR} ${install_python} ${install_gui})
 set_tests_properties(install_prefix PROPERTIES TIMEOUT 120
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")
+# the Debian package (cpack -G DEB): its files, its dependencies, unpacked and used; label
+# "package" (ctest -LE package skips it), skipped where dpkg-deb or dpkg-shlibdeps is missing
+add_test(NAME deb_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_package.sh ${PROJECT_BINARY_DIR} ${install_python} ${install_gui})
+set_tests_properties(deb_package PROPERTIES TIMEOUT 300 LABELS package SKIP_RETURN_CODE 77
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")

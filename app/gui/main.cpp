@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "ovallab/protocol/output.h"
 #include "ovallab/render/glfw_hook.h"
 #include "ovallab/render/renderer.h"
 #include "panels.h"
@@ -57,6 +58,31 @@ int usage(const char* why) {
   std::fprintf(stderr, "ovallab-gui: %s\nusage: ovallab-gui [SCENE.toml] [--open RUN_DIR] [--tile K|KXxKY]"
                        " [--screenshot PATH --after-steps N --quit] [--size WxH] [--refresh HZ] [--window-share S]\n", why);
   return 2;
+}
+
+// --help for people and for help2man, which makes the man page of it at build time
+int help() {
+  std::printf(
+      "Usage: ovallab-gui [SCENE.toml] [OPTIONS]\n"
+      "The ovallab lab window: DEM of oval grains in a periodic cell, stepped in a worker thread while\n"
+      "the window draws the grains coloured by force, the force chains, the live q/p loops and the\n"
+      "fabric; pause, step, change colours and live keys, save a checkpoint, a screenshot or a figure.\n"
+      "Without a scene, the window lists the installed scenes (PREFIX/share/ovallab/scenes).\n\n"
+      "Options:\n"
+      "  --open RUN_DIR        go on from a run directory's last checkpoint (ovallab run --out RUN_DIR)\n"
+      "  --tile K|KXxKY        replace the state by K x K (KX x KY) copies of it in one periodic cell\n"
+      "  --size WxH            the window's size in pixels (default 1600x900)\n"
+      "  --refresh HZ          redraws per second while the engine runs (default 10; 0.1: one in 10 s)\n"
+      "  --window-share S      the largest share of the wall time idle redraws may take, 0 < S <= 1\n"
+      "                        (default 0.04: software GL draws with every core; 1 with a GPU)\n"
+      "  --screenshot PATH     write the window as PNG after --after-steps N steps (with --quit: for\n"
+      "                        reports and tests, e.g. under xvfb-run)\n"
+      "  --after-steps N       the steps to take before the screenshot\n"
+      "  --quit                close the window after the screenshot\n"
+      "  -h, --help            this help\n"
+      "  --version             the version and the commit it was built from\n\n"
+      "See also ovallab(1), the command line: runs, resumes, frames, figures, sweeps.\n");
+  return 0;
 }
 
 // the scenes directory: installed beside the binary (PREFIX/share/ovallab), beside the sources
@@ -125,7 +151,11 @@ int main(int argc, char** argv) {
       if (!parse_number(next(), a.window_share) || !(a.window_share > 0) || a.window_share > 1) return usage("--window-share S: the share of the wall time idle redraws may take, 0 < S <= 1");
     }
     else if (s == "--size") { const char* v = next(); if (!v || std::sscanf(v, "%dx%d", &a.width, &a.height) != 2) return usage("--size WxH"); }
-    else if (s == "-h" || s == "--help") return usage("the ovallab lab window");
+    else if (s == "-h" || s == "--help") return help();
+    else if (s == "--version") {
+      std::printf("ovallab-gui %s (commit %s)\n", ovallab_version(), ovallab_commit());
+      return 0;
+    }
     else if (!s.empty() && s[0] == '-') return usage(("unknown option " + s).c_str());
     else a.scene = s;
   }
