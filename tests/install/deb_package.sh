@@ -16,7 +16,8 @@ trap 'rm -rf "$t"' EXIT
 
 # the package
 (cd "$t" && cpack -G DEB --config "$build/CPackConfig.cmake" -B "$t" > cpack.log 2>&1) || { cat "$t/cpack.log"; fail "cpack -G DEB failed"; }
-version=$("$build/app/ovallab" --version | awk '{print $2}')
+version_line=$("$build/app/ovallab" --version)
+version=$(awk '{print $2}' <<< "$version_line")
 deb="$t/ovallab_${version}_amd64.deb"
 [ -f "$deb" ] || { ls "$t"; fail "no ovallab_${version}_amd64.deb (the version ovallab --version prints)"; }
 echo "built $(basename "$deb") ($(du -k "$deb" | cut -f1) kB)"
@@ -46,7 +47,9 @@ field() { sed -n "s/^ $1: //p" <<< "$info"; }
 [ "$(field Architecture)" = amd64 ] || fail "Architecture: $(field Architecture)"
 depends=$(field Depends)
 echo "Depends: $depends"
-wanted=(libc6 libstdc++6 libosmesa6 libhwy1 libcairo2 libxml2 zlib1g)
+wanted=(libc6 libstdc++6 libhwy1 zlib1g)
+# the renderer's (a build with -DOVALLAB_RENDER=OFF has none)
+if grep -q "renderer OSMesa" <<< "$version_line"; then wanted+=(libosmesa6 libcairo2 libxml2); fi
 [ "$gui" = "ON" ] && wanted+=(libglfw3)
 [ "$python" = "ON" ] && wanted+=(python3 python3-numpy)
 named=$(tr ',' '\n' <<< "$depends" | awk '{print $1}')
