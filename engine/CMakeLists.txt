@@ -8,6 +8,7 @@ add_library(ovallab_engine STATIC
   src/fabric.cpp
   src/kernels.cpp
   src/measures.cpp
+  src/memory.cpp
   src/neighbours.cpp
   src/oval.cpp
   src/packing.cpp

@@ -487,9 +487,19 @@ PYBIND11_MODULE(_ovallab, m) {
     py::list snaps;
     for (long long s : snapshot_steps(dir)) snaps.append(dir + "/snapshots/" + std::to_string(s));
     d["snapshots"] = snaps;
+    py::list results;  // result.json: what the test stages found (N_L, ...)
+    for (const StageResults& r : read_results(dir)) {
+      py::dict one;
+      one["stage"] = r.stage + 1;
+      one["type"] = r.type;
+      for (const auto& [name, value] : r.values) one[py::str(name)] = value;
+      results.append(one);
+    }
+    d["results"] = results;
     return d;
   }, py::arg("dir"), "a run directory: its resolved scene, its series (checked against the scene), whether it is complete "
-                     "(and if not, why) and its snapshot directories");
+                     "(and if not, why), its snapshot directories and its results (result.json: each test stage's, "
+                     "e.g. N_L, with the stage numbered as in --set stage.N)");
   m.def("read_snapshot", &read_snapshot, py::arg("dir"),
         "a snapshot directory: particles and contacts as dicts of arrays, and cell.json");
   bind_fabric(m);  // after Run: it adds Run.fabric(), .fabric_contacts() and .rose()

@@ -36,7 +36,14 @@ int info_run(const std::string& dir) {
   const Scene& scene = run.scene;
   const auto& rows = run.series;
   const std::vector<long long> steps = snapshot_steps(dir);
-  const long long last = steps.empty() ? -1 : steps.back();
+  // the last whole snapshot: a run killed while writing one leaves it without its later files
+  long long last = -1, partial = -1;
+  for (auto s = steps.rbegin(); s != steps.rend() && last < 0; ++s) {
+    const std::string d = dir + "/snapshots/" + std::to_string(*s);
+    bool whole = true;
+    for (const char* f : {"particles.csv", "contacts.csv", "cell.json"}) whole = whole && std::filesystem::exists(d + "/" + f);
+    (whole ? last : partial) = *s;
+  }
   std::printf("# run %s: %s, %zu grains%s\n", dir.c_str(), scene.name.c_str(), build_sample(scene).particles.size(),
               run.complete ? "" : (" (incomplete: " + run.incomplete + ")").c_str());
   if (!rows.empty()) {
@@ -46,10 +53,19 @@ int info_run(const std::string& dir) {
     std::printf("state           e = %.5f, Z = %.3f, Z_mech = %.3f, p = %.2f kPa, q/p = %+.4f, eps_1 = %+.4f %%, eps_v = %+.4f %%\n",
                 r.void_ratio, r.Z, r.Z_mech, r.p_Pa / 1e3, r.q_over_p, 100 * r.eps_1, 100 * r.eps_v);
   }
+  // what its test stages found (result.json, written at the run's end)
+  for (const StageResults& res : read_results(dir)) {
+    std::printf("results         stage %d (%s):", res.stage + 1, res.type.c_str());
+    for (const auto& [name, value] : res.values) std::printf(" %s = %.6g", name.c_str(), value);
+    std::printf("\n");
+  }
   if (last < 0) {
     std::printf("no snapshot yet: no fabric\n");
     return 0;
   }
+  if (partial > last)
+    std::printf("note: snapshot %lld is not whole (a run stopped while writing it; ovallab run --resume %s writes it again)\n",
+                partial, dir.c_str());
   const std::string snap = dir + "/snapshots/" + std::to_string(last);
   const SnapshotFabricInput in = read_snapshot_fabric_input(snap);
   const Fabric f = fabric_of(in.contacts, in.grains);

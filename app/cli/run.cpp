@@ -15,6 +15,7 @@
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/estimate.h"
 #include "ovallab/protocol/run.h"
+#include "ovallab/protocol/run_files.h"
 
 namespace ovallab::cli {
 namespace {
@@ -87,6 +88,12 @@ int run(const RunOptions& o) {
   // a finished run: nothing to resume, and nothing of it is written again
   if (o.resume && run->done()) {
     progress.say(dir + " holds a finished run (step " + std::to_string(sim.step_count()) + "): nothing to resume");
+    return 0;
+  }
+  // a stop at or before where the run stands: nothing to step, and the checkpoint stays as it is
+  if (o.stop_after >= 0 && sim.step_count() >= o.stop_after) {
+    progress.say(dir + " is at step " + std::to_string(sim.step_count()) + ", at or past --stop-after " +
+                 std::to_string(o.stop_after) + ": nothing stepped, nothing written");
     return 0;
   }
   if (o.resume)
@@ -196,9 +203,21 @@ int run(const RunOptions& o) {
       // the fabric: roses at the start of the shear and at each reversal, and the stress-force-
       // fabric relation over the shear
       if (!shear.empty()) {
-        rose_figure({dir}, {scene.name}, {}, figures + "roses." + ext, std::min(3200, 480 * (reversals + 1)), 1040);
+        // a packing sheared as it was imported has no state before the shear: its roses are the
+        // reversals' only (and none before the first reversal)
+        const bool prepared = run->series().front().stage < first_shear_stage(scene);
+        std::vector<std::string> at;
+        if (!prepared)
+          for (int k = 1; k <= reversals; ++k) at.push_back(std::to_string(k));
+        if (prepared || !at.empty()) {
+          rose_figure({dir}, {scene.name}, at, figures + "roses." + ext, std::min(3200, 480 * (reversals + (prepared ? 1 : 0))), 1040);
+          progress.say("  figure: " + figures + "roses." + ext);
+        }
+        if (!prepared && ext == scene.output.figure_formats.front())
+          progress.say("  roses: no state before the shear (the packing is sheared as imported), so no rose of it" +
+                       std::string(at.empty() ? "; no reversal either: no roses.png" : ": drawn at the reversals"));
         figure({dir}, {scene.name}, figures + "fabric." + ext, "fabric", 1600, 700);
-        progress.say("  figure: " + figures + "roses." + ext + ", " + figures + "fabric." + ext);
+        progress.say("  figure: " + figures + "fabric." + ext);
       }
     }
   }

@@ -124,7 +124,12 @@ void write_results(const std::string& dir, const std::vector<std::string>& keys,
       const RunFiles f = read_run_files(run);
       const int stage = first_test_stage(f.scene);
       if (stage < 0) continue;
-      for (const auto& [name, value] : stage_results(f.scene, stage, rows_of_stage(f.series, stage))) {
+      // the run's own result.json; a run written before it had one: from its series
+      std::vector<std::pair<std::string, double>> values;
+      for (const StageResults& r : read_results(run))
+        if (r.stage == stage) values = r.values;
+      if (values.empty()) values = stage_results(f.scene, stage, rows_of_stage(f.series, stage));
+      for (const auto& [name, value] : values) {
         if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
         found[n][name] = value;
       }

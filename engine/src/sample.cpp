@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "ovallab/engine/error.h"
+#include "ovallab/engine/memory.h"
 
 namespace ovallab {
 
@@ -36,6 +37,11 @@ Sample make_grid_sample(const GridSampleSpec& spec) {
   if (std::fabs(total - 1.0) > 1e-9)
     throw Error("the mixture's number fractions add up to " + std::to_string(total) + ": make them add up to 1");
   if (spec.gap < 0.0) throw Error("grid gap must be >= 0 so that grains start apart");
+  // about 1.5 kB a grain at the peak of a run (bench's peak RSS is 765 B a grain at 991 232
+  // grains; building and the first neighbour list hold about twice that at once)
+  const double grains = static_cast<double>(spec.columns) * static_cast<double>(spec.rows);
+  check_memory(1500.0 * grains, "a sample of " + std::to_string(spec.columns) + " x " + std::to_string(spec.rows) + " grains",
+               "give fewer columns and rows");
   Sample s;
   Random rng(spec.seed);
   const double spacing = 2.0 * spec.a_max_m * (1.0 + spec.gap);

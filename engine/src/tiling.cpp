@@ -6,14 +6,13 @@
 // contact history. The copy is then evaluated with the springs held, as the tile was, so the
 // large state goes on as the tile does: to round-off, since its positions are scaled.
 #include <array>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
 #include <tuple>
-#include <unistd.h>
 
 #include "ovallab/engine/error.h"
+#include "ovallab/engine/memory.h"
 #include "ovallab/engine/simulation.h"
 
 namespace ovallab {
@@ -52,29 +51,6 @@ template <class ToOld> void Simulation::carry_history(const Simulation& from, Si
   }
 }
 
-namespace {
-
-// the memory this machine can give a process now (bytes; 0 when it cannot tell)
-double available_bytes() {
-  std::ifstream in("/proc/meminfo");
-  std::string key;
-  double kb = 0;
-  while (in >> key >> kb) {
-    if (key == "MemAvailable:") return kb * 1024.0;
-    in.ignore(256, '\n');
-  }
-  const long pages = sysconf(_SC_AVPHYS_PAGES), size = sysconf(_SC_PAGESIZE);
-  return pages > 0 && size > 0 ? static_cast<double>(pages) * static_cast<double>(size) : 0.0;
-}
-
-std::string gigabytes(double b) {
-  std::ostringstream s;
-  s.precision(3);
-  s << b / 1e9 << " GB";
-  return s.str();
-}
-
-}  // namespace
 
 double Simulation::tiled_bytes(const Simulation& tile, std::int64_t kx, std::int64_t ky) {
   // the engine's arrays per grain of the tile, and what making the copy holds at once besides
@@ -91,11 +67,10 @@ Simulation Simulation::tiled(const Simulation& tile, std::int64_t kx, std::int64
   if (kx > kMaxGrains / n || ky > kMaxGrains / (n * kx))
     throw Error("tiling: " + std::to_string(kx) + " x " + std::to_string(ky) + " copies of " + std::to_string(n) +
                 " grains are more grains than a pair index can hold (2^31 - 1)");
-  const double need = tiled_bytes(tile, kx, ky), have = available_bytes();
-  if (have > 0 && need > have)
-    throw Error("tiling: " + std::to_string(kx) + " x " + std::to_string(ky) + " copies of " + std::to_string(n) + " grains (" +
-                std::to_string(n * kx * ky) + ") need about " + gigabytes(need) + "; this machine has " + gigabytes(have) +
-                " available: give fewer copies");
+  check_memory(tiled_bytes(tile, kx, ky),
+               "tiling: " + std::to_string(kx) + " x " + std::to_string(ky) + " copies of " + std::to_string(n) + " grains (" +
+                   std::to_string(n * kx * ky) + ")",
+               "give fewer copies");
   const auto un = static_cast<std::size_t>(n), kk = static_cast<std::size_t>(kx * ky);
   const ParticleTable& tp = tile.model_.particles;
   ParticleTable particles;

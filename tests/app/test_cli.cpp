@@ -60,6 +60,14 @@ TEST(Cli, RunThenResumeGivesIdenticalSeriesAndState) {
   // stop halfway through the compression, then mid-shear, then finish
   ASSERT_EQ(sh(bin() + " run " + tiny() + " --out " + d.string() + " --no-figures --quiet --stop-after 20000"), 0);
   ASSERT_TRUE(fs::exists(d / "checkpoint.bin"));
+  // a stop at or before the run's step steps nothing and rewrites nothing (it stepped one more
+  // step at every call: 20000 -> 20001 -> 20002)
+  const std::string at_stop = slurp(d / "checkpoint.bin"), series_at_stop = slurp(d / "series.csv");
+  for (const char* stop : {"20000", "100", "0"}) {
+    ASSERT_EQ(sh(bin() + " run --resume " + d.string() + " --no-figures --quiet --stop-after " + stop), 0) << stop;
+    EXPECT_EQ(slurp(d / "checkpoint.bin"), at_stop) << stop;
+    EXPECT_EQ(slurp(d / "series.csv"), series_at_stop) << stop;
+  }
   ASSERT_EQ(sh(bin() + " run --resume " + d.string() + " --no-figures --quiet --stop-after 41000"), 0);
   ASSERT_EQ(sh(bin() + " run --resume " + d.string() + " --no-figures --quiet"), 0);
   EXPECT_EQ(slurp(d / "series.csv"), slurp(ref / "series.csv"));

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -117,6 +118,56 @@ TEST(CliStages, FigureOfAStageAndItsMistakesNamed) {
                              " --kind stage --out " + png.string());
   EXPECT_NE(two.code, 0);
   EXPECT_NE(two.text.find("give one run directory"), std::string::npos) << two.text;
+}
+
+// N_L in the run's directory (it was on the progress line only, which --quiet hides): result.json
+// gives the test stage's results, the same as the series says, and info shows them
+TEST(CliStages, TheCyclesToLiquefactionAreInTheRunsResult) {
+  std::ifstream in(undrained_run() / "result.json");
+  ASSERT_TRUE(in) << "no result.json";
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string j = text.str();
+  EXPECT_NE(j.find("\"type\": \"constant_volume\""), std::string::npos) << j;
+  EXPECT_NE(j.find("\"stage\": 2"), std::string::npos) << j;
+  // r_u_max against the series' own largest r_u
+  std::ifstream series(undrained_run() / "series.csv");
+  std::string line;
+  std::getline(series, line);
+  const auto head = split(line);
+  const int ru = static_cast<int>(std::find(head.begin(), head.end(), "r_u") - head.begin());
+  double largest = 0, first_fired = -1;
+  long long fired_step = -1;
+  const int step = static_cast<int>(std::find(head.begin(), head.end(), "step") - head.begin());
+  while (std::getline(series, line)) {
+    const auto v = split(line);
+    largest = std::max(largest, std::stod(v[ru]));
+    if (first_fired < 0 && std::stod(v[ru]) >= 0.95) first_fired = std::stod(v[ru]), fired_step = std::stoll(v[step]);
+  }
+  const auto value = [&](const std::string& key) {
+    const std::size_t at = j.find("\"" + key + "\": ");
+    return at == std::string::npos ? std::nan("") : std::stod(j.substr(at + key.size() + 4));
+  };
+  EXPECT_NEAR(value("r_u_max"), largest, 1e-8) << j;  // series.csv keeps 9 digits
+  if (fired_step >= 0) {  // liquefied (r_u >= 0.95): where it fired
+    EXPECT_EQ(static_cast<long long>(value("N_L_step")), fired_step) << j;
+    EXPECT_NEAR(value("N_L_r_u"), first_fired, 1e-8) << j;
+    EXPECT_GT(value("N_L"), 0) << j;
+  } else {
+    EXPECT_EQ(j.find("\"N_L\""), std::string::npos) << j;
+  }
+  const Output info = capture(bin() + " info " + undrained_run().string());
+  ASSERT_EQ(info.code, 0) << info.text;
+  EXPECT_NE(info.text.find("results         stage 2 (constant_volume):"), std::string::npos) << info.text;
+  EXPECT_NE(info.text.find("r_u_max = "), std::string::npos) << info.text;
+  // a damaged result.json is named
+  const fs::path copy = scratch() / "undrained_damaged";
+  fs::remove_all(copy);
+  fs::copy(undrained_run(), copy, fs::copy_options::recursive);
+  std::ofstream(copy / "result.json") << "{\"stages\": [ {\"stage\": ";
+  const Output bad = capture(bin() + " info " + copy.string());
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.text.find("result.json is damaged"), std::string::npos) << bad.text;
 }
 
 TEST(CliStages, BadKeyOfANewKindStopsTheRunNamingFileAndLine) {

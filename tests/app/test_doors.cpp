@@ -466,6 +466,26 @@ std::vector<std::string> changed(const std::map<std::string, std::string>& a, co
 // Every command, run from an empty working directory against a finished run, a sweep, a
 // trade and fresh directories beside them: each writes only inside the directory it was asked
 // to write to (or nothing, when it refuses), and no finished run's files change.
+// counts past 32 bits and tilings past the machine's memory: refused with the size, before any
+// allocation (`--tile 4294967297` timed 1 x 1; `--tile 1000` died with a bare std::bad_alloc;
+// the test assumes a machine of less than 90 GB)
+TEST(Doors, BenchTilingsPastWhatTheMachineHoldsAreRefusedWithTheirSize) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"4294967297", "whole counts 1 .. 1024"},    // wrapped to 1 before
+      {"4294967298x2", "whole counts 1 .. 1024"},  // wrapped to 2 x 2 before
+      {"1000", "give fewer copies"},               // 7.2e7 grains: about 90 GB
+  };
+  for (const auto& [tile, why] : bad) {
+    const Output o = capture(bin() + " bench " + tiny() + " --steps 1 --repeats 1 --threads 1 --tile " + tile);
+    EXPECT_NE(o.code, 0) << tile << ": " << o.text;
+    EXPECT_NE(o.text.find(why), std::string::npos) << tile << ": " << o.text;
+    EXPECT_EQ(o.text.find("bad_alloc"), std::string::npos) << tile << ": " << o.text;
+  }
+  const Output big = capture(bin() + " bench " + tiny() + " --steps 1 --repeats 1 --threads 1 --tile 1000");
+  EXPECT_NE(big.text.find(" needed; this machine has "), std::string::npos) << big.text;
+  EXPECT_NE(big.text.find("available"), std::string::npos) << big.text;
+}
+
 TEST(Doors, NothingWrittenOutsideTheDirectoryAskedForAndNoFinishedRunOverwritten) {
   const fs::path root = fresh("every_door");
   fs::create_directories(root / "cwd");

@@ -6,6 +6,7 @@
 
 #include "helpers.h"
 #include "ovallab/engine/error.h"
+#include "ovallab/engine/memory.h"
 
 namespace ovallab {
 namespace {
@@ -67,6 +68,21 @@ TEST(Errors, InjectedNanIsRefusedAndARunawayStopsTheRunNamingStepAndGrain) {
     EXPECT_NE(msg.find("grain"), std::string::npos) << msg;
     EXPECT_NE(msg.find("reduce dt"), std::string::npos) << msg;
   }
+}
+
+// what the machine cannot hold is refused naming the size asked for and what it has (a sample
+// of 4096 x 4096 grains on a small machine died with std::bad_alloc)
+TEST(Errors, MoreMemoryThanTheMachineHasIsRefusedWithItsSize) {
+  EXPECT_GT(available_memory_bytes(), 0.0);  // Linux: /proc/meminfo
+  try {
+    check_memory(1e18, "a sample of 1e15 grains", "give fewer columns and rows");
+    FAIL() << "1e18 bytes accepted";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("a sample of 1e15 grains: about 1e+09 GB needed; this machine has "), std::string::npos) << m;
+    EXPECT_NE(m.find("available: give fewer columns and rows"), std::string::npos) << m;
+  }
+  EXPECT_NO_THROW(check_memory(1e6, "a megabyte", "-"));
 }
 
 TEST(Errors, CellNarrowerThanTwoGrainsIsRefused) {

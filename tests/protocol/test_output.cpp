@@ -143,6 +143,31 @@ TEST(Snapshot, RecomputedFromItsOwnGrainsAndCell) {
     EXPECT_NE(pvd.find("file=\"snapshots/" + dir.filename().string() + "/contacts.vtu\""), std::string::npos);
 }
 
+// the collection names whole snapshots only: a run killed between a snapshot's grains.vtu and
+// its contacts.vtu left snapshots.pvd naming files that did not exist (ParaView then fails)
+TEST(Snapshot, CollectionNamesOnlyWholeSnapshots) {
+  const fs::path d = ovallab::test::scratch("output_pvd_whole");
+  fs::remove_all(d);
+  ovallab::Run run(load_scene(OVALLAB_TESTDATA "/tiny.toml", {"output.vtk_format=\"xml\""}), d.string());
+  std::vector<std::string> steps;
+  for (int k = 0; k < 3; ++k) {
+    run.step(), run.step();
+    run.write_snapshot();
+    steps.push_back(std::to_string(run.sim().step_count()));
+    if (k == 1) {  // killed after grains.vtu
+      fs::remove(d / "snapshots" / steps[1] / "contacts.vtu");
+      fs::remove(d / "snapshots" / steps[1] / "cell.vtu");
+    }
+  }
+  const std::string pvd = slurp(d / "snapshots.pvd");
+  for (const char* f : {"grains.vtu", "contacts.vtu", "cell.vtu"}) {
+    EXPECT_NE(pvd.find("snapshots/" + steps[0] + "/" + f), std::string::npos) << pvd;
+    EXPECT_EQ(pvd.find("snapshots/" + steps[1] + "/" + f), std::string::npos) << pvd;
+    EXPECT_NE(pvd.find("snapshots/" + steps[2] + "/" + f), std::string::npos) << pvd;
+  }
+  fs::remove_all(d);
+}
+
 // vtk_format = "legacy": the ASCII grains.vtk instead, every contact a line, and no collection
 TEST(Snapshot, LegacyVtkHoldsEveryContactAsALine) {
   const fs::path d = ovallab::test::scratch("output_legacy");

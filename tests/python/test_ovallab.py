@@ -201,3 +201,16 @@ def test_a_frame_as_an_array():
     image = run.render(320, 240, "scene")  # a failure to draw fails the test
     assert image.shape == (240, 320, 3) and image.dtype == np.uint8
     assert len(np.unique(image.reshape(-1, 3), axis=0)) > 10  # grains, not one colour
+
+
+def test_read_run_gives_the_cycles_to_liquefaction(tmp_path):
+    """result.json (what the test stage found: N_L, where it fired, r_u_max) through read_run"""
+    undrained = os.path.join(os.environ["OVALLAB_TESTDATA"], "..", "..", "..", "assets", "scenes", "undrained.toml")
+    cli("run", undrained, "--out", str(tmp_path / "u"), "--set", "sample.columns=8", "--set", "sample.rows=16",
+        "--set", "stage.2.cycles=3", "--set", "output.frame_every=0", "--set", "threads=1")
+    d = ovallab.read_run(str(tmp_path / "u"))
+    with open(tmp_path / "u" / "result.json") as f:
+        stages = json.load(f)["stages"]
+    assert [(r["stage"], r["type"]) for r in d["results"]] == [(2, "constant_volume")]  # numbered as --set stage.N
+    assert d["results"][0] == stages[0]
+    assert d["results"][0]["r_u_max"] == pytest.approx(float(np.max(d["series"]["r_u"])), abs=1e-8)  # series.csv: 9 digits

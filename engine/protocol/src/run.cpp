@@ -1,5 +1,6 @@
 #include <charconv>
 #include "ovallab/protocol/run.h"
+#include "ovallab/protocol/run_files.h"
 
 #include <sys/stat.h>
 
@@ -215,6 +216,8 @@ void Run::finish() {
     r.steps = sim_->step_count() - first_step_;
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
     r.finished = done();
+    // what the test stages found (N_L, ...), for info, the sweep's summary and Python
+    write_results(dir_, stage_results_of(*scene_, series_));
     write_manifest(dir_, *scene_, *sim_, r);
   }
 }

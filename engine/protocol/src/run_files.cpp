@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <charconv>
 #include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/output.h"
+#include "ovallab/protocol/protocol.h"
 
 namespace ovallab {
 
@@ -64,6 +68,51 @@ RunFiles read_run_files(const std::string& dir) {
     r.incomplete = "its manifest says it finished at step " + std::to_string(step) + ", but " + where() + " (series.csv cut short?)";
   r.complete = r.incomplete.empty();
   return r;
+}
+
+std::vector<StageResults> stage_results_of(const Scene& scene, const std::vector<SeriesRow>& series) {
+  std::vector<StageResults> out;
+  for (std::size_t k = 0; k < scene.stages.size(); ++k) {
+    const int stage = static_cast<int>(k);
+    StageResults r{stage, scene.stages[k].type(), stage_results(scene, stage, rows_of_stage(series, stage))};
+    if (!r.values.empty()) out.push_back(std::move(r));
+  }
+  return out;
+}
+
+void write_results(const std::string& run_dir, const std::vector<StageResults>& results) {
+  nlohmann::json stages = nlohmann::json::array();
+  for (const auto& r : results) {
+    nlohmann::json j;
+    j["stage"] = r.stage + 1;  // as stage.N in --set
+    j["type"] = r.type;
+    for (const auto& [name, value] : r.values) j[name] = value;
+    stages.push_back(j);
+  }
+  nlohmann::json j;
+  j["stages"] = stages;
+  write_file_atomic(run_dir + "/result.json", j.dump(2) + "\n");
+}
+
+std::vector<StageResults> read_results(const std::string& run_dir) {
+  const std::string path = run_dir + "/result.json";
+  std::vector<StageResults> out;
+  std::ifstream in(path);
+  if (!in) return out;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    for (const auto& s : j.at("stages")) {
+      StageResults r;
+      r.stage = s.at("stage").get<int>() - 1;
+      r.type = s.at("type").get<std::string>();
+      for (const auto& [name, value] : s.items())
+        if (name != "stage" && name != "type") r.values.emplace_back(name, value.get<double>());
+      out.push_back(std::move(r));
+    }
+  } catch (const std::exception& e) {
+    throw Error(path + " is damaged (" + e.what() + "): delete it; the results are made from series.csv, which the sweep's summary reads without it");
+  }
+  return out;
 }
 
 }  // namespace ovallab

@@ -261,7 +261,7 @@ void write_snapshot_vtk(const std::string& run_dir, const std::string& dir, cons
   write_pvd(run_dir);
 }
 
-// snapshots.pvd: every snapshot that has its .vtu files, by step, at its time (cell.json's), so
+// snapshots.pvd: every snapshot that has all its .vtu files, by step, at its time (cell.json's), so
 // that ParaView opens the run as a time series. Rewritten whole (atomically) after each snapshot:
 // a resumed run's later snapshots replace the ones the checkpoint did not keep.
 void write_pvd(const std::string& run_dir) {
@@ -271,7 +271,9 @@ void write_pvd(const std::string& run_dir) {
   for (const auto& d : fs::directory_iterator(snaps)) {
     const std::string name = d.path().filename().string();
     if (!d.is_directory() || name.empty() || !std::all_of(name.begin(), name.end(), ::isdigit)) continue;
-    if (!fs::exists(d.path() / "grains.vtu") || !fs::exists(d.path() / "cell.json")) continue;
+    // only a whole snapshot: a run killed between its files leaves grains.vtu without the rest
+    const auto has = [&](const char* f) { return fs::exists(d.path() / f); };
+    if (!has("grains.vtu") || !has("contacts.vtu") || !has("cell.vtu") || !has("cell.json")) continue;
     std::ifstream in(d.path() / "cell.json");
     const nlohmann::json cell = nlohmann::json::parse(in, nullptr, false);
     if (cell.is_discarded() || !cell.contains("time_s")) continue;  // not a whole snapshot yet

@@ -87,6 +87,7 @@ double cycles_at(const SeriesRow& r) { return (r.cycle - 1) + (r.phase == "unloa
 std::vector<std::pair<std::string, double>> ConstantVolumeStage::results(const std::vector<SeriesRow>& rows) const {
   // the first row that meets the criterion (the stage wrote one at the step it was met)
   double N_L = -1, r_u_max = 0, Z_min = 1e9, last_reversal = 0;
+  const SeriesRow* fired = nullptr;  // the row the criterion was met at
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const SeriesRow& r = rows[k];
     r_u_max = std::max(r_u_max, r.r_u);
@@ -99,10 +100,16 @@ std::vector<std::pair<std::string, double>> ConstantVolumeStage::results(const s
     const bool reversal = k + 1 < rows.size() && (rows[k + 1].phase != r.phase || rows[k + 1].cycle != r.cycle);
     if (liquefaction == "strain" && reversal) met = met || std::fabs(r.eps_1 - last_reversal) >= da_strain_limit;
     if (reversal) last_reversal = r.eps_1;
-    if (met) N_L = cycles_at(r);
+    if (met) N_L = cycles_at(r), fired = &r;
   }
   std::vector<std::pair<std::string, double>> out;
-  if (N_L >= 0) out.emplace_back("N_L", N_L);
+  if (fired) {
+    out.emplace_back("N_L", N_L);
+    out.emplace_back("N_L_cycle", fired->cycle);  // the cycle (1, 2, ...) and step it fired in
+    out.emplace_back("N_L_step", static_cast<double>(fired->step));
+    out.emplace_back("N_L_r_u", fired->r_u);
+    out.emplace_back("N_L_Z", fired->Z);
+  }
   out.emplace_back("r_u_max", r_u_max);
   out.emplace_back("Z_min", Z_min);
   return out;

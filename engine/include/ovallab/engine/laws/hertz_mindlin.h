@@ -102,6 +102,9 @@ template <class L> struct LawKernel<L, HertzMindlin> {
 
   // the spring energy ft^2 / (2 kt), 0 for a contact of no area
   HWY_INLINE V spring_energy(V ft, V kt) const { return L::zero_unless(L::gt(kt, zero), half * ft * ft / kt); }
+  // 1 / kt, 0 for a contact of no area: the energy terms share it (a division costs as much as
+  // the rest of a term)
+  HWY_INLINE V compliance(V kt) const { return L::zero_unless(L::gt(kt, zero), L::set(1.0) / kt); }
 
   // hist[0]: the tangential force, hist[1]: the contact radius of the last evaluation
   template <bool kAdvance, bool kEnergy>
@@ -132,16 +135,16 @@ template <class L> struct LawKernel<L, HertzMindlin> {
     hist[1] = a;
     out.moment = zero;
     if constexpr (kEnergy) {
-      out.elastic = two_fifths * fe * delta + spring_energy(ft, kt);
+      const V ct = compliance(kt), ct_old = compliance(kt_old);
+      out.elastic = two_fifths * fe * delta + half * ft * ft * ct;
       // what the contact's change of radius lets go before this step's increment: the spring's
       // energy ft^2 / (2 kt) with the last radius less with this one. A shrinking contact scales
       // its force with a (so its energy with a); a growing one stiffens with the force held (its
       // energy falls as 1 / a): Mindlin-Deresiewicz's microslip, counted as friction. Without it
       // the budget of the quick scene missed 1.1 % of the energy put in
-      const V let_go = spring_energy(ft_stored, kt_old) - spring_energy(ft_old, kt);
+      const V let_go = half * ft_stored * ft_stored * ct_old - half * ft_old * ft_old * ct;
       const V held = L::abs(ft);
-      const V slip = friction ? L::zero_unless(L::gt(kt, zero), L::max(zero, L::abs(trial) - held) * held / kt)
-                              : spring_energy(ft_old, kt);
+      const V slip = friction ? L::max(zero, L::abs(trial) - held) * held * ct : half * ft_old * ft_old * ct;
       out.friction = slip + let_go;
       out.rolling = zero;
     }

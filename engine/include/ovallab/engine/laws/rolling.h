@@ -67,13 +67,14 @@ template <class L> struct LawKernel<L, RollingResistance> {
   static constexpr bool kMoment = true;
   Linear linear;
   V c225kn, mu_r, neg_2eta, dt, half, zero;
-  bool friction;
+  bool friction, damped;
 
   explicit LawKernel(const LawConstants& c)
       : linear(c), c225kn(L::set(2.25 * c.material->kn_N_m)),
         mu_r(L::set(static_cast<const RollingResistance::Params*>(c.params)->rolling_friction)),
         neg_2eta(L::set(-static_cast<const RollingResistance::Params*>(c.params)->rolling_damping * 2.0)),
-        dt(L::set(c.dt)), half(L::set(0.5)), zero(L::zero()), friction(c.material->friction > 0.0) {}
+        dt(L::set(c.dt)), half(L::set(0.5)), zero(L::zero()), friction(c.material->friction > 0.0),
+        damped(static_cast<const RollingResistance::Params*>(c.params)->rolling_damping > 0.0) {}
   bool uses_mass() const { return linear.uses_mass(); }
 
   HWY_INLINE V rolling_radius(const ContactIn<L>& in) const { return in.r_i * in.r_j / (in.r_i + in.r_j); }
@@ -88,7 +89,7 @@ template <class L> struct LawKernel<L, RollingResistance> {
   template <bool kAdvance, bool kEnergy>
   HWY_INLINE void contact(const ContactIn<L>& in, V* hist, ContactOut<L>& out) const {
     linear.template contact<kAdvance, kEnergy>(in, hist, out);
-    const V R_r = rolling_radius(in), I_r = in.I_i * in.I_j / (in.I_i + in.I_j);
+    const V R_r = rolling_radius(in);
     const V kr = stiffness(R_r);
     const V mr = hist[1], md_old = hist[2];
     const auto stiff = L::gt(kr, zero);
@@ -108,16 +109,22 @@ template <class L> struct LawKernel<L, RollingResistance> {
     const V held = L::select(elastic, trial, L::select(L::gt(trial, zero), cap, L::neg(cap)));
     // viscous while elastic (a velocity's moment, so a held evaluation has it too); in full
     // mobilisation the moment is the cap alone
-    const V damping = L::zero_unless(elastic, neg_2eta * L::sqrt(I_r * kr) * (dtheta / dt));
+    // (no square root for an undamped spring: the default)
+    V damping = zero;
+    if (damped) {
+      const V I_r = in.I_i * in.I_j / (in.I_i + in.I_j);
+      damping = L::zero_unless(elastic, neg_2eta * L::sqrt(I_r * kr) * (dtheta / dt));
+    }
     const V m_new = L::zero_unless(stiff, held), md = L::zero_unless(stiff, damping);
     hist[1] = m_new;
     hist[2] = md;
     out.moment = L::zero_unless(stiff, m_new + damping);
     if constexpr (kEnergy) {
       // the plastic rotation's work, and the dashpot's against the mid-step spin
-      const V plastic = L::zero_unless(L::not_(elastic), (L::abs(trial) - cap) * cap / kr);
-      out.rolling = L::zero_unless(stiff, plastic) + dashpot_rest(in, md_old) + dashpot_rest(in, md);
-      out.elastic = out.elastic + L::zero_unless(stiff, half * m_new * m_new / kr);
+      const V cr = L::zero_unless(stiff, L::set(1.0) / kr);  // the compliance both terms share
+      const V plastic = L::zero_unless(L::not_(elastic), (L::abs(trial) - cap) * cap * cr);
+      out.rolling = plastic + dashpot_rest(in, md_old) + dashpot_rest(in, md);
+      out.elastic = out.elastic + half * m_new * m_new * cr;
     }
   }
   // a contact that opens releases both springs

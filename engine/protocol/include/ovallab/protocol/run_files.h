@@ -11,6 +11,14 @@
 
 namespace ovallab {
 
+// What a test stage found (its kind's results: the cycles to liquefaction N_L, the cycle, step
+// and r_u at which the criterion fired, ...), as result.json keeps it.
+struct StageResults {
+  int stage = 0;          // 0-based
+  std::string type;       // the stage's kind
+  std::vector<std::pair<std::string, double>> values;
+};
+
 struct RunFiles {
   std::string dir;
   Scene scene;
@@ -22,6 +30,13 @@ struct RunFiles {
 // Reads and checks a run directory's scene.toml, series.csv and manifest.json. Throws
 // ovallab::Error naming the file (and line) that cannot be read.
 RunFiles read_run_files(const std::string& dir);
+
+// result.json: the results of every stage that has some, from the run's series (written by a run
+// at its end); read_results gives none when the file is absent and throws ovallab::Error naming
+// the file when it is damaged
+std::vector<StageResults> stage_results_of(const Scene& scene, const std::vector<SeriesRow>& series);
+void write_results(const std::string& run_dir, const std::vector<StageResults>& results);
+std::vector<StageResults> read_results(const std::string& run_dir);
 
 // the steps of a run directory's snapshots (snapshots/<step>/), ascending; none when it has no
 // snapshots/. A directory named by digits that are no step (past 64 bits) is refused by name.
