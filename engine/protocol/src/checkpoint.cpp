@@ -24,8 +24,9 @@ namespace {
 
 // format 7 (issue 20): the protocol's state field by field, the stage kind's own state after
 // it; format 8 (issue 31): the engine's Data, the law named
-constexpr char kMagic[8] = {'O', 'V', 'L', 'C', 'K', 'P', 'T', '8'};
-constexpr std::uint32_t kFormat = 8;
+// format 9 (issue 32): the rotation columns' reference angles after the stage kind's state
+constexpr char kMagic[8] = {'O', 'V', 'L', 'C', 'K', 'P', 'T', '9'};
+constexpr std::uint32_t kFormat = 9;
 
 struct Header {
   char magic[8];
@@ -182,6 +183,11 @@ void visit_protocol(IO& io, P& p) {
       throw Error(io.path + " is damaged: it names stage kind " + std::to_string(kind) + ", which this version has not");
   }
   std::visit([&](auto& s) { std::decay_t<decltype(s)>::fields(s, [&](auto& v) { io.pod(v); }); }, p.kind);
+  // format 9 (issue 32): the rotation columns' reference angles
+  RotationReference::fields(p.rotation, [&](auto& v) {
+    if constexpr (requires { v.data(); }) io.vec(v);
+    else io.pod(v);
+  });
 }
 
 template <class IO, class C>
@@ -351,6 +357,9 @@ Checkpoint read_checkpoint(const std::string& run_dir) {
     check_structure(*s, h.grains, path);
     s->cell.set(s->cell.H);  // the inverse is derived, not stored
   }
+  if (!c.protocol.rotation.theta0.empty() && c.protocol.rotation.theta0.size() != h.grains)
+    throw Error(path + " is damaged: its rotation reference holds " + std::to_string(c.protocol.rotation.theta0.size()) +
+                " angles for " + std::to_string(h.grains) + " grains");
   c.grains = h.grains;
   c.fingerprint = h.fingerprint;
   return c;

@@ -153,6 +153,7 @@ SeriesRow Protocol::measure() const {
   r.gamma_xy = -(H * labels_.H0.inverse())(0, 1);  // compression positive (StageRun::gamma_xy)
   r.stress_axis_deg = r.n_contacts > 0 ? principal_axis_deg(st.sigma) : 0.0;
   r.strain_axis_deg = strain_axis_deg(H, labels_.H0);
+  set_rotation_columns(r, grains.theta, state_.rotation.theta0);
   return r;
 }
 
@@ -238,10 +239,24 @@ void Protocol::resume(const ProtocolState& s, RestartPoints restart) {
   with_kind(none, [](const auto& k, auto& st, StageRun& run) { k.apply(run, st); });
 }
 
+void Protocol::refresh_rotation_reference() {
+  RotationReference& ref = state_.rotation;
+  const auto& theta = sim_.data().theta;
+  if (ref.stage == state_.stage && ref.cycle == state_.cycle && ref.phase == state_.phase && ref.theta0.size() == theta.size())
+    return;
+  ref.stage = state_.stage;
+  ref.cycle = state_.cycle;
+  ref.phase = state_.phase;
+  ref.theta0 = theta;
+}
+
 void Protocol::step(std::vector<ProtocolEvent>& events) {
   if (done()) return;
   if (!state_.started) begin_stage(events);
   labels_ = current_labels();
+  // before the step, so that the row of a reversal (taken after its step, which switched the
+  // phase) still counts the half cycle it ended
+  refresh_rotation_reference();
   sim_.step();
   with_kind(events, [](const auto& k, auto& s, StageRun& run) { k.check(run, s); });
 }

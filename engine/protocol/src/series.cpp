@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -82,6 +83,11 @@ const std::vector<SeriesColumn>& series_table() {
       {"stress_axis_deg", "%.6g", &R::stress_axis_deg, -90, 90},
       {"strain_axis_deg", "%.6g", &R::strain_axis_deg, -90, 90},
       {"rolling_J", "%.10g", &R::rolling_J, 0, kBig},
+      // the grains' rotations, appended (issue 32)
+      {"rot_mean_deg", "%.6g", &R::rot_mean_deg, -kBig, kBig},
+      {"rot_mean_abs_deg", "%.6g", &R::rot_mean_abs_deg, 0, kBig},
+      {"rot_abs_sd_deg", "%.6g", &R::rot_abs_sd_deg, 0, kBig},
+      {"rot_beyond_5deg", "%.6g", &R::rot_beyond_5deg, 0, 1},
   };
   return t;
 }
@@ -100,6 +106,33 @@ void set_fabric_columns(SeriesRow& r, const Fabric& f) {
   r.a_p = f.p.a;
   r.theta_p_deg = f.p.theta_deg;
   r.strong_fraction = f.all.contacts > 0 ? static_cast<double>(f.strong.contacts) / static_cast<double>(f.all.contacts) : 0.0;
+}
+
+void set_rotation_columns(SeriesRow& r, const std::vector<double>& theta, const std::vector<double>& theta0) {
+  r.rot_mean_deg = r.rot_mean_abs_deg = r.rot_abs_sd_deg = r.rot_beyond_5deg = 0;
+  const std::size_t n = theta.size();
+  if (n == 0 || theta0.size() != n) return;
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  // in grain order, one pass for the sums, one for the spread about the mean (no cancellation)
+  double sum = 0, sum_abs = 0;
+  std::size_t beyond = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = (theta[i] - theta0[i]) * kDeg;
+    sum += d;
+    sum_abs += std::fabs(d);
+    beyond += std::fabs(d) > 5.0 ? 1 : 0;
+  }
+  const double N = static_cast<double>(n);
+  const double mean_abs = sum_abs / N;
+  double ss = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = std::fabs((theta[i] - theta0[i]) * kDeg) - mean_abs;
+    ss += e * e;
+  }
+  r.rot_mean_deg = sum / N;
+  r.rot_mean_abs_deg = mean_abs;
+  r.rot_abs_sd_deg = n > 1 ? std::sqrt(ss / (N - 1)) : 0.0;
+  r.rot_beyond_5deg = static_cast<double>(beyond) / N;
 }
 
 std::vector<std::string> series_columns() {

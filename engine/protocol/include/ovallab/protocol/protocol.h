@@ -14,10 +14,22 @@
 
 namespace ovallab {
 
-// The protocol's checkpointed state: where it is (ProtocolCommon) and the current stage's own
-// state, of its kind (stages.h).
+// The grains' orientations the series' rotation columns (rot_*) count from: taken before the
+// first step of each half cycle of a cyclic stage (of each stage outside them), with the stage,
+// cycle and phase they belong to. Checkpointed, so that a resumed run counts from the same
+// angles (a reference of another stage, cycle or phase than the protocol's is taken again).
+struct RotationReference {
+  std::int32_t stage = -1, cycle = 0, phase = 0;
+  std::vector<double> theta0;  // per grain (rad), as the engine accumulates theta
+  // every checkpointed field once, for writing and reading
+  template <class S, class F> static void fields(S& s, F&& f) { f(s.stage), f(s.cycle), f(s.phase), f(s.theta0); }
+};
+
+// The protocol's checkpointed state: where it is (ProtocolCommon), the current stage's own
+// state, of its kind (stages.h), and the rotation columns' reference.
 struct ProtocolState : ProtocolCommon {
   StageState kind;
+  RotationReference rotation;
 };
 
 // What a step belonged to: the stage, phase and cycle it ran in (a reversal or a stage end at
@@ -83,6 +95,8 @@ class Protocol {
   template <class F> void with_kind(std::vector<ProtocolEvent>& events, F&& f);
   std::string summary() const;
   StepLabels current_labels() const;
+  // the rotation columns' reference angles, taken again when the half cycle (or stage) changed
+  void refresh_rotation_reference();
 
   const Scene& scene_;
   Simulation& sim_;

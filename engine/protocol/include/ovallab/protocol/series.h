@@ -41,11 +41,20 @@ struct SeriesRow {
   // principal stress and of the stage's largest compression, from y (deg); the rolling law's
   // dissipation (J)
   double du_Pa = 0, r_u = 0, gamma_xy = 0, stress_axis_deg = 0, strain_axis_deg = 0, rolling_J = 0;
+  // the grains' rotations dtheta since the current half cycle began (since the stage began
+  // outside cyclic stages; protocol.h, RotationReference), in degrees, counter-clockwise
+  // positive: their mean, the mean of |dtheta|, the standard deviation of |dtheta| over the
+  // grains, and the fraction of grains with |dtheta| > 5 degrees. The row of a reversal counts
+  // the half cycle it ends.
+  double rot_mean_deg = 0, rot_mean_abs_deg = 0, rot_abs_sd_deg = 0, rot_beyond_5deg = 0;
 };
 
 struct Fabric;
 // the fabric columns of a row
 void set_fabric_columns(SeriesRow& row, const Fabric& fabric);
+// the rotation columns of a row from the grains' orientations and their reference (rad, per
+// grain); all 0 when the reference is not of these grains (no step taken yet)
+void set_rotation_columns(SeriesRow& row, const std::vector<double>& theta, const std::vector<double>& theta0);
 
 struct SeriesColumn {
   const char* name;
