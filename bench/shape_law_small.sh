@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The shape-law trade, small: the quick scene's ovals (AR 1.43, seeds 1-3: the seed scatter)
 # against disks with the rolling law at mu_r 0 .. 0.3, each compared with ovals seed 1
-# (docs/protocols.md). Usage: olong bash bench/shape_law_small.sh OUT_DIR [OVALLAB]
+# (docs/protocols.md). Usage: bash bench/shape_law_small.sh OUT_DIR [OVALLAB]
 set -euo pipefail
 out=${1:?give an output directory}
 bin=${2:-build/app/ovallab}
