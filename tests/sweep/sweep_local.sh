@@ -29,11 +29,14 @@ awk -F, 'NR > 1 && $5 == ""' "$d/s/summary.csv" | grep -q . && fail "a point wit
 if "$bin" --version | grep -q "renderer OSMesa"; then  # a build without the renderer draws no figures
   for f in sample_aspect_ratio seed; do [ -s "$d/s/figures/$f.png" ] || fail "no figure for $f"; done
 fi
-# the report of tools/reproduction_report.py from the sweep (Debian's pandas and matplotlib)
-if /usr/bin/python3 -c "import pandas, matplotlib" 2>/dev/null; then
-  /usr/bin/python3 "$src/tools/reproduction_report.py" "$d/s" --bin "$bin" --out "$d/docs" > /dev/null
-  grep -q "conclusion (iv)" "$d/docs/reproduction.md" || fail "the report has no verdict of conclusion (iv)"
-  [ -s "$d/docs/reproduction/figs2-5_bands.png" ] || fail "the report drew no Figs. 2-5"
+# the tables of tools/paper_data.py from the sweep (what docs/data/ holds for the paper's sweeps;
+# Debian's pandas): a row per run, per run and state, bands and rotations
+if /usr/bin/python3 -c "import pandas" 2>/dev/null; then
+  /usr/bin/python3 "$src/tools/paper_data.py" --data "$d/data" --sweep tiny "$d/s" > /dev/null
+  [ "$(wc -l < "$d/data/tiny_runs.csv")" -eq 5 ] || fail "tiny_runs.csv has no row for each of the 4 runs"
+  head -1 "$d/data/tiny_reversals.csv" | grep -q "qp_sff2" || fail "the reversals have no second-order relation"
+  head -1 "$d/data/tiny_reversals.csv" | grep -q "rot_mean_abs_deg" || fail "the reversals have no rotation"
+  awk -F, 'NR > 1' "$d/data/tiny_bands.csv" | grep -q . || fail "no bands"
 fi
 # interrupt one point: its run stopped at a checkpoint, its status gone
 before=$(stat -c %Y "$d/s/runs/p000/status.json")
