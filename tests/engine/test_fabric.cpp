@@ -173,6 +173,14 @@ TEST(Fabric, StressIsTheSumOfForceTimesBranchOnAShearedPacking) {
   EXPECT_GT(qp, 0.2);
   const Fabric f = fabric_of(sim.contacts(), sim.particles(), sim.state());
   EXPECT_NEAR(f.all.qp_fabric(), qp, 0.1 * qp);
+  // with its second-order terms (tools/paperlib/sff.py: the trace keeps the products of the
+  // anisotropies, A_i:A_j = a_i a_j cos 2(theta_i - theta_j)) the relation is within 3.5 % of
+  // q/p: its worst case at the 120 reversals of docs/data/repro_reversals.csv (20 runs of 8192
+  // grains, three cycles) is 3.0 %, the first order's 18 %. Here (mid-loading) 0.1 % and 7.7 %.
+  const auto dd = [](const Anisotropy& x, const Anisotropy& y) { return 0.5 * (x.tensor.array() * y.tensor.array()).sum(); };
+  const double qp2 = f.all.qp_fabric() / (1 + 0.5 * (dd(f.all.c, f.all.n) + dd(f.all.c, f.all.l) + dd(f.all.n, f.all.l)));
+  EXPECT_NEAR(qp2, qp, 0.035 * qp);
+  EXPECT_LT(std::fabs(qp2 - qp), std::fabs(f.all.qp_fabric() - qp));
   EXPECT_GT(f.all.c.along_y(), 0.0);  // loading along y gathers the normals there
   EXPECT_GT(f.strong.c.a, f.all.c.a); // the strong network is the more anisotropic
 }
