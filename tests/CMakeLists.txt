@@ -33,3 +33,16 @@ endif()
 add_test(NAME install_prefix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_prefix.sh ${PROJECT_BINARY_DIR} ${install_python} ${install_gui})
 set_tests_properties(install_prefix PROPERTIES TIMEOUT 120
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")
+
+# the reproduction pages from the shipped tables (docs/data/): regenerated and compared, and every
+# hand-written number of their checked sections against the data (Debian's python3-pandas and
+# python3-matplotlib; skipped, saying so, without them). Neither runs a sweep.
+find_program(OVALLAB_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(OVALLAB_DEBIAN_PYTHON)
+  set(pages_skip_if_missing "import pandas, matplotlib, numpy")
+  add_test(NAME pages COMMAND bash -c "${OVALLAB_DEBIAN_PYTHON} -c '${pages_skip_if_missing}' 2>/dev/null || { echo 'python3-pandas or python3-matplotlib is missing: apt-get install python3-pandas python3-matplotlib'; exit 77; }; exec ${OVALLAB_DEBIAN_PYTHON} tools/reproduction_report.py --check"
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME page_numbers COMMAND bash -c "${OVALLAB_DEBIAN_PYTHON} -c '${pages_skip_if_missing}' 2>/dev/null || { echo 'python3-pandas is missing'; exit 77; }; exec ${OVALLAB_DEBIAN_PYTHON} tools/page_numbers.py"
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(pages page_numbers PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+endif()

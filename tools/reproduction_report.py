@@ -1,542 +1,1153 @@
 #!/usr/bin/python3
-"""docs/reproduction.md from the reproduction sweep's output: the paper's Figs. 2-5 with the
-seed spread as bands, the roses per aspect ratio, a table of every measure (mean +- sd over the
-seeds), a verdict per claim of the paper, what `balanced` changes, the frictionless void ratio
-and the LAMMPS check.
+"""docs/reproduction.md, its figures, and the generated blocks of README.md, docs/paper.md and
+docs/protocols.md, from the tables in docs/data/ alone (tools/paper_data.py makes them from
+the sweeps; the sweeps are not shipped).
 
-    build/app/ovallab sweep assets/sweeps/paper_reproduction.toml --out out/reproduction
-    /usr/bin/python3 tools/reproduction_report.py out/reproduction \
-        [--balanced out/balanced] [--void out/void_ratio/void_ratio.csv] [--lammps out/lammps]
+    /usr/bin/python3 tools/reproduction_report.py              # rewrite the pages and figures
+    /usr/bin/python3 tools/reproduction_report.py --check      # fail when a page or a figure differs
 
-Debian's numpy, pandas and matplotlib; the roses and the fabric figure are the lab's own
-(`ovallab figure --kind rose|fabric`). Writes docs/reproduction.md and docs/reproduction/*.png.
+A generated block is the text between `<!-- generated:NAME ... -->` and `<!-- generated:NAME:end -->`;
+docs/reproduction.md is generated whole. Debian's numpy, pandas and matplotlib.
 """
 import argparse
+import datetime
+import difflib
 import math
 import os
-import subprocess
+import re
 import sys
-import warnings
+import tempfile
 
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
+import numpy as np
+import pandas as pd
 
-# one run of a kind has no standard deviation: its sd is nan, and says so in the table
-warnings.filterwarnings("ignore", category=RuntimeWarning)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from paperlib import blocks, claims, figures  # noqa: E402
+from paperlib.stats import (NOT, OVALS, REPRODUCED, WITHIN, apart, by_shape, label, msn, num, ordering,  # noqa: E402
+                            pm, se, se_diff)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-AR_KEY = "sample.aspect_ratio"
-COLOURS = {1.0: "#555555", 1.25: "#0072B2", 1.43: "#E69F00", 1.67: "#009E73"}
+DATA = os.path.join(ROOT, "docs", "data")
+CYCLES = [1, 2, 3]
+E_PAPER = 0.1214
 
 
-def label(ar):
-    return "disks (AR 1)" if ar == 1.0 else "AR %.2f" % ar
+def read(name):
+    p = os.path.join(DATA, name)
+    return pd.read_csv(p) if os.path.exists(p) else None
 
 
-def run(cmd):
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+def span_s(runs):
+    """a sweep's wall clock: its first point's start to its last point's end (manifest times)"""
+    t = lambda s: datetime.datetime.strptime(s, "%Y-%m-%dT%H:%M:%SZ")  # noqa: E731
+    return (max(t(x) for x in runs.ended) - min(t(x) for x in runs.started)).total_seconds()
 
 
-# ---------------------------------------------------------------------------------------------
-# the sweep
+def minutes(s):
+    return "%.1f min" % (s / 60)
 
 
-def load_sweep(sweep, binary):
-    # the summary again with this build's measures (shear_measures.h)
-    run([binary, "summarize", sweep])
-    s = pd.read_csv(os.path.join(sweep, "summary.csv"))
-    s = s[s.ok == 1].copy()
-    s["ar"] = s[AR_KEY].astype(float)
-    series = {}
-    for _, r in s.iterrows():
-        d = pd.read_csv(os.path.join(sweep, "runs", r.id, "series.csv"))
-        series[r.id] = d[d.stage == 1].reset_index(drop=True)
-    return s, series
+class Page:
+    def __init__(self):
+        self.lines = []
 
+    def __call__(self, *text):
+        self.lines.extend(text)
 
-def half_cycles(d):
-    """the rows of each half cycle, in order: [(cycle, phase, frame), ...]"""
-    out = []
-    for (c, ph), g in d.groupby(["cycle", "phase"], sort=False):
-        out.append((c, ph, g))
-    return out
+    def table(self, head, rows):
+        self.lines.append("| " + " | ".join(head) + " |")
+        self.lines.append("|" + "---|" * len(head))
+        for r in rows:
+            self.lines.append("| " + " | ".join(r) + " |")
+        self.lines.append("")
 
-
-def banded(series, ids, x, y, grid=120):
-    """mean and sd of y over the runs, per half cycle, on a common grid of eps_1"""
-    out = []
-    hc = [half_cycles(series[i]) for i in ids]
-    for k in range(min(len(h) for h in hc)):
-        lo = max(min(h[k][2].eps_1.min() for h in hc), -1)
-        hi = min(max(h[k][2].eps_1.max() for h in hc), 1)
-        e = np.linspace(lo, hi, grid)
-        xs, ys = [], []
-        for h in hc:
-            g = h[k][2].sort_values("eps_1")
-            xs.append(np.interp(e, g.eps_1, g[x]))
-            ys.append(np.interp(e, g.eps_1, g[y]))
-        xs, ys = np.array(xs), np.array(ys)
-        if hc[0][k][1] == "unloading":
-            e, xs, ys = e[::-1], xs[:, ::-1], ys[:, ::-1]
-        out.append((xs.mean(0), xs.std(0, ddof=1), ys.mean(0), ys.std(0, ddof=1)))
-    return out
-
-
-def figures_2_to_5(s, series, out):
-    kinds = [("eps_1", "q_over_p", "axial strain ε₁ (%)", "stress ratio q/p", "Fig. 2"),
-             ("gamma", "q_over_p", "shear strain γ (%)", "stress ratio q/p", "Fig. 3"),
-             ("eps_v", "q_over_p", "volumetric strain εv (%)", "stress ratio q/p", "Fig. 4"),
-             ("eps_1", "Z", "axial strain ε₁ (%)", "coordination number Z", "Fig. 5")]
-    fig, axes = plt.subplots(2, 2, figsize=(13, 10))
-    for ax, (x, y, xl, yl, tag) in zip(axes.flat, kinds):
-        for ar, g in s.groupby("ar"):
-            ids = list(g.id)
-            for k, (xm, xsd, ym, ysd) in enumerate(banded(series, ids, x, y)):
-                c = COLOURS.get(ar, "k")
-                ax.plot(100 * xm, ym, color=c, lw=1.6, label="%s (%d seeds)" % (label(ar), len(ids)) if k == 0 else None)
-                if x == "eps_1":
-                    ax.fill_between(100 * xm, ym - ysd, ym + ysd, color=c, alpha=0.25, lw=0)
-                else:  # the spread of both, at a few points
-                    sel = slice(0, None, 12)
-                    ax.errorbar(100 * xm[sel], ym[sel], xerr=100 * xsd[sel], yerr=ysd[sel], fmt="none", ecolor=c,
-                                alpha=0.6, lw=1)
-        ax.set_xlabel(xl)
-        ax.set_ylabel(yl)
-        ax.set_title("%s: %s against %s (mean ± sd over the seeds)" % (tag, yl.split(" ")[-1], xl.split(" (")[0]),
-                     fontsize=10)
-        ax.grid(alpha=0.3)
-        if y == "q_over_p":
-            ax.axhline(0, color="0.6", lw=0.8)
-    axes[0, 0].legend(fontsize=9)
-    fig.tight_layout()
-    path = os.path.join(out, "figs2-5_bands.png")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
-
-
-def fabric_figure(s, series, out):
-    """the anisotropies along y against eps_1, mean +- sd, per aspect ratio"""
-    def along_y(d, a, t):
-        return -d[a] * np.cos(np.radians(2 * d[t]))
-    for i in series:
-        d = series[i]
-        for k in "cntl":
-            d["y_" + k] = along_y(d, "a_" + k, "theta_%s_deg" % k)
-        d["qp_fabric"] = 0.5 * (d.y_c + d.y_n + d.y_t + d.y_l)
-    panels = [("y_c", "(a_c)_yy: contact normals"), ("y_n", "(a_n)_yy: normal forces"),
-              ("y_t", "(a_t)_yy: tangential forces"), ("y_l", "(a_l)_yy: branches"),
-              ("a_p", "a_p: long axes"), ("qp_fabric", "(a_c+a_n+a_t+a_l)_yy/2 and q/p (dotted)")]
-    fig, axes = plt.subplots(2, 3, figsize=(15, 8.5))
-    for ax, (col, title) in zip(axes.flat, panels):
-        for ar, g in s.groupby("ar"):
-            c = COLOURS.get(ar, "k")
-            for k, (xm, _, ym, ysd) in enumerate(banded(series, list(g.id), "eps_1", col)):
-                ax.plot(100 * xm, ym, color=c, lw=1.5, label=label(ar) if k == 0 else None)
-                ax.fill_between(100 * xm, ym - ysd, ym + ysd, color=c, alpha=0.25, lw=0)
-            if col == "qp_fabric":
-                for xm, _, ym, _ in banded(series, list(g.id), "eps_1", "q_over_p"):
-                    ax.plot(100 * xm, ym, color=c, lw=1, ls=":")
-        ax.set_title(title, fontsize=10)
-        ax.set_xlabel("axial strain ε₁ (%)")
-        ax.grid(alpha=0.3)
-    axes[0, 0].legend(fontsize=9)
-    fig.tight_layout()
-    path = os.path.join(out, "fabric_bands.png")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    def text(self):
+        return "\n".join(self.lines).rstrip() + "\n"
 
 
 # ---------------------------------------------------------------------------------------------
-# statistics and verdicts
+# the reproduction page
 
 
-def stats(s, col):
-    """{ar: (mean, sd, n)} of a summary column"""
+def header(w, d):
+    w("# The paper reproduced whole: three cycles, five seeds, density, rotation and the fabric\n")
+    w("Generated by `tools/reproduction_report.py` from the tables in [docs/data/](data/) (do not edit by hand: "
+      "`ctest -R pages` regenerates this page from them and fails on any difference). The tables come from the "
+      "sweeps by `tools/paper_data.py` ([docs/data/README.md](data/README.md) lists what each holds):\n")
+    w("```sh",
+      "build/app/ovallab sweep assets/sweeps/paper_reproduction.toml --out out/reproduction        # 20 runs, 3 cycles",
+      "build/app/ovallab sweep assets/sweeps/void_ratio_limits.toml --out out/void_limits           # 40 preparations",
+      "build/app/ovallab sweep assets/sweeps/paper_equal_density_ar125.toml --out out/equal_dr_ar125",
+      "build/app/ovallab sweep assets/sweeps/paper_equal_density_ar167.toml --out out/equal_dr_ar167",
+      "build/app/ovallab sweep assets/sweeps/paper_balanced_subset.toml --out out/balanced",
+      "/usr/bin/python3 tools/paper_data.py --sweep repro out/reproduction --void-limits out/void_limits",
+      "/usr/bin/python3 tools/paper_data.py --sweep equal_dr out/equal_dr_ar125 out/equal_dr_ar167",
+      "/usr/bin/python3 tools/paper_data.py --sweep balanced out/balanced",
+      "/usr/bin/python3 tools/reproduction_report.py                                               # this page",
+      "```\n")
+    rows = []
+    for name, what in (("repro", "the reproduction: 4 shapes × 5 seeds, 3 cycles"),
+                       ("equal_dr", "equal relative density: AR 1.25 and 1.67 × 5 seeds, 3 cycles"),
+                       ("balanced", "`balanced` preset: 3 shapes × 2 seeds, 3 cycles")):
+        r = d.get(name + "_runs")
+        if r is None:
+            continue
+        wall = r.wall_s
+        rows.append([what, "%d" % len(r), "%.0f .. %.0f s" % (wall.min(), wall.max()), minutes(wall.sum()),
+                     minutes(span_s(r)), ", ".join(sorted(set(r.commit)))])
+    v = d.get("void_limits")
+    if v is not None:
+        rows.append(["densest and loosest packings: 4 shapes × 5 seeds × friction 0, 0.5", "%d" % len(v),
+                     "%.0f .. %.0f s" % (v.wall_s.min(), v.wall_s.max()), minutes(v.wall_s.sum()), "–",
+                     ", ".join(sorted(set(v.commit)))])
+    w("Wall times (each point on one thread, two points at a time, at low priority on this 2-core machine shared "
+      "with other work, so upper bounds; from the points' manifests):\n")
+    w.table(["sweep", "points", "a point", "point time", "wall clock, first start to last end", "commit"], rows)
+
+
+def setup(w, d):
+    r, runs = d["repro_reversals"], d["repro_runs"]
+    e0 = by_shape(runs, "e0")
+    w("## What ran, and why three cycles\n")
+    w("Each sample is 8192 grains (a in 0.75..3 mm), the paper's settings (`preset = \"paper\"`: 2e-7 axial strain "
+      "per step, μ = 0.5, σxx = 100 kPa, Cundall damping 0.05), prepared to the paper's e = 0.1214 by a "
+      "preparation friction (the ovals: %s) or, for the disks, which cannot reach it, at their frictionless "
+      "packing (e = %s); then three cycles of ε₁ = ±0.5 %% (six reversals). **Why three:** the paper's Figs. 2-5 "
+      "are not in the text this lab has (only their captions), so their cycle count cannot be read from them; "
+      "the reference scenes chose three, and the paper's words about cycles (\"the first cycle of loading\", "
+      "\"the first unloading\") are checked on the first cycle and shown on the later two. The paper's cycle "
+      "amplitude is not given either (docs/paper.md).\n" % (
+          ", ".join("%s %s" % (label(x), pm(e0[x], 4)) for x in OVALS), pm(e0[1.0], 4)))
+
+
+def figures_section(w, d, figdir, draw):
+    b, r, runs = d["repro_bands"], d["repro_reversals"], d["repro_runs"]
+    gmax = float((r.gamma_dxdy - r.gamma).abs().max())
+    w("## Figs. 2-5, every cycle, with the seed bands\n")
+    p = os.path.join(figdir, "figs2-5_cycles.png")
+    if draw:
+        figures.figs_2_to_5(b, p, "Figs. 2-5, three cycles")
+    w("![Figs. 2-5 with every cycle: mean and ±1 sd over the seeds](reproduction/figs2-5_cycles.png)\n")
+    w("Lines: the mean over the seeds on a fixed ε₁ grid (0.02 %% apart, every half cycle); bands and bars: ±1 sd "
+      "over the seeds (the seed scatter). The noise floor (the same run with 1e-12 m moved in one grain: q/p RMS "
+      "%s, Z RMS %s over AR 1.43's first cycle, [docs/shape_law/trade.csv](shape_law/trade.csv)) is below the "
+      "scatter everywhere.\n" % noise_floor(d))
+    w("**Fig. 3's shear strain.** The paper defines γ = Δx/Δy. A biaxial cell has no sliding face, so the lab "
+      "reads it on the planes of maximum shear (at 45° to the axes): Δx the displacement along such a plane of "
+      "a point a distance Δy across it, that is the tangent of the change of the right angle between the cell's "
+      "diagonals. For the cell's stretches exp(−ε₁) and exp(−ε₂) (natural strains, compression positive) that "
+      "is exactly γ = sinh(ε₁ − ε₂); the series' `gamma` is ε₁ − ε₂, the diameter of Mohr's circle of strain, "
+      "the same to third order. Over these runs the two differ by at most %s (%s %% of the largest |γ|, %s): Fig. 3 "
+      "is drawn on sinh(ε₁ − ε₂), and on ε₁ − ε₂ it would be the same picture.\n" % (
+          "%.1e" % gmax, "%.4f" % (100 * gmax / r.gamma.abs().max()), "%.4f" % r.gamma.abs().max()))
+    p = os.path.join(figdir, "per_cycle.png")
+    if draw:
+        figures.per_cycle(r, runs, p, CYCLES)
+    w("![the measures per cycle](reproduction/per_cycle.png)\n")
+    w("The verdicts' measures at every reversal and cycle (mean ± 1 sd over the seeds).\n")
+
+
+def noise_floor(d):
+    t = d.get("trade")
+    if t is None:
+        return ("–", "–")
+    n = t[t.run == "noise floor"].iloc[0]
+    return ("%.4f" % n.qp_rms, "%.4f" % n.Z_rms)
+
+
+def verdicts(w, d):
+    r, runs = d["repro_reversals"], d["repro_runs"]
+    cl = claims.claims(r, runs, CYCLES)
+    w("## The paper's claims, per cycle\n")
+    w("**The tests, in words.**\n")
+    for what, how in claims.TESTS:
+        w("- %s: %s." % (what, how))
+    w("")
+    w("### The verdicts\n")
+    w(*claims.verdict_table(cl, CYCLES))
+    w("")
+    w("Cycle c's loading ends at reversal r(2c − 1), its unloading at r(2c). A claim the paper makes about the first "
+      "cycle is judged there and shown with the same test on the later ones.\n")
+    w("### The numbers behind each verdict\n")
+    for where, text, cells, note in cl:
+        w("**%s.** *%s*%s  " % (where, text, " (%s)" % note if note else ""))
+        for c in CYCLES:
+            v, numbers = cells[c]
+            w("cycle %d: %s. %s.  " % (c, v, numbers))
+        w("")
+    return cl
+
+
+def measures_table(w, d):
+    r = d["repro_reversals"]
+    w("## Every measure at every reversal, mean ± sd over the seeds\n")
+    specs = [("e", "void_ratio", 4, 1), ("Z", "Z", 3, 1), ("Z_mech", "Z_mech", 3, 1), ("q/p", "q_over_p", 3, 1),
+             ("ε_v (%)", "eps_v", 3, 100), ("Z lost in the half cycle ending here", "Z_loss", 3, 1),
+             ("Z_mech lost", "Z_mech_loss", 3, 1), ("a_c", "a_c", 3, 1), ("a_n", "a_n", 3, 1), ("a_t", "a_t", 3, 1),
+             ("a_l", "a_l", 3, 1), ("a_p", "a_p", 3, 1), ("a_c, strong network", "a_c_strong", 3, 1),
+             ("a_c, weak network", "a_c_weak", 3, 1)]
+    ks = sorted(r.k.unique())
+    for name, col, dg, scale in specs:
+        rows = []
+        for ar in sorted(r.ar.unique()):
+            cells = []
+            for k in ks:
+                g = r[(r.ar == ar) & (r.k == k)][col]
+                cells.append(pm(msn(g), dg, scale) if g.notna().any() else "–")
+            rows.append([label(ar)] + cells)
+        w("**%s**\n" % name)
+        w.table(["shape"] + ["before shear" if k == 0 else "r%d" % k for k in ks], rows)
+    w("r1, r3, r5 end the loadings (ε₁ = +0.5 %), r2, r4, r6 the unloadings (ε₁ = −0.5 %). A loss is the value at "
+      "the start of the half cycle minus at its end (negative: gained). The a's are magnitudes; their directions "
+      "turn with the loading (the figure below gives them signed along y).\n")
+
+
+def loops_table(w, d):
+    runs = d["repro_runs"]
+    rows = []
+    for ar in sorted(runs.ar.unique()):
+        g = runs[runs.ar == ar]
+        rows.append([label(ar)] + [pm(msn(g["loop_area_cycle_%d" % c]), 4, 100) for c in CYCLES])
+    w("**Loop area ∮ q/p dε₁ per cycle (%)**: each cycle's two half cycles, closed by the line back to its start\n")
+    w.table(["shape"] + ["cycle %d" % c for c in CYCLES], rows)
+
+
+# ---------------------------------------------------------------------------------------------
+# relative density
+
+
+def limits(v):
+    """{ar: {friction: (mean, sd, n)}} of the prepared void ratios"""
     out = {}
-    for ar, g in s.groupby("ar"):
-        v = g[col].dropna().astype(float)
-        out[ar] = (v.mean(), v.std(ddof=1) if len(v) > 1 else float("nan"), len(v))
+    for (ar, mu), g in v.groupby(["ar", "friction"]):
+        out.setdefault(float(ar), {})[float(mu)] = msn(g.e)
     return out
 
 
-def fmt(m, sd, digits=3):
-    if math.isnan(m):
-        return "–"
-    return ("%.*f ± %.*f" % (digits, m, digits, sd)) if not math.isnan(sd) else "%.*f" % (digits, m)
+def d_r(lim, ar, e, loose=0.5):
+    lo, hi = lim[ar][0.0][0], lim[ar][loose][0]
+    return (hi - e) / (hi - lo)
 
 
-def separable(a, b):
-    """two means apart by more than twice the standard error of their difference"""
-    (ma, sa, na), (mb, sb, nb) = a, b
-    se = math.sqrt(sa * sa / na + sb * sb / nb)
-    return abs(ma - mb) > 2 * se, se
+def d_r_se(lim, ar, e, loose=0.5):
+    """the standard error of D_r from the limits' standard errors (to first order)"""
+    lo, hi = lim[ar][0.0], lim[ar][loose]
+    span = hi[0] - lo[0]
+    d_hi = (e - lo[0]) / span ** 2
+    d_lo = (hi[0] - e) / span ** 2
+    return math.sqrt((d_hi * se(hi)) ** 2 + (d_lo * se(lo)) ** 2)
 
 
-def ordering_verdict(st, ars, decreasing, what, scale=1.0):
-    """the paper's ordering over the aspect ratios `ars`: reproduced when it holds and each
-    step is beyond the seed scatter; not separable when it holds (or fails) within it; not
-    reproduced when a step goes the other way beyond the scatter"""
-    steps, against, within = [], False, False
-    for a, b in zip(ars, ars[1:]):
-        d = st[b][0] - st[a][0]
-        sep, se = separable(st[a], st[b])
-        right = d < 0 if decreasing else d > 0
-        steps.append("%s → %s: %+.4f (2 SE %.4f)" % (label(a), label(b), scale * d, scale * 2 * se))
-        if sep and not right:
-            against = True
-        if not sep:
-            within = True
-    if against:
-        v = "**not reproduced**"
-    elif within:
-        v = "**not separable from the seed scatter**"
+def density(w, d, figdir, draw):
+    v, r, runs = d.get("void_limits"), d["repro_reversals"], d["repro_runs"]
+    if v is None:
+        return None
+    lim = limits(v)
+    w("## Fabric or density: the relative density\n")
+    w("The paper's three samples share e = 0.1214, but equal void ratio is not equal density relative to what each "
+      "shape can do: the paper itself suspects its AR 1.25 sample \"might get a bit dense\". Each shape's densest "
+      "and loosest packing of the lab's preparation (`assets/sweeps/void_ratio_limits.toml`: the staged isotropic "
+      "compression to 100 kPa of the same 8192-grain samples, no target; **densest**: frictionless, "
+      "e_min; **loosest**: at friction 0.5, e_max, the preparation search's loose end and the shear's friction; "
+      "five seeds each) give D_r = (e_max − e) / (e_max − e_min):\n")
+    loose = d.get("void_loose")
+    rows = []
+    for ar in sorted(lim):
+        cells = [label(ar), pm(lim[ar][0.0], 4), pm(lim[ar][0.5], 4)]
+        if ar > 1:
+            cells += ["%.3f ± %.3f" % (d_r(lim, ar, E_PAPER), d_r_se(lim, ar, E_PAPER))]
+            g = runs[runs.ar == ar]
+            cells += [pm(msn([d_r(lim, ar, e) for e in g.e0]), 3)]
+        else:
+            cells += ["– (out of reach)", "–"]
+        if loose is not None:
+            l1 = msn(loose[loose.ar == ar].e)
+            cells += [pm(l1, 4)]
+            if ar > 1:
+                cells += ["%.3f" % ((l1[0] - E_PAPER) / (l1[0] - lim[ar][0.0][0]))]
+            else:
+                cells += ["–"]
+        rows.append(cells)
+    head = ["shape", "e_min (friction 0)", "e_max (friction 0.5)", "D_r of e = 0.1214 (± SE)",
+            "D_r of the sweep's packings (± sd)"]
+    if loose is not None:
+        head += ["e at friction 1.0 (%d seeds)" % loose.groupby("ar").size().min(), "D_r of 0.1214 with it as e_max"]
+    w.table(head, rows)
+    loose_note = ""
+    if loose is not None:
+        l1 = {ar: (msn(loose[loose.ar == ar].e)[0] - E_PAPER) / (msn(loose[loose.ar == ar].e)[0] - lim[ar][0.0][0])
+              for ar in OVALS}
+        l0 = {ar: d_r(lim, ar, E_PAPER) for ar in OVALS}
+        same = sorted(OVALS, key=l1.get) == sorted(OVALS, key=l0.get)
+        moves = [l1[ar] - l0[ar] for ar in OVALS]
+        loose_note = (" The loose end is a protocol's, not a material constant: a preparation at twice the friction "
+                      "(friction 1.0, the last columns) loosens each packing further and moves D_r by %s to %s, %s." % (
+                          num(min(moves), 3, True), num(max(moves), 3, True),
+                          "but not the shapes' order" if same else "and changes the shapes' order"))
+    w("e_min and e_max: mean ± sd over the seeds; the SE of D_r is propagated from the standard errors of the two "
+      "means. At e = 0.1214 %s is nearest its densest, %s the least dense of the three: the paper's "
+      "\"a bit dense\" is measured here.%s\n" % (
+          label(max(OVALS, key=lambda x: d_r(lim, x, E_PAPER))), label(min(OVALS, key=lambda x: d_r(lim, x, E_PAPER))),
+          loose_note))
+    eq = d.get("equal_dr_reversals")
+    if eq is None:
+        w("The equal-density sweep has not run yet.\n")
+        return None
+    target = d_r(lim, 1.43, E_PAPER)
+    eruns = d["equal_dr_runs"]
+    w("### The shapes at one relative density\n")
+    w("`assets/sweeps/paper_equal_density_ar125.toml` and `..._ar167.toml` prepare AR 1.25 and AR 1.67 to the "
+      "relative density AR 1.43 has at e = 0.1214 (D_r = %.3f): e = %s and %s (five seeds each, the same three "
+      "cycles); AR 1.43 is the reproduction's. The packings reached D_r %s.\n" % (
+          target, "%.4f" % eruns[eruns.ar == 1.25].target_e.iloc[0], "%.4f" % eruns[eruns.ar == 1.67].target_e.iloc[0],
+          ", ".join("%s %s" % (label(ar), pm(msn([d_r(lim, ar, e) for e in g.e0]), 3))
+                    for ar, g in pd.concat([eruns, runs[runs.ar == 1.43]]).groupby("ar"))))
+    same_dr = pd.concat([eq, r[r.ar == 1.43]])
+    same_e = r[r.ar > 1]
+    rows, verdict_e, verdict_dr, shares = [], {}, {}, []
+    for k in range(1, 7):
+        sign = 1 if k % 2 else -1
+        cells = ["r%d (%s)" % (k, "−q/p" if sign < 0 else "q/p")]
+        for tag, tab in (("e", same_e), ("dr", same_dr)):
+            g = tab[tab.k == k].copy()
+            g["x"] = sign * g.q_over_p
+            st = by_shape(g, "x", OVALS)
+            v_, steps = ordering(st, OVALS, decreasing=True)
+            (verdict_e if tag == "e" else verdict_dr)[k] = (v_, st)
+            cells.append(", ".join(num(st[x][0], 3) for x in OVALS) + ": " + ("**%s**" % v_ if v_ != WITHIN else "*%s*" % v_))
+        se_, sd_ = verdict_e[k][1], verdict_dr[k][1]
+        step_e = se_[1.25][0] - se_[1.67][0]
+        step_d = sd_[1.25][0] - sd_[1.67][0]
+        shares.append(1 - step_d / step_e)
+        cells.append("%s → %s" % (num(step_e, 4), num(step_d, 4)))
+        rows.append(cells)
+    fp = os.path.join(figdir, "density.png")
+    if draw:
+        figures.density(v, same_e, same_dr, {ar: float(g.target_e.iloc[0]) for ar, g in eruns.groupby("ar")} | {1.43: E_PAPER},
+                        fp)
+    w("![the densest and loosest packings, and q/p at one void ratio and at one relative density](reproduction/density.png)\n")
+    w("q/p at every reversal (−q/p at the ends of unloading), the mean over the seeds, with the ordering verdict:\n")
+    w.table(["reversal", "at e = 0.1214 (AR 1.25, 1.43, 1.67)", "at D_r = %.3f" % target,
+             "AR 1.25 minus AR 1.67: equal e → equal D_r"], rows)
+    dens = {}
+    for ar in (1.25, 1.67):
+        a, b = r[(r.ar == ar) & (r.k == 1)].q_over_p, eq[(eq.ar == ar) & (eq.k == 1)].q_over_p
+        dens[ar] = (msn(a), msn(b))
+    held = [k for k in range(1, 7) if verdict_dr[k][0] == REPRODUCED]
+    lost = [k for k in range(1, 7) if verdict_dr[k][0] != REPRODUCED]
+    w("The density's own effect, at r1: AR 1.25 at D_r %.3f has q/p %s, at D_r %.3f %s (%s); AR 1.67 at D_r %.3f "
+      "%s, at %.3f %s (%s).\n" % (
+          msn([d_r(lim, 1.25, e) for e in runs[runs.ar == 1.25].e0])[0], pm(dens[1.25][0]),
+          msn([d_r(lim, 1.25, e) for e in eruns[eruns.ar == 1.25].e0])[0], pm(dens[1.25][1]),
+          "apart" if apart(*dens[1.25]) else "within 2 SE",
+          msn([d_r(lim, 1.67, e) for e in runs[runs.ar == 1.67].e0])[0], pm(dens[1.67][0]),
+          msn([d_r(lim, 1.67, e) for e in eruns[eruns.ar == 1.67].e0])[0], pm(dens[1.67][1]),
+          "apart" if apart(*dens[1.67]) else "within 2 SE"))
+    load_sh = [shares[k - 1] for k in (1, 3, 5)]
+    unl_sh = [shares[k - 1] for k in (2, 4, 6)]
+    rng = lambda v: "%.0f-%.0f %%" % (100 * min(v), 100 * max(v))  # noqa: E731
+    if not lost:
+        answer = ("**Shape through fabric moves q/p.** At one relative density the ordering of q/p by aspect ratio holds "
+                  "at all six reversals with every step beyond 2 SE, as it does at one void ratio; the density accounts "
+                  "for %s of the AR 1.25 − AR 1.67 difference (the rest is the shape)." % rng(shares))
+    elif held:
+        answer = ("**Both, and the shape carries the ordering where the sweep can tell.** At one relative density the "
+                  "ordering of q/p by aspect ratio still holds beyond 2 SE at %s; at %s a step is within the seed "
+                  "scatter, so there the sweep cannot separate shape from density. The density (AR 1.25 being nearly "
+                  "at its densest at e = 0.1214) accounts for %s of the AR 1.25 − AR 1.67 difference at the ends of "
+                  "loading and %s at the ends of unloading; the rest is the shape's, through the fabric." % (
+                      ", ".join("r%d" % k for k in held), ", ".join("r%d" % k for k in lost), rng(load_sh), rng(unl_sh)))
     else:
-        v = "**reproduced**"
-    return v, "; ".join(steps)
+        answer = ("**The sweep cannot separate them.** At one relative density no reversal keeps the ordering beyond "
+                  "2 SE; the density accounts for %s of the AR 1.25 − AR 1.67 difference." % rng(shares))
+    w(answer + "\n")
+    # Z at one relative density too (conclusion iii is stated at equal void ratio)
+    rows = []
+    for k in range(0, 7):
+        cells = ["before shear" if k == 0 else "r%d" % k]
+        for tab in (same_e, same_dr):
+            st = by_shape(tab[tab.k == k], "Z", OVALS)
+            v_, _ = ordering(st, OVALS, decreasing=False)
+            cells.append(", ".join(num(st[x][0], 3) for x in OVALS) + ": " + ("**%s**" % v_ if v_ != WITHIN else "*%s*" % v_))
+        if k > 0:
+            for tab in (same_e, same_dr):
+                st = by_shape(tab[tab.k == k], "Z_loss", OVALS)
+                v_, _ = ordering(st, OVALS, decreasing=True)
+                cells.append(", ".join(num(st[x][0], 3) for x in OVALS) + ": " + ("**%s**" % v_ if v_ != WITHIN else "*%s*" % v_))
+        else:
+            cells += ["–", "–"]
+        rows.append(cells)
+    w("Z and its loss per half cycle at one void ratio and at one relative density (the verdicts: Z rising with the "
+      "aspect ratio, the loss falling with it, the 2-SE rule):\n")
+    w.table(["state", "Z at e = 0.1214", "Z at D_r = %.3f" % target, "Z loss at e = 0.1214", "Z loss at D_r = %.3f" % target],
+            rows)
+    return {"target": target, "lim": lim, "verdict_dr": verdict_dr, "shares": shares, "answer": answer}
 
 
 # ---------------------------------------------------------------------------------------------
+# rotation, the fabric, the stress-force-fabric relation
+
+
+def rotation(w, d, figdir, draw):
+    r, hist = d["repro_reversals"], d["repro_rotation_hist"]
+    w("## The grains' rotation, measured\n")
+    w("Each grain's rotation Δθ over a half cycle, exactly, from the snapshots' θ (accumulated, not wrapped) at the "
+      "shear start and at every reversal; every grain of every seed. Beside it a_p, the long axes' anisotropy "
+      "(0: random, 2: all aligned).\n")
+    p = os.path.join(figdir, "rotation.png")
+    if draw:
+        figures.rotation(hist, r, p)
+    w("![the distribution of the grains' rotations](reproduction/rotation.png)\n")
+    w("Left and middle: Δθ's distribution over the first loading and unloading (the grains of all seeds, 0.5° bins; "
+      "the dashed lines at ±5°). Right: mean |Δθ| per half cycle and a_p, mean ± 1 sd over the seeds.\n")
+    rows = []
+    for ar in sorted(r.ar.unique()):
+        for k in (1, 2):
+            g = r[(r.ar == ar) & (r.k == k)]
+            a0 = msn(r[(r.ar == ar) & (r.k == k - 1)].a_p)
+            a1 = msn(g.a_p)
+            rows.append([label(ar), "loading 1" if k == 1 else "unloading 1", pm(msn(g.rot_mean_abs_deg), 3),
+                         pm(msn(g.rot_abs_sd_deg), 3), pm(msn(100 * g.rot_beyond_5deg), 2), pm(msn(g.rot_p90_abs_deg), 2),
+                         pm(msn(g.rot_mean_deg), 3), "%s → %s" % (pm(a0, 3), pm(a1, 3)), pm(msn(g.a_p_change), 4)])
+    w.table(["shape", "half cycle", "mean \\|Δθ\\| (deg)", "sd of \\|Δθ\\| (deg)", "beyond 5° (% of grains)",
+             "90th percentile of \\|Δθ\\| (deg)",
+             "mean Δθ (deg)", "a_p from → to", "a_p change"], rows)
+    later = []
+    for ar in OVALS:
+        later.append("%s %s" % (label(ar), ", ".join(num(msn(r[(r.ar == ar) & (r.k == k)].rot_mean_abs_deg)[0], 2)
+                                                       for k in range(1, 7))))
+    w("Each cell: mean ± sd over the seeds of the run's statistic. Over the six half cycles the mean |Δθ| is (deg) "
+      "%s; the disks turn %s° on average in the first loading. %s\n" % (
+          "; ".join(later), num(msn(r[(r.ar == 1.0) & (r.k == 1)].rot_mean_abs_deg)[0], 2), rotation_summary(r)))
+    eq = d.get("equal_dr_reversals")
+    if eq is not None and "series_rot_mean_abs_deg" in eq:
+        e = eq[eq.k > 0]
+        m = max(float((e["series_" + c] - e[c]).abs().max()) for c in ("rot_mean_deg", "rot_mean_abs_deg", "rot_abs_sd_deg"))
+        w("The equal-density runs wrote the series' rotation columns (below); at their %d reversals these agree with "
+          "the same statistics from their snapshots to %s degrees, the series' six printed digits.\n" % (len(e), "%.0e" % m))
+    chk = d.get("rotation_check")
+    if chk is not None:
+        m = max(float((chk["series_" + c] - chk["snapshots_" + c]).abs().max()) for c in
+                ("rot_mean_deg", "rot_mean_abs_deg", "rot_abs_sd_deg"))
+        mf = float((chk.series_rot_beyond_5deg - chk.snapshots_rot_beyond_5deg).abs().max())
+        w("**The series' rotation columns against the snapshots.** The series now carries the rotation since the "
+          "current half cycle began (`rot_mean_deg`, `rot_mean_abs_deg`, `rot_abs_sd_deg`, `rot_beyond_5deg`; their "
+          "reference angles are in the checkpoint, so a resumed run counts from the same ones). The reproduction's "
+          "AR 1.43 seed 1 was run again with them (interrupted by Ctrl-C in its first unloading, resumed from step %d "
+          "of the half cycle that ends at step %d): its series has the original's bits in all %d earlier columns (%d "
+          "rows: %s), and at the %d reversals its "
+          "rotation columns agree with the original's snapshots to %s degrees (the fraction beyond 5° to %s), the "
+          "series' six printed digits (the snapshots print θ to 17).\n" % (
+              int(chk.resumed_at_step.iloc[0]), int(chk[chk.step > chk.resumed_at_step.iloc[0]].step.iloc[0]),
+              int(chk.earlier_columns.iloc[0]), int(chk.rows.iloc[0]),
+              "identical" if int(chk.earlier_columns_identical.iloc[0]) else "NOT identical", len(chk), "%.1e" % m,
+              "%.1e" % mf))
+
+
+def rotation_summary(r):
+    """what the rotation table says, in words, from the reversals (every half cycle, the ovals)"""
+    o = r[(r.ar > 1) & (r.k > 0)]
+    g = o.groupby(["ar", "k"])
+    mabs, beyond, spin = g.rot_mean_abs_deg.mean(), 100 * g.rot_beyond_5deg.mean(), g.rot_mean_deg.mean().abs()
+    # a_p's change over each half cycle against the seed sd of a_p at its start
+    small = []
+    for (ar, k), h in g:
+        sd0 = msn(r[(r.ar == ar) & (r.k == k - 1)].a_p)[1]
+        small.append(abs(h.a_p_change.mean()) < sd0)
+    return ("The ovals turn by %s-%s° on average a half cycle, %s-%s %% of them beyond 5°; %s; the mean Δθ (the "
+            "packing's net spin) is at most %s°." % (
+                num(mabs.min(), 2), num(mabs.max(), 2), num(beyond.min(), 1), num(beyond.max(), 1),
+                "a_p's mean change over a half cycle is smaller than the seed sd of a_p at its start in %d of %d "
+                "half cycles (the long axes do not line up measurably)" % (sum(small), len(small)),
+                num(spin.max(), 3)))
+
+
+def fabric(w, d, figdir, draw):
+    b, r = d["repro_bands"], d["repro_reversals"]
+    w("## The fabric along the loading axis\n")
+    p = os.path.join(figdir, "fabric_bands.png")
+    if draw:
+        figures.fabric(b, r, p)
+    w("![anisotropies against eps_1](reproduction/fabric_bands.png)\n")
+    w("Each anisotropy's component along y (`−a cos 2θ`, docs/fabric.md): positive when its major direction is the "
+      "loading axis. Bands: ±1 sd over the seeds. The last panel: the mean |Δθ| of each half cycle.\n")
+    ro = d.get("repro_roses")
+    if ro is not None:
+        p = os.path.join(figdir, "roses.png")
+        if draw:
+            figures.roses(ro, p)
+        w("![roses before shear and at the first two reversals, seed 1](reproduction/roses.png)\n")
+        w("Seed 1 of each shape (docs/data/repro_roses.csv, from the snapshots' fabric.json: 36 bins over 180°, each "
+          "normalised to a mean of 1, so the grey circle is isotropic).\n")
+
+
+def sff(w, d, figdir, draw):
+    b, r, runs = d["repro_bands"], d["repro_reversals"], d["repro_runs"]
+    w("## The stress-force-fabric relation, with its second-order term\n")
+    w("Rothenburg & Bathurst (1989, Géotechnique 39:601) fit the contact normals, the mean normal and tangential "
+      "forces by direction with second-order Fourier series, E(θ) = (1 + a_c cos 2(θ − θ_c))/2π, "
+      "f̄_n(θ) = f₀(1 + a_n cos 2(θ − θ_n)), f̄_t(θ) = −f₀ a_t sin 2(θ − θ_t), and integrate the stress "
+      "σ = m_v ∫ E l̄ (f̄_n n⊗n + f̄_t t⊗n) dθ; the lab adds the branch length l̄(θ) = l₀(1 + a_l cos 2(θ − θ_l)), "
+      "the same normalisation of every a (docs/fabric.md). With q/p = (σyy − σxx)/(σyy + σxx), signed:\n")
+    w("- **first order** (every product of two a's dropped): q/p = (a_c + a_n + a_t + a_l)_yy / 2, "
+      "(a)_yy = −a cos 2θ: the series' and fabric.json's `qp_fabric`;",
+      "- **second order**: the trace keeps its products, the deviator has none (a product of three second "
+      "harmonics integrates to zero over a period): q/p = [(a_c + a_n + a_t + a_l)_yy / 2] / [1 + (A_c·A_n + "
+      "A_c·A_l + A_n·A_l)/2], A_i·A_j = a_i a_j cos 2(θ_i − θ_j). Coaxial, along y, without the branch term: "
+      "(a_c + a_n + a_t)/(2 + a_c a_n);",
+      "- **the whole model** (every product, third order too: a_c a_n a_l and a_c a_l a_t in the deviator), by "
+      "quadrature.\n")
+    w("**Checked against the source, as far as it could be:** the 1989 paper is not in the text this lab can search "
+      "(its stored web pages and code were searched for the relation and its product terms; they return later work "
+      "on the stress-force-fabric relation, e.g. Lee et al., arXiv 2409.08140, an experimental test of it, but not "
+      "Rothenburg & Bathurst's equations), so the forms above are the standard Fourier densities as the later "
+      "literature states them, and the product terms are derived here from them (`tools/paperlib/sff.py`), "
+      "and `tests/python/test_sff.py` checks the derivation on contacts drawn from those densities, read by the "
+      "lab's own fabric estimator (`ovallab.fabric_of`): the whole model gives the contacts' q/p to round-off, the "
+      "second order misses it by exactly the third-order terms.\n")
+    p = os.path.join(figdir, "sff.png")
+    if draw:
+        figures.sff(b, r, p)
+    w("![the relation's error](reproduction/sff.png)\n")
+    rows = []
+    for ar in sorted(r.ar.unique()):
+        g = r[r.ar == ar]
+        cells = [label(ar)]
+        for f in ("qp_sff1", "qp_sff2"):
+            cells.append(" / ".join(num(msn(g[g.k == k][f] - g[g.k == k].q_over_p)[0], 3, True) for k in range(1, 7)))
+        rr = runs[runs.ar == ar]
+        cells += [pm(msn(rr.qp_sff1_rms_error), 4), pm(msn(rr.qp_sff2_rms_error), 4), pm(msn(rr.qp_sff3_rms_error), 4)]
+        rows.append(cells)
+    w("Error (the relation's q/p minus the measured) at r1 / r2 / … / r6, the mean over the seeds, and the RMS error "
+      "over the whole three cycles (every series row, mean ± sd over the seeds):\n")
+    w.table(["shape", "first order at r1 … r6", "second order at r1 … r6", "first order, RMS over the cycles",
+             "second order, RMS", "whole model, RMS"], rows)
+    e1 = (r[r.k > 0].qp_sff1 - r[r.k > 0].q_over_p).abs()
+    e2 = (r[r.k > 0].qp_sff2 - r[r.k > 0].q_over_p).abs()
+    rel2 = (e2 / r[r.k > 0].q_over_p.abs()).max()
+    rel1 = (e1 / r[r.k > 0].q_over_p.abs()).max()
+    w("At the %d reversals of the %d runs the first order is off by up to %s (%s %% of |q/p|: it overshoots where "
+      "the a's are no longer small), the second order by up to %s (%s %%). The tests hold the relation to what it "
+      "does: `Fabric.StressIsTheSumOfForceTimesBranchOnAShearedPacking` (a 512-grain packing, mid-loading) asks the "
+      "second order to be within 3.5 %% of q/p, its worst case here rounded up, and closer than the first order; "
+      "`tests/python/test_sff.py` asks the shipped reversals to stay within it.\n" % (
+          int((r.k > 0).sum()), r.run.nunique(), "%.3f" % e1.max(), "%.0f" % (100 * rel1), "%.3f" % e2.max(),
+          "%.1f" % (100 * rel2)))
+
+
+def mechanism(w, d, dens):
+    r, runs = d["repro_reversals"], d["repro_runs"]
+    S = lambda k, col: by_shape(r[r.k == k], col)  # noqa: E731
+    an, ac, at, al = S(1, "a_n"), S(1, "a_c"), S(1, "a_t"), S(1, "a_l")
+    ratio = [an[x][0] / ac[x][0] for x in OVALS]
+    w("### What the fabric says about the mechanism\n")
+    w("- **Why the lower aspect ratios reach the higher stress ratio.** %s The stress ratio is carried mostly by "
+      "force, not by contact number: at the end of the first loading a_n is %s times a_c (AR 1.67 to AR 1.25: %s). "
+      "a_c and a_n fall as the aspect ratio rises (a_c %s; a_n %s at r1) while a_t rises (%s) and a_l stays a few "
+      "hundredths (%s): the loss in a_c + a_n outweighs the gain in a_t, and the relation's q/p keeps q/p's order." % (
+          dens["answer"] if dens else "", "%.1f-%.1f" % (min(ratio), max(ratio)),
+          ", ".join("%.2f" % x for x in ratio[::-1]), " → ".join(num(ac[x][0]) for x in OVALS),
+          " → ".join(num(an[x][0]) for x in OVALS), " → ".join(num(at[x][0]) for x in OVALS),
+          " → ".join(num(al[x][0]) for x in OVALS)))
+    acy1, acy2 = S(1, "a_c_y"), S(2, "a_c_y")
+    w("- **The coordination number.** Z is higher for the higher aspect ratio at every reversal of the three "
+      "cycles. Its fall in the first loading goes with the contact normals gathering along y ((a_c)_yy %s at r1), "
+      "in the unloading with their turning through zero to x (%s at r2, larger in magnitude): the contacts whose "
+      "normals lie across the new loading axis open. In the later loadings Z rises again (the losses at r3 and r5 "
+      "are negative), most for AR 1.25, so conclusion (iii)'s ordering of the loss holds in the first loading only "
+      "(the verdict table)." % (", ".join("%s %s" % (label(x), num(acy1[x][0])) for x in OVALS),
+                                 ", ".join("%s %s" % (label(x), num(acy2[x][0])) for x in OVALS)))
+    rot1 = S(1, "rot_mean_abs_deg")
+    w("- **The grains turn, measurably, without lining up.** Over the first loading the ovals turn by %s° on average "
+      "(the disks %s°). %s The shapes' differences therefore sit in how the contacts and forces arrange, not in "
+      "the grains' orientations changing (the rotation section)." % (
+          ", ".join("%s %s" % (label(x), num(rot1[x][0], 2)) for x in OVALS), num(rot1[1.0][0], 2), rotation_summary(r)))
+    la = {c: by_shape(runs, "loop_area_cycle_%d" % c) for c in CYCLES}
+    w("- **The loop area** grows with the aspect ratio although the peak q/p falls, in every cycle (cycle 1 → 3, %%: "
+      "%s). The loop is the work dissipated per unit p; that it grows with a_t, the frictional part of the fabric, "
+      "is consistent, though the sweep does not separate friction from damping in it." % "; ".join(
+          "%s %s" % (label(x), " → ".join(num(100 * la[c][x][0], 3) for c in CYCLES)) for x in OVALS))
+    w("")
+
+
+def cannot(w, d):
+    w("### What the lab cannot reproduce\n")
+    w("- The paper's size distribution, its way of reaching e = 0.1214, its cycle amplitude and its cycle count are "
+      "not given; the lab chooses its own (docs/paper.md). Its absolute numbers are therefore the lab's, compared "
+      "by shape, not against the paper's figures, which this lab does not have.",
+      "- The paper's \"damping coefficient 0.05\" is not defined there: the lab reads it as Cundall's local damping "
+      "(docs/engine.md).",
+      "- The paper's frictionless void ratios (AR 1.25 loosest, 1.67 densest) cannot be checked against its own "
+      "packings; the lab's are in the relative-density section and below.\n")
+
+
+def balanced(w, d):
+    b, r = d.get("balanced_reversals"), d["repro_reversals"]
+    if b is None:
+        return
+    w("## What `balanced` changes\n")
+    w("`preset = \"balanced\"` (5e-7 strain per step, 2.5x fewer shear steps) on six of the points "
+      "(`assets/sweeps/paper_balanced_subset.toml`: the three oval shapes, seeds 1 and 2, three cycles; the "
+      "preparation is the same bits), against `paper`. Each cell: `balanced` minus `paper` at that reversal, with "
+      "the seed sd of `paper` at it (the largest over the shapes) for the yardstick:\n")
+    cols = [("q/p", "q_over_p", 4), ("Z", "Z", 3), ("ε_v (%)", "eps_v", 4), ("a_c", "a_c", 3)]
+    rows, beyond, total, which = [], 0, 0, []
+    for k in range(0, 7):
+        cells = ["before shear" if k == 0 else "r%d" % k]
+        for name, col, dg in cols:
+            scale = 100 if col == "eps_v" else 1
+            diffs = []
+            for _, x in b[b.k == k].iterrows():
+                p = r[(r.ar == x.ar) & (r.seed == x.seed) & (r.k == k)]
+                if len(p):
+                    diffs.append(scale * (x[col] - p.iloc[0][col]))
+            sd = max(msn(r[(r.ar == a) & (r.k == k)][col])[1] for a in OVALS) * scale
+            dmax = max(abs(x) for x in diffs) if diffs else float("nan")
+            total += len(diffs)
+            n_out = sum(bool(abs(x) > sd) for x in diffs)
+            beyond += n_out
+            if n_out:
+                which.append("%s at %s (%d)" % (name, cells[0], n_out))
+            cells.append("%s (sd %s)" % (num(dmax, dg), num(sd, dg)))
+        rows.append(cells)
+    w.table(["state"] + ["largest \\|Δ\\| of %s" % c[0] for c in cols], rows)
+    bw, pw = d["balanced_runs"].wall_s, d["repro_runs"][d["repro_runs"].ar > 1].wall_s
+    w("Differences beyond the seed sd: %d of %d%s. A `balanced` point took %.0f .. %.0f s against %.0f .. %.0f s for "
+      "`paper` (one thread, two at a time, on a machine shared with other work).\n" % (
+          beyond, total, " (%s)" % ", ".join(which) if which else "", bw.min(), bw.max(), pw.min(), pw.max()))
+
+
+def frictionless_2048(w, d):
+    v, small = d.get("void_limits"), d.get("frictionless_void_ratio")
+    if v is None:
+        return
+    f0 = v[v.friction == 0.0]
+    ars = sorted(f0.ar.unique())
+    w("## The frictionless void ratio and the paper's remark on it\n")
+    w("The densest packings of the relative-density section (friction 0, the staged compression to 100 kPa with no "
+      "target, 8192 grains, five seeds; docs/data/void_limits.csv)%s:\n" % (
+          ", and 2048-grain ones of `bench/frictionless_void_ratio.sh` (the same size distribution and rate, "
+          "docs/data/frictionless_void_ratio.csv)" if small is not None else ""))
+    rows = [["e, 8192 grains (%d seeds)" % f0.groupby("ar").size().min()] + [pm(msn(f0[f0.ar == x].e), 4) for x in ars],
+            ["Z, 8192 grains"] + [pm(msn(f0[f0.ar == x].Z), 3) for x in ars]]
+    if small is not None:
+        rows.append(["e, 2048 grains (seeds)"] + ["%s (%d)" % (pm(msn(small[small.aspect_ratio == x].e), 4),
+                                                               int((small.aspect_ratio == x).sum())) for x in ars])
+    w.table(["", *[label(x) for x in ars]], rows)
+    st = {x: msn(f0[f0.ar == x].e) for x in OVALS}
+    lo, hi = min(st, key=lambda x: st[x][0]), max(st, key=lambda x: st[x][0])
+    zst = {x: msn(f0[f0.ar == x].Z) for x in OVALS}
+    z_up = all(apart(zst[a], zst[b]) and zst[b][0] > zst[a][0] for a, b in zip(OVALS, OVALS[1:]))
+    w("**§5, the paper's remark** *(\"the sample having the aspect ratio of ovals of 1.25 contributed the highest void "
+      "ratio and the sample having the aspect ratio of ovals of 1.67 contributed the lowest\")*.  \nVerdict (8192 "
+      "grains, the 2-SE rule): AR 1.25 the highest: **%s**; AR 1.67 the lowest: **%s** (the lowest here is %s, %s).\n" % (
+          REPRODUCED if hi == 1.25 and all(apart(st[1.25], st[x]) for x in OVALS if x != 1.25) else NOT,
+          REPRODUCED if lo == 1.67 else NOT, label(lo),
+          "beyond 2 SE of AR 1.67" if apart(st[lo], st[1.67]) else "within 2 SE of AR 1.67"))
+    order = " > ".join(label(x) for x in sorted(OVALS, key=lambda x: -st[x][0]))
+    w("The order of e here (%s) is the non-monotonic behaviour known for random packings of ellipses and ellipsoids "
+      "(a packing fraction highest near an aspect ratio of 1.5: Donev et al. 2004, Science 303:990, in 3D; Delaney, "
+      "Weaire & Hutzler 2005, Phil. Mag. Lett. 85:89, for ellipses in 2D)%s. That the paper's 1.67 came out denser than "
+      "its 1.43 is not separable from one sample a shape (no scatter is given) and may come from a size distribution or "
+      "an end-arc radius other than the lab's (r = b²/a); neither is in the paper.\n" % (
+          order, "; Z rises all the way with the aspect ratio (every step beyond 2 SE): the denser packing is not the "
+          "more connected one" if z_up else ""))
+
+
+def lammps(w, d, figdir, draw):
+    lm = d.get("lammps_first_loading")
+    if lm is None:
+        return
+    names = {"ovallab": "ovallab", "lammps_x_1rank": "LAMMPS remap x, 1 rank", "lammps_x_2ranks": "LAMMPS remap x, 2 ranks",
+             "lammps_v_1rank": "LAMMPS remap v, 1 rank"}
+    p = os.path.join(figdir, "lammps_first_loading.png")
+    if draw:
+        figures.lammps(lm, names, p)
+
+    def maxdiff(code, col, against):
+        ref = lm[lm.code == against]
+        o = lm[lm.code == code].sort_values("eps_1")
+        x = ref.eps_1[(ref.eps_1 >= o.eps_1.min()) & (ref.eps_1 <= o.eps_1.max())]
+        return float(np.max(np.abs(np.interp(x, o.eps_1, o[col]) - ref[col][x.index]))) if len(x) else float("nan")
+    w("## The LAMMPS check: one disk packing, the first loading in both codes\n")
+    w("`bash bench/lammps/first_loading.sh out/lammps` (Debian's `lammps`): 2048 disks prepared frictionless at "
+      "100 kPa by ovallab and written as a LAMMPS data file; both codes then load it: `gran/hooke/history` with "
+      "kn = kt = 1e8 N/m, μ = 0.5, no dashpots, dt = 1e-6 s, y shortened 2e-7 of its length per step, x held at "
+      "100 kPa (LAMMPS `press/berendsen`, ovallab's servo), no damping in either.\n")
+    w("![LAMMPS against ovallab](reproduction/lammps_first_loading.png)\n")
+    rows = []
+    diffs = {}
+    for code, against in (("lammps_x_2ranks", "lammps_x_1rank"), ("lammps_v_1rank", "lammps_x_1rank"),
+                          ("ovallab", "lammps_x_1rank"), ("ovallab", "lammps_v_1rank")):
+        if (lm.code == code).any() and (lm.code == against).any():
+            diffs[(code, against)] = [maxdiff(code, c, against) for c in ("q_over_p", "Z", "void_ratio")]
+            rows.append(["%s against %s" % (names[code], names[against]), "%.4f" % diffs[(code, against)][0],
+                         "%.3f" % diffs[(code, against)][1], "%.5f" % diffs[(code, against)][2]])
+    w.table(["run", "max abs d(q/p)", "max abs dZ", "max abs de"], rows)
+    nf = diffs.get(("lammps_x_2ranks", "lammps_x_1rank"))
+    ox, ov = diffs.get(("ovallab", "lammps_x_1rank")), diffs.get(("ovallab", "lammps_v_1rank"))
+    if nf and ox and ov:
+        w("The two LAMMPS runs that differ only in their rank count (the same input, the sums in another order) are "
+          "the noise floor of this comparison (q/p %.4f, Z %.3f, e %.5f): a DEM packing is chaotic. Against `remap x` "
+          "ovallab differs by q/p %.4f: LAMMPS's usual `fix deform ... remap x` moves the grains affinely by "
+          "remapping their positions and leaves the affine field out of their velocities, so the tangential "
+          "springs see only the grains' own motion and friction is mobilised later; ovallab's cell adds the "
+          "affine field to every contact's relative velocity (docs/engine.md). With `remap v` and the affine "
+          "profile given to the grains LAMMPS moves onto ovallab's curves (q/p within %.4f, e within %.5f); what "
+          "remains is the lateral axis, which `press/berendsen` with `dilate all` still remaps. So a LAMMPS user "
+          "who wants the physics of a periodic cell under `fix deform` should use `remap v` with the streaming "
+          "velocity given to the grains, on every deformed axis.\n" % tuple(nf + [ox[0], ov[0], ov[2]]))
+
+
+# ---------------------------------------------------------------------------------------------
+# the generated blocks of the other pages
+
+
+def liquefaction_stats(liq):
+    """per shape and CSR: N_L of each seed, the mean and sd of log10 N_L (when every seed liquefied), the median"""
+    out = {}
+    for (ar, csr), g in liq.groupby(["ar", "csr"]):
+        n = g.sort_values("seed")
+        lg = np.log10(n.N_L.dropna())
+        out[(ar, csr)] = {"seeds": n, "all": bool(n.N_L.notna().all()), "mean": float(n.N_L.mean()),
+                          "sd": float(n.N_L.std(ddof=1)), "lmean": float(lg.mean()) if len(lg) else float("nan"),
+                          "lsd": float(lg.std(ddof=1)) if len(lg) > 1 else float("nan"), "n": len(n),
+                          "liquefied": int(n.N_L.notna().sum()), "median": float(np.median(np.where(n.N_L.notna(), n.N_L, np.inf)))}
+    return out
+
+
+def nl_cell(s):
+    if s["all"]:
+        return "%s ± %s" % (num(s["mean"], 1), num(s["sd"], 1))
+    n = s["seeds"]
+    return "%s; > 100 in %d of %d (r_u %s-%s)" % (", ".join(num(x, 1) for x in sorted(n.N_L.dropna())), s["n"] - s["liquefied"],
+                                                 s["n"], num(n[n.N_L.isna()].r_u_max.min(), 2), num(n[n.N_L.isna()].r_u_max.max(), 2))
+
+
+def liquefaction_blocks(d):
+    liq = d.get("liquefaction_8192")
+    if liq is None:
+        return {}
+    st = liquefaction_stats(liq)
+    csrs = sorted(liq.csr.unique())
+    ars = sorted(liq.ar.unique())
+    nseed = liq.groupby(["ar", "csr"]).size().min()
+    # the difference between the shapes against the spread: log10 N_L, Welch's 2 SE; where a seed of
+    # AR 1.67 did not liquefy in 100 cycles, the ranks: every 1.67 packing above every 1.25 one
+    verdict = {}
+    for csr in csrs:
+        a, b = st[(1.25, csr)], st[(1.67, csr)]
+        amax = a["seeds"].N_L.max()
+        bmin = b["seeds"].N_L.fillna(np.inf).min()
+        sep_rank = bmin > amax
+        if a["all"] and b["all"]:
+            diff = b["lmean"] - a["lmean"]
+            s2 = 2 * math.sqrt(a["lsd"] ** 2 / a["n"] + b["lsd"] ** 2 / b["n"])
+            verdict[csr] = (diff > s2, "log₁₀ N_L %s (2 SE %s), factor %s" % (num(diff, 2, True), num(s2, 2),
+                                                                                 num(10 ** diff, 1)), sep_rank)
+        else:
+            verdict[csr] = (sep_rank, "AR 1.67's fewest %s > AR 1.25's most %s" % (
+                "> 100" if bmin == np.inf else num(bmin, 1), num(amax, 1)), sep_rank)
+    rows = []
+    for ar in ars:
+        g = liq[liq.ar == ar]
+        rows.append([label(ar).replace("AR ", ""), "%s, %s" % (pm(msn(g.drop_duplicates("seed").e0), 4),
+                                                              pm(msn(g.drop_duplicates("seed").Z0), 2))] +
+                    [nl_cell(st[(ar, c)]) for c in csrs])
+    per_seed = []
+    for ar in ars:
+        for seed in sorted(liq.seed.unique()):
+            g = liq[(liq.ar == ar) & (liq.seed == seed)].sort_values("csr")
+            per_seed.append([label(ar).replace("AR ", ""), "%d" % seed, "%s, %s" % (num(g.e0.iloc[0], 4), num(g.Z0.iloc[0], 2))] +
+                            [num(x.N_L, 1) if x.N_L == x.N_L else "> 100 (r_u %s)" % num(x.r_u_max, 2) for _, x in g.iterrows()])
+    head = ["AR", "prepared e, Z (mean ± sd)"] + ["CSR %s" % ("%.3f" % c) for c in csrs]
+    exceeds = [c for c in csrs if verdict[c][0]]
+    ratio = [10 ** (st[(1.67, c)]["lmean"] - st[(1.25, c)]["lmean"]) for c in csrs if st[(1.67, c)]["all"] and st[(1.25, c)]["all"]]
+    ez = {ar: (msn(liq[liq.ar == ar].drop_duplicates("seed").e0), msn(liq[liq.ar == ar].drop_duplicates("seed").Z0))
+          for ar in ars}
+    summary = ("At every CSR the AR 1.67 packings take more cycles than the AR 1.25 ones; the difference exceeds the "
+               "spread of N_L between packings (log₁₀ N_L, Welch's 2 SE; at CSR %s, where %s, by ranks: every AR 1.67 "
+               "packing above every AR 1.25 one) at %s of the %d CSR points: %s. Where every packing liquefied, AR "
+               "1.67 takes %s times the cycles (geometric means). The AR 1.67 packings start with more contacts at "
+               "a slightly lower void ratio (Z %s against %s, e %s against %s): the sweep shows the association, "
+               "not which of the two makes the difference." % (
+                   ", ".join("%.3f" % c for c in csrs if not (st[(1.67, c)]["all"] and st[(1.25, c)]["all"])) or "–",
+                   "some AR 1.67 packings had not liquefied after 100 cycles",
+                   "all" if len(exceeds) == len(csrs) else "%d" % len(exceeds), len(csrs),
+                   "; ".join("CSR %.3f: %s" % (c, verdict[c][1]) for c in csrs),
+                   "%s-%s" % (num(min(ratio), 1), num(max(ratio), 1)) if ratio else "–",
+                   pm(ez[1.67][1], 2), pm(ez[1.25][1], 2), pm(ez[1.67][0], 4), pm(ez[1.25][0], 4)))
+    t = Page()
+    t("Cycles to liquefaction N_L (r_u ≥ 0.95, half-cycle resolution), mean ± sd over %d independently prepared "
+      "packings (seeds) per point:\n" % nseed)
+    t.table(head, rows)
+    t(summary)
+    readme = t.text()
+    t2 = Page()
+    t2("Every packing (seed), then the mean ± sd over the %d of each point:\n" % nseed)
+    t2.table(["AR", "seed", "prepared e, Z"] + ["CSR %.3f" % c for c in csrs], per_seed)
+    t2.table(head, rows)
+    t2(summary + " Wall time: %d points, %.0f-%.0f s each on one thread (%s of point time), two at a time at low "
+       "priority on this 2-core machine." % (len(liq), liq.wall_s.min(), liq.wall_s.max(), minutes(liq.wall_s.sum())))
+    # the run whose frames the page shows: AR 1.25, CSR 0.15, seed 1
+    rv = d["liquefaction_8192_reversals"]
+    g = rv[(rv.ar == 1.25) & np.isclose(rv.csr, 0.15) & (rv.seed == 1)].sort_values("k")
+    nl = liq[(liq.ar == 1.25) & np.isclose(liq.csr, 0.15) & (liq.seed == 1)].iloc[0].N_L
+    before, last = g[g.k == 4].iloc[0], g.iloc[-1]
+    flow = g.iloc[-2]
+    frames = ("AR 1.25 at CSR 0.15, seed 1 (N_L = %s; `ovallab render` of its snapshots, the same colour range): the "
+              "packing at the second cycle's unloading reversal (p = %s kPa, %s contacts, Z %s), and at liquefaction "
+              "in cycle %d's %s (p = %s kPa, %s contacts, Z %s): the strong chains across the cell are gone and the "
+              "forces are near zero everywhere. In cycle %d's loading the packing strained to ε₁ = %s %% before it "
+              "turned at q = %s kPa (the phase transformation of a loose packing), then lost its mean stress in the "
+              "unloading." % (num(nl, 1), num(before.p_Pa / 1e3, 1), "{:,}".format(int(before.n_contacts)).replace(",", " "),
+                              num(before.Z, 2), last.cycle, last.phase, num(last.p_Pa / 1e3, 1),
+                              "{:,}".format(int(last.n_contacts)).replace(",", " "), num(last.Z, 2), flow.cycle,
+                              num(100 * flow.max_abs_eps_1, 2), num(flow.q_Pa / 1e3, 1)))
+    return {"liquefaction-8192-readme": readme, "liquefaction-8192": t2.text(), "liquefaction-8192-frames": frames}
+
+
+def paper_blocks(d, cl):
+    runs, r = d["repro_runs"], d["repro_reversals"]
+    b = d.get("balanced_reversals")
+    t = Page()
+    rows = []
+    for ar in OVALS:
+        run = runs[(runs.ar == ar) & (runs.seed == 1)].iloc[0]
+        g = r[(r.run == run.run)].sort_values("k")
+        z = g[g.k == 0].iloc[0]
+        rows.append([label(ar), "%s, %s, %s" % (num(z.void_ratio, 4), num(z.Z, 3), num(z.Z_mech, 3)), "%d" % run.prep_steps,
+                     " ".join(num(x, 3, True) for x in g[g.k > 0].q_over_p), " ".join(num(x, 3) for x in g[g.k > 0].Z),
+                     "%.0f s (%.0f s estimated)" % (run.wall_s, run.estimated_s)])
+    t("Seed 1 of each shape from the reproduction sweep (docs/data/repro_reversals.csv; one thread a run, two runs "
+      "at a time):\n")
+    t.table(["sample", "e, Z, Z_mech before shear", "preparation steps", "q/p at reversals 1-6", "Z at reversals 1-6",
+             "wall time (`ovallab info`'s estimate)"], rows)
+    if b is not None:
+        rows = []
+        for ar in OVALS:
+            g = b[(b.ar == ar) & (b.seed == 1)].sort_values("k")
+            p = r[(r.ar == ar) & (r.seed == 1)].sort_values("k")
+            rows.append([label(ar), " ".join(num(x, 3, True) for x in g[g.k > 0].q_over_p),
+                         " ".join(num(x, 3) for x in g[g.k > 0].Z),
+                         "%s / %s" % (num((g[g.k > 0].q_over_p.values - p[p.k > 0].q_over_p.values).__abs__().max(), 3),
+                                      num((g[g.k > 0].Z.values - p[p.k > 0].Z.values).__abs__().max(), 3))])
+        t("With `preset = \"balanced\"` (5e-7 strain per step, 2.5x fewer shear steps; docs/data/balanced_reversals.csv):\n")
+        t.table(["sample, `balanced`", "q/p at reversals 1-6", "Z at reversals 1-6", "largest difference from `paper`: q/p / Z"],
+                rows)
+    ratio = runs.wall_s / runs.estimated_s
+    t("`ovallab info`'s estimate of a run (the sweep's `points.csv`) against the run's wall time: %s-%s of it (the "
+      "estimate's rate per thread was measured when the engine was half as fast; docs/speed.md)." % (
+          "%.2f" % ratio.min(), "%.2f" % ratio.max()))
+    s = Page()
+    s("The paper's findings against the 5-seed sweep, cycle by cycle ([reproduction.md](reproduction.md) has the "
+      "tests and the numbers):\n")
+    s(*claims.verdict_table(cl, CYCLES))
+    return {"paper-seed1": t.text(), "paper-verdicts": s.text()}
+
+
+def mu_of(run):
+    return float(run.split("mu_r ")[1]) if "mu_r" in run else None
+
+
+def steps_txt(x):
+    return "{:,}".format(int(x)).replace(",", " ")
+
+
+def trade_tables(d):
+    """docs/shape_law/trade.csv and trade_high.csv (ovallab trade's own tables, shipped): the
+    reference, its noise floor, seeds 2 and 3 and the disks at every mu_r"""
+    t, th = d.get("trade"), d.get("trade_high")
+    if t is None:
+        return None
+    disks = pd.concat([t, th] if th is not None else [t])
+    disks = disks[disks.run.str.startswith("disks")].copy()
+    disks["mu"] = disks.run.map(mu_of)
+    return t, disks.sort_values("mu")
+
+
+def shape_law_blocks(d):
+    tt = trade_tables(d)
+    if tt is None:
+        return {}
+    t, disks = tt
+    seeds = t[t.kind == "seed"]
+    ref = t[t.kind == "reference"].iloc[0]
+    nf = t[t.kind == "noise floor"].iloc[0]
+    sc = {c: float(seeds[c].mean()) for c in ("qp_rms", "Z_rms", "epsv_rms", "qp_reversal_max", "Z_reversal_max")}
+    ovals = pd.concat([t[t.kind == "reference"], seeds])
+    rows = []
+    for _, x in pd.concat([t[t.kind != "full variant"], disks]).iterrows():
+        name = "ovals, %s" % ("seed 1 (reference)" if x.kind == "reference" else x.run) if x.kind in ("reference", "seed") else x.run.replace("mu_r", "μ_r")
+        beyond = x.run.startswith("disks") and (x.qp_rms > sc["qp_rms"] or x.Z_rms > sc["Z_rms"])
+        prep = "as reference" if x.kind == "noise floor" else "%s, %s" % (num(x.prep_void_ratio, 4), num(x.prep_Z, 2))
+        rows.append([name, prep, steps_txt(x.steps) + ("" if x.prep_steps != x.prep_steps else " (%s)" % steps_txt(x.prep_steps)),
+                     "-" if x.kind == "reference" else "%.3g" % x.qp_rms, "-" if x.kind == "reference" else "%.3g" % x.Z_rms,
+                     "-" if x.kind == "reference" else "%.2g" % x.epsv_rms,
+                     "-" if x.kind == "reference" else "%.3g" % x.qp_reversal_max,
+                     "-" if x.kind == "reference" else "%.3g" % x.Z_reversal_max,
+                     "beyond the seed scatter" if beyond else ""])
+    head = ["run", "prepared e, Z", "steps (preparation)", "q/p RMS", "Z RMS", "ε_v RMS", "q/p at the reversals (largest \\|Δ\\|)",
+            "Z at the reversals (largest \\|Δ\\|)", "verdict"]
+    page = Page()
+    page("The trade's two tables ([trade.csv](shape_law/trade.csv): μ_r 0-0.3; [trade_high.csv](shape_law/trade_high.csv): "
+         "μ_r 0.5 and 0.8, whose reference and noise floor repeat the first's to the bit), every column against the "
+         "reference:\n")
+    page.table(head, rows)
+    allbeyond = all(r[-1] for r in rows if r[0].startswith("disks"))
+    best = disks.loc[disks.qp_reversal_max.idxmin()]
+    floor = disks.qp_rms.min()
+    page("Seed scatter (seeds 2 and 3 against the reference, their mean): q/p RMS %s, Z RMS %s, ε_v RMS %s, q/p at the "
+         "reversals %s; the noise floor q/p RMS %s, Z RMS %s. %s" % (
+             "%.2g" % sc["qp_rms"], "%.2g" % sc["Z_rms"], "%.2g" % sc["epsv_rms"], "%.2g" % sc["qp_reversal_max"],
+             "%.2g" % nf.qp_rms, "%.2g" % nf.Z_rms,
+             ("Every disk run is beyond it: by %s-%s times in q/p, %s-%s times in Z." % (
+                 num(disks.qp_rms.min() / sc["qp_rms"], 0), num(disks.qp_rms.max() / sc["qp_rms"], 0),
+                 num(disks.Z_rms.min() / sc["Z_rms"], 0), num(disks.Z_rms.max() / sc["Z_rms"], 0))) if allbeyond else ""))
+    page("")
+    lead = ("No μ_r makes disks reproduce the AR 1.43 loops within the seed scatter." if allbeyond else
+            "Some μ_r comes within the seed scatter.")
+    answer = Page()
+    answer("- **%s** Rolling resistance brings the disks' q/p closer to the ovals': its RMS error over the cycle falls "
+           "from %s (μ_r %s) to %s (μ_r %s), %s times the seed scatter at its smallest. At the reversals it comes "
+           "closest at μ_r %s (largest difference %s, %s times the seeds' %s); μ_r %s, the largest tried, is "
+           "farther again (%s)." % (
+               lead, num(disks.qp_rms.iloc[0], 3), "%g" % disks.mu.iloc[0], num(floor, 3),
+               "%g" % disks.loc[disks.qp_rms.idxmin()].mu, num(floor / sc["qp_rms"], 0), num(best.mu, 1),
+               num(best.qp_reversal_max, 3), num(best.qp_reversal_max / sc["qp_reversal_max"], 0),
+               num(sc["qp_reversal_max"], 4), "%g" % disks.mu.iloc[-1], num(disks.qp_reversal_max.iloc[-1], 3)))
+    answer("- **Z is what disks cannot reproduce at all**: %s-%s prepared against the ovals' %s-%s, a Z RMS of %s-%s over "
+           "the cycle at every μ_r, %s-%s times the seed scatter (rolling resistance changes what a contact carries, "
+           "not how many contacts a packing of disks makes)." % (
+               num(disks.prep_Z.min(), 2), num(disks.prep_Z.max(), 2), num(ovals.prep_Z.min(), 2), num(ovals.prep_Z.max(), 2),
+               num(disks.Z_rms.min(), 2), num(disks.Z_rms.max(), 2), num(disks.Z_rms.min() / sc["Z_rms"], 0),
+               num(disks.Z_rms.max() / sc["Z_rms"], 0)))
+    answer("- **The void ratio is not the same**: disks of this size distribution pack no denser than e = %s-%s "
+           "(frictionless, rolling resistance on), against the ovals' %s-%s." % (
+               num(disks.prep_void_ratio.min(), 3), num(disks.prep_void_ratio.max(), 3), num(ovals.prep_void_ratio.min(), 4),
+               num(ovals.prep_void_ratio.max(), 4)))
+    answer("- **Steps**: a disk run takes %s-%s steps against the ovals' %s-%s (the same %s shear steps, a longer "
+           "frictionless preparation: %s-%s steps against %s-%s), %s-%s times as many." % (
+               steps_txt(disks.steps.min()), steps_txt(disks.steps.max()), steps_txt(ovals.steps.min()),
+               steps_txt(ovals.steps.max()), steps_txt(ref.shear_steps), steps_txt(disks.prep_steps.min()),
+               steps_txt(disks.prep_steps.max()), steps_txt(ovals.prep_steps.min()), steps_txt(ovals.prep_steps.max()),
+               num(disks.steps.min() / ovals.steps.mean(), 2), num(disks.steps.max() / ovals.steps.mean(), 2)))
+    answer("- **Not in docs/data/**: the fabric, the dilation and the q/p early in the loading of these runs were read "
+           "from their series when they ran; the runs were not kept, so they are not shipped and not quoted here "
+           "(`bash bench/shape_law_ar143.sh OUT`, then `/usr/bin/python3 tools/paper_data.py --trade shape_law OUT`, "
+           "would add them). The small version below has them for 512 grains.")
+    readme = ("**%s** Rolling resistance brings the disks' stress ratio at the reversals closest to the ovals' at μ_r %s "
+              "(largest difference %s, %s times the seed scatter there), but the loop stays off (q/p RMS at least %s, "
+              "%s times the scatter of %s), and **Z cannot be reproduced at all**: %s-%s prepared against %s-%s, a Z "
+              "RMS of %s-%s at every μ_r (%s-%s times the scatter). Disks of this size distribution also cannot be "
+              "prepared to the ovals' void ratio (%s-%s against %s), and a disk run takes %s-%s times the steps "
+              "([trade.csv](docs/shape_law/trade.csv), [trade_high.csv](docs/shape_law/trade_high.csv))." % (
+                  lead, num(best.mu, 1), num(best.qp_reversal_max, 3),
+                  num(best.qp_reversal_max / sc["qp_reversal_max"], 0), num(floor, 3),
+                  num(floor / sc["qp_rms"], 0), "%.2g" % sc["qp_rms"],
+                  num(disks.prep_Z.min(), 2), num(disks.prep_Z.max(), 2), num(ovals.prep_Z.min(), 2), num(ovals.prep_Z.max(), 2),
+                  num(disks.Z_rms.min(), 2), num(disks.Z_rms.max(), 2), num(disks.Z_rms.min() / sc["Z_rms"], 0),
+                  num(disks.Z_rms.max() / sc["Z_rms"], 0),
+                  num(disks.prep_void_ratio.min(), 3), num(disks.prep_void_ratio.max(), 3), num(ref.prep_void_ratio, 4),
+                  num(disks.steps.min() / ovals.steps.mean(), 2), num(disks.steps.max() / ovals.steps.mean(), 2)))
+    return {"shape-law-trade": page.text(), "shape-law-answer": answer.text(), "shape-law-readme": readme}
+
+
+def speed_blocks(d):
+    """bench/shape_law_speed.sh's output, shipped as docs/data/shape_law_speed.txt"""
+    p = os.path.join(DATA, "shape_law_speed.txt")
+    if not os.path.exists(p):
+        return {}
+    lines = open(p).read().splitlines()
+    get = lambda key: [float(x) for x in next(l for l in lines if l.startswith(key)).split()[-2:]]  # noqa: E731
+    o, k, r = get("ovals AR 1.43"), get("disks, rolling law"), get("disks / ovals")
+    head = next(l for l in lines if l.startswith("8192 grains"))
+    when = next((l for l in lines if l.startswith("measured")), "")
+    tt, sl = trade_tables(d), None
+    if tt is not None:
+        t, disks = tt
+        ovals = t[t.kind.isin(["reference", "seed"])]
+        sl = (disks.steps.min() / ovals.steps.mean(), disks.steps.max() / ovals.steps.mean())
+    text = ("**Cost: the disks are not cheaper here.** Per particle-step the disks with the rolling law step at %s / %s "
+            "the ovals' rate with the linear law on 1 / 2 threads (`bash bench/shape_law_speed.sh 3`: %s / %s "
+            "particle-steps/s against %s / %s; %s; %s), and a disk run takes %s-%s times the steps (the trade's "
+            "table), so at these rates a disk run costs %s-%s times an oval run." % (
+                num(r[0], 2), num(r[1], 2), "%.3g" % k[0], "%.3g" % k[1], "%.3g" % o[0], "%.3g" % o[1], head, when,
+                num(sl[0], 2) if sl else "–", num(sl[1], 2) if sl else "–",
+                num(sl[0] / max(r), 2) if sl else "–", num(sl[1] / min(r), 2) if sl else "–"))
+    return {"shape-law-speed": text, "shape-law-speed-readme": text}
+
+
+def small_blocks(d):
+    out = {}
+    rv, cmp = d.get("shape_law_small_reversals"), d.get("shape_law_small_compare")
+    if rv is not None and cmp is not None:
+        R = lambda run, k, col: float(rv[(rv.run == run) & (rv.k == k)][col].iloc[0])  # noqa: E731
+        rows = []
+        for run in ["ovals_s1", "ovals_s2", "ovals_s3"] + sorted([r for r in rv.run.unique() if r.startswith("disks")],
+                                                                 key=lambda r: float(r[len("disks_mu"):])):
+            c = cmp[cmp.run == run]
+            name = run.replace("ovals_s", "ovals seed ").replace("disks_mu", "disks μ_r ")
+            rows.append([name + (" (reference)" if run == "ovals_s1" else ""),
+                         "%s, %s" % (num(R(run, 0, "void_ratio"), 4), num(R(run, 0, "Z"), 2)),
+                         "%s, %s" % (num(R(run, 1, "q_over_p"), 3, True), num(R(run, 1, "Z"), 2)), num(R(run, 2, "q_over_p"), 3, True),
+                         "-" if c.empty else "%.3g" % c.qp_rms.iloc[0], "-" if c.empty else "%.3g" % c.Z_rms.iloc[0],
+                         "-" if c.empty else "%.2e" % c.epsv_rms.iloc[0]])
+        t = Page()
+        t.table(["run", "e, Z prepared", "q/p, Z at reversal 1", "q/p at reversal 2", "q/p RMS", "Z RMS", "ε_v RMS"], rows)
+        seeds = cmp[cmp.run.isin(["ovals_s2", "ovals_s3"])]
+        disks = cmp[cmp.run.str.startswith("disks")]
+        t("The seed scatter of this size (ovals seeds 2 and 3 against seed 1): q/p RMS %s-%s, Z RMS %s-%s; the disks' q/p "
+          "RMS falls with μ_r from %s to %s, %s-%s times the largest of the seeds', and their Z RMS stays %s-%s." % (
+              "%.3g" % seeds.qp_rms.min(), "%.3g" % seeds.qp_rms.max(), "%.2g" % seeds.Z_rms.min(), "%.2g" % seeds.Z_rms.max(),
+              "%.3g" % disks.qp_rms.iloc[0], "%.3g" % disks.qp_rms.min(), num(disks.qp_rms.min() / seeds.qp_rms.max(), 0),
+              num(disks.qp_rms.max() / seeds.qp_rms.max(), 0), num(disks.Z_rms.min(), 2), num(disks.Z_rms.max(), 2)))
+        out["shape-law-small"] = t.text()
+    liq = d.get("liquefaction_512")
+    if liq is not None:
+        csrs = sorted(liq.csr.unique())
+        rows = []
+        for (ar, seed), g in liq.groupby(["ar", "seed"]):
+            cells = ["%s, %d" % (label(ar).replace("AR ", ""), seed)]
+            for c in csrs:
+                x = g[np.isclose(g.csr, c)].iloc[0]
+                if not x.ok:
+                    cells.append("beyond the strength (q/p₀ %s)" % num(x.qp0_max, 3))
+                elif x.N_L == x.N_L:
+                    cells.append(num(x.N_L, 1))
+                else:
+                    cells.append("> %d (r_u %s)" % (x.cycles_run, num(x.r_u_max, 3)))
+            rows.append(cells)
+        t = Page()
+        t.table(["AR, seed"] + ["CSR %.2f" % c for c in csrs], rows)
+        out["liquefaction-512"] = t.text()
+    u = d.get("undrained")
+    if u is not None:
+        test = u[u.stage == 1].sort_values("k")
+        prep = u[u.stage == 0].iloc[-1]
+        ends = test[test.phase == "unloading"]
+        last = test.iloc[-1]
+        out["undrained-scene"] = (
+            "`undrained.toml` (friction 0.5 in the preparation: a loose packing, e = %s, Z = %s at 100 kPa; q = ±0.15 p₀; "
+            "docs/data/undrained.csv): the mean stress falls cycle by cycle, r_u is %s at the ends of cycles %s and "
+            "reaches 0.95 in cycle %d's %s (N_L = %s, step %s: p = %s kPa, Z from %s to %s, e = %s throughout), where "
+            "the stage stops. The butterfly of the stress path opens in the last cycle, when the unloading no longer "
+            "reaches −15 kPa and the packing flows:" % (
+                num(prep.void_ratio, 4), num(prep.Z, 2), ", ".join(num(x, 2) for x in ends.r_u.iloc[:-1]) if len(ends) > 1 else "–",
+                "1-%d" % (len(ends) - 1) if len(ends) > 1 else "–", last.cycle, last.phase,
+                num(last.cycle - (0.5 if last.phase == "loading" else 0), 1).replace(".0", ""),
+                "{:,}".format(int(last.step)).replace(",", " "), num(last.p_Pa / 1e3, 1), num(prep.Z, 2), num(last.Z, 2),
+                num(last.void_ratio, 4)))
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+PAGES = {"README.md": ["liquefaction-8192-readme", "shape-law-readme", "shape-law-speed-readme"],
+         "docs/paper.md": ["paper-verdicts", "paper-seed1"],
+         "docs/protocols.md": ["undrained-scene", "liquefaction-8192", "liquefaction-8192-frames", "liquefaction-512",
+                               "shape-law-trade", "shape-law-answer", "shape-law-speed", "shape-law-small"]}
+
+
+def load():
+    d = {}
+    for f in sorted(os.listdir(DATA)):
+        if f.endswith(".csv"):
+            d[f[:-4]] = pd.read_csv(os.path.join(DATA, f))
+    for name in ("trade", "trade_high"):
+        t = os.path.join(ROOT, "docs", "shape_law", name + ".csv")
+        if os.path.exists(t):
+            d[name] = pd.read_csv(t)
+    return d
+
+
+def build(draw, docs=os.path.join(ROOT, "docs")):
+    """the pages' text; with draw, the figures under `docs` (docs/ itself, or a scratch copy's)"""
+    d = load()
+    figdir = os.path.join(docs, "reproduction")
+    os.makedirs(figdir, exist_ok=True)
+    w = Page()
+    header(w, d)
+    setup(w, d)
+    figures_section(w, d, figdir, draw)
+    cl = verdicts(w, d)
+    dens = density(w, d, figdir, draw)
+    mechanism(w, d, dens)
+    cannot(w, d)
+    measures_table(w, d)
+    loops_table(w, d)
+    rotation(w, d, figdir, draw)
+    fabric(w, d, figdir, draw)
+    sff(w, d, figdir, draw)
+    balanced(w, d)
+    frictionless_2048(w, d)
+    lammps(w, d, figdir, draw)
+    out = {"docs/reproduction.md": w.text()}
+    gen = {}
+    gen.update(liquefaction_blocks(d))
+    gen.update(paper_blocks(d, cl))
+    gen.update(shape_law_blocks(d))
+    gen.update(small_blocks(d))
+    gen.update(speed_blocks(d))
+    if draw and d.get("shape_law_curves") is not None:
+        figures.shape_law(d["shape_law_curves"], os.path.join(docs, "shape_law_ar143.png"))
+    if draw and d.get("liquefaction_8192") is not None:
+        figures.liquefaction(d["liquefaction_8192"], os.path.join(docs, "liquefaction_csr_8192.png"))
+    for page, names in PAGES.items():
+        text = open(os.path.join(ROOT, page)).read()
+        for n in names:
+            if n in gen:
+                text = blocks.fill(text, n, gen[n], page)
+        out[page] = text
+    return out
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("sweep")
-    ap.add_argument("--balanced")
-    ap.add_argument("--void")
-    ap.add_argument("--lammps")
-    ap.add_argument("--bin", default=os.path.join(ROOT, "build", "app", "ovallab"))
-    ap.add_argument("--out", default=os.path.join(ROOT, "docs"))
+    ap.add_argument("--check", action="store_true",
+                    help="regenerate the pages in memory and the figures in a scratch directory; fail on any difference")
     a = ap.parse_args()
-    figdir = os.path.join(a.out, "reproduction")
-    os.makedirs(figdir, exist_ok=True)
-    s, series = load_sweep(a.sweep, a.bin)
-    ovals = sorted(x for x in s.ar.unique() if x > 1)
-    ars = sorted(s.ar.unique())
-    md = []
-    w = md.append
-    seeds = s.groupby("ar").size()
-    w("# The paper with error bars, and the fabric that explains it\n")
-    w("Generated by `tools/reproduction_report.py` from the sweep in `%s` (do not edit by hand):\n" % os.path.relpath(a.sweep, ROOT))
-    w("```sh\nbuild/app/ovallab sweep assets/sweeps/paper_reproduction.toml --out out/reproduction      # the 20 runs\n"
-      "build/app/ovallab sweep assets/sweeps/paper_balanced_subset.toml --out out/balanced      # balanced, 6 runs\n"
-      "bash bench/frictionless_void_ratio.sh out/void_ratio                                     # 26 preparations\n"
-      "bash bench/lammps/first_loading.sh out/lammps                                            # Debian's lammps\n"
-      "/usr/bin/python3 tools/reproduction_report.py out/reproduction --balanced out/balanced \\\n"
-      "    --void out/void_ratio/void_ratio.csv --lammps out/lammps                             # this page\n```\n")
-    w("Measured here (each through `olong`, at low priority on the shared 2-core machine, so upper bounds): the "
-      "reproduction sweep 53 min, the balanced subset 15 min, the void-ratio runs 13 min, the LAMMPS check 1 min, "
-      "this page 13 s.\n")
-    w("Samples: %s; seeds per shape: %s. 8192 grains each (a in 0.75..3 mm), the paper's settings "
-      "(`preset = \"paper\"`: 2e-7 axial strain per step, μ = 0.5, σxx = 100 kPa, Cundall damping 0.05), "
-      "prepared to e = 0.1214 by a preparation friction; the disks cannot reach it (their frictionless packing is "
-      "looser) and take the frictionless packing (`unreachable = \"closest\"`): e = %s. One cycle of ±0.5 %% "
-      "(two reversals): the paper's conclusions are about the first loading and unloading, and three cycles "
-      "take three times the shear on this machine (the sweep file says how to run them).\n" % (
-          ", ".join(label(x) for x in ars), ", ".join("%s: %d" % (label(k), v) for k, v in seeds.items()),
-          fmt(*stats(s, "start_e")[1.0][:2], digits=4) if 1.0 in ars else "–"))
-    wall = s.wall_s.astype(float)
-    # the sweep's own wall clock: from the first point's start to the last one's end (each
-    # status.json is written at the end of its point, which ran wall_s seconds)
-    ends = [os.path.getmtime(os.path.join(a.sweep, "runs", i, "status.json")) for i in s.id]
-    span = max(ends) - min(e - t for e, t in zip(ends, wall))
-    w("Wall time (each point on 1 thread, two at a time, from the points' `status.json`): a point took %.0f .. %.0f s, "
-      "%.1f min of point time in all; the sweep ran %.1f min from its first point's start to its last one's end, "
-      "at low priority (`olong`) on a 2-core machine shared with other work: an upper bound.\n" % (
-          wall.min(), wall.max(), wall.sum() / 60, span / 60))
-
-    # figures
-    f25 = figures_2_to_5(s, series, figdir)
-    ffab = fabric_figure(s, series, figdir)
-    w("## Figs. 2-5 with the seed spread\n")
-    w("![Figs. 2-5, mean ± sd over the seeds](%s)\n" % os.path.relpath(f25, a.out))
-    w("Bands and bars: one standard deviation over the seeds, on a common ε₁ grid per half cycle.\n")
-    w("## The fabric along the loading axis\n")
-    w("![anisotropies against eps_1](%s)\n" % os.path.relpath(ffab, a.out))
-    w("Each anisotropy's component along y (`−a cos 2θ`, docs/fabric.md): positive when its major direction is "
-      "the loading axis. The last panel is the stress-force-fabric relation: the fabric's first-order q/p (solid) "
-      "against the measured q/p (dotted).\n")
-    # roses: seed 1 of each shape, before shear and at the first reversal (the lab's renderer)
-    version = subprocess.run([a.bin, "--version"], capture_output=True, text=True).stdout
-    w("## Rose diagrams: before shear and at the first reversal (seed 1)\n")
-    for ar in (ars if "renderer OSMesa" in version else []):
-        rid = s[(s.ar == ar)].sort_values("seed").id.iloc[0]
-        path = os.path.join(figdir, "roses_ar%s.png" % str(ar).replace(".", ""))
-        run([a.bin, "figure", os.path.join(a.sweep, "runs", rid), "--kind", "rose", "--at", "start,1", "--label",
-             label(ar), "--out", path, "--width", "1300", "--height", "1150"])
-        w("![roses %s](%s)\n" % (label(ar), os.path.relpath(path, a.out)))
-    first = [s[s.ar == ar].sort_values("seed").id.iloc[0] for ar in ars]
-    frel = os.path.join(figdir, "fabric_relation_seed1.png")
-    if "renderer OSMesa" in version:
-        run([a.bin, "figure"] + [os.path.join(a.sweep, "runs", i) for i in first] + ["--kind", "fabric", "--out", frel] +
-            sum([["--label", label(ar)] for ar in ars], []))
-        w("![q/p against the fabric, seed 1](%s)\n" % os.path.relpath(frel, a.out))
-
-    # the table
-    rows = [("e before shear", "start_e", 4), ("Z before shear", "start_Z", 3), ("Z_mech before shear", "start_Z_mech", 3),
-            ("a_c before shear", "start_a_c", 3), ("a_n before shear", "start_a_n", 3), ("a_t before shear", "start_a_t", 3),
-            ("a_l before shear", "start_a_l", 3), ("a_p before shear", "start_a_p", 3),
-            ("q/p, end of loading (r1)", "r1_qp", 3), ("q/p, end of unloading (r2)", "r2_qp", 3),
-            ("Z at r1", "r1_Z", 3), ("Z at r2", "r2_Z", 3), ("Z_mech at r1", "r1_Z_mech", 3), ("Z_mech at r2", "r2_Z_mech", 3),
-            ("Z loss in loading", "r1_Z_loss", 3), ("Z loss in unloading", "r2_Z_loss", 3),
-            ("Z_mech loss in loading", "r1_Z_mech_loss", 3), ("Z_mech loss in unloading", "r2_Z_mech_loss", 3),
-            ("ε_v at r1 (%)", "r1_eps_v", 3), ("ε_v at r2 (%)", "r2_eps_v", 3),
-            ("a_c at r1", "r1_a_c", 3), ("a_n at r1", "r1_a_n", 3), ("a_t at r1", "r1_a_t", 3), ("a_l at r1", "r1_a_l", 3),
-            ("a_p at r1", "r1_a_p", 3), ("a_c strong at r1", "r1_a_c_strong", 3), ("a_c weak at r1", "r1_a_c_weak", 3),
-            ("fabric q/p at r1", "r1_qp_fabric", 3),
-            ("a_c at r2", "r2_a_c", 3), ("a_n at r2", "r2_a_n", 3), ("a_t at r2", "r2_a_t", 3), ("a_l at r2", "r2_a_l", 3),
-            ("a_p at r2", "r2_a_p", 3), ("fabric q/p at r2", "r2_qp_fabric", 3),
-            ("loop area, cycle 1 (∮ q/p dε₁, %)", "loop_area_cycle_1", 4)]
-    w("## Every measure, mean ± sd over the seeds\n")
-    w("| measure | " + " | ".join(label(x) for x in ars) + " |")
-    w("|---|" + "---|" * len(ars))
-    for name, col, dg in rows:
-        if col not in s:
-            continue
-        st = stats(s, col)
-        scale = 100.0 if ("eps_v" in col or "loop_area" in col) else 1.0
-        w("| %s | %s |" % (name, " | ".join(fmt(st[x][0] * scale, st[x][1] * scale, dg) for x in ars)))
-    w("")
-    w("r1, r2: the first and second reversals (the ends of the first loading and unloading). Losses are "
-      "the value at the start of the half cycle minus at its end. a's are magnitudes (their directions "
-      "turn with the loading; the figure above gives them signed along y). The loop of cycle 1 runs from ε₁ = 0 "
-      "to +0.5 %, to −0.5 %, closed by the line back to its start.\n")
-
-    # verdicts
-    S = lambda col: stats(s, col)  # noqa: E731
-    w("## The paper's claims, one by one\n")
-    w("A claim about an ordering over the aspect ratios is **reproduced** when it holds and each step between "
-      "neighbouring aspect ratios is beyond twice the standard error of the difference of the means (5 seeds "
-      "each), **not separable from the seed scatter** when a step is within it, and **not reproduced** when a "
-      "step goes the other way beyond it.\n")
-    claims = []
-
-    def claim(where, text, verdict, numbers, fabric=""):
-        claims.append((where, text, verdict, numbers, fabric))
-
-    fab = {c: S(c) for c in ("r1_a_c", "r1_a_n", "r1_a_t", "r1_a_l", "r1_a_p", "r1_qp_fabric", "start_a_c", "start_a_p",
-                             "r2_a_c", "r2_a_n")}
-
-    def fab_line(cols):
-        return "; ".join("%s %s" % (c, ", ".join("%s %s" % (label(x), fmt(fab[c][x][0], fab[c][x][1])) for x in ovals))
-                         for c in cols)
-
-    v, n = ordering_verdict(S("loop_area_cycle_1"), ovals, False, "loop area", 100.0)
-    claim("§5", "The higher the aspect ratio, the higher the area covered by the stress-strain cyclic loop.", v,
-          "loop area of cycle 1 (%%): %s; %s" % (", ".join("%s %s" % (label(x), fmt(100 * S("loop_area_cycle_1")[x][0], 100 * S("loop_area_cycle_1")[x][1], 4)) for x in ovals), n))
-    v1, n1 = ordering_verdict(S("r1_qp"), ovals, True, "q/p")
-    neg = s.copy()
-    neg["abs_r2_qp"] = -neg.r2_qp
-    v2, n2 = ordering_verdict(stats(neg, "abs_r2_qp"), ovals, True, "|q/p|")
-    claim("§5", "Particles with lower aspect ratio yield the higher stress ratio both at the end of loading and unloading.",
-          "loading: %s; unloading: %s" % (v1, v2),
-          "q/p at r1: %s (%s); −q/p at r2: %s (%s)" % (
-              ", ".join("%s %s" % (label(x), fmt(*S("r1_qp")[x][:2])) for x in ovals), n1,
-              ", ".join("%s %s" % (label(x), fmt(*stats(neg, "abs_r2_qp")[x][:2])) for x in ovals), n2),
-          "at r1: " + fab_line(["r1_a_c", "r1_a_n", "r1_a_t", "r1_a_l", "r1_qp_fabric"]))
-    dil = {x: S("r2_eps_v")[x] for x in ars}
-    dil_ok = all(dil[x][0] < 0 and dil[x][0] + 2 * dil[x][1] < 0 for x in ovals)
-    claim("§5 (Fig. 4)", "Dilation is dominant over compression during unloading.",
-          "**reproduced**" if dil_ok else "**not separable from the seed scatter**",
-          "ε_v at r1 (%%): %s; at r2: %s (negative: dilated past the start)" % (
-              ", ".join("%s %s" % (label(x), fmt(100 * S("r1_eps_v")[x][0], 100 * S("r1_eps_v")[x][1])) for x in ars),
-              ", ".join("%s %s" % (label(x), fmt(100 * dil[x][0], 100 * dil[x][1])) for x in ars)))
-    vz0, nz0 = ordering_verdict(S("start_Z"), ovals, False, "Z")
-    vz1, nz1 = ordering_verdict(S("r1_Z"), ovals, False, "Z")
-    vz2, nz2 = ordering_verdict(S("r2_Z"), ovals, False, "Z")
-    claim("§6", "The highest coordination numbers are for AR 1.67, above AR 1.25 (flatter grains touch more neighbours).",
-          "before shear %s; at r1 %s; at r2 %s" % (vz0, vz1, vz2),
-          "Z before shear: %s (%s); at r1: %s (%s); at r2: %s (%s)" % (
-              ", ".join("%s %s" % (label(x), fmt(*S("start_Z")[x][:2])) for x in ovals), nz0,
-              ", ".join("%s %s" % (label(x), fmt(*S("r1_Z")[x][:2])) for x in ovals), nz1,
-              ", ".join("%s %s" % (label(x), fmt(*S("r2_Z")[x][:2])) for x in ovals), nz2),
-          fab_line(["start_a_c", "start_a_p"]))
-    loss1 = S("r1_Z_loss")
-    big = all(loss1[x][0] > 0.1 * S("start_Z")[x][0] for x in ovals)
-    claim("§6", "Huge reduction of Z in the first loading, whatever the aspect ratio.",
-          "**reproduced**" if big else "**not reproduced**",
-          "Z loss in loading: %s (%s of Z before shear)" % (
-              ", ".join("%s %s" % (label(x), fmt(*loss1[x][:2])) for x in ovals),
-              ", ".join("%s %.0f %%" % (label(x), 100 * loss1[x][0] / S("start_Z")[x][0]) for x in ovals)))
-    loss2 = S("r2_Z_loss")
-    claim("§6", "During the first unloading, the reduction of Z continues.",
-          "**reproduced**" if all(loss2[x][0] - 2 * loss2[x][1] > 0 for x in ovals) else "**not separable from the seed scatter**",
-          "Z loss in unloading: %s" % ", ".join("%s %s" % (label(x), fmt(*loss2[x][:2])) for x in ovals))
-    for key, name in (("Z", "Z"), ("Z_mech", "Z_mech")):
-        s["tot_%s" % key] = s["r1_%s_loss" % key] + s["r2_%s_loss" % key]
-    vl1, nl1 = ordering_verdict(S("r1_Z_loss"), ovals, True, "")
-    vl2, nl2 = ordering_verdict(S("r2_Z_loss"), ovals, True, "")
-    vlm1, nlm1 = ordering_verdict(S("r1_Z_mech_loss"), ovals, True, "")
-    vlm2, nlm2 = ordering_verdict(S("r2_Z_mech_loss"), ovals, True, "")
-    claim("§6, conclusion (iii)", "The lower the aspect ratio, the higher the loss of coordination number in loading and "
-          "unloading (at the same initial void ratio).",
-          "Z: loading %s, unloading %s; Z_mech: loading %s, unloading %s" % (vl1, vl2, vlm1, vlm2),
-          "Z loss in loading: %s (%s); in unloading: %s (%s); Z_mech loss in loading: %s; in unloading: %s" % (
-              ", ".join("%s %s" % (label(x), fmt(*loss1[x][:2])) for x in ovals), nl1,
-              ", ".join("%s %s" % (label(x), fmt(*loss2[x][:2])) for x in ovals), nl2,
-              ", ".join("%s %s" % (label(x), fmt(*S("r1_Z_mech_loss")[x][:2])) for x in ovals),
-              ", ".join("%s %s" % (label(x), fmt(*S("r2_Z_mech_loss")[x][:2])) for x in ovals)),
-          fab_line(["r1_a_c", "r2_a_c"]))
-    per, verdicts = [], {}
-    for x in ars:
-        d = s[s.ar == x]
-        diff = (d.r2_Z_loss - d.r1_Z_loss).astype(float)
-        m, sd = diff.mean(), diff.std(ddof=1)
-        se2 = 2 * sd / math.sqrt(len(diff))
-        verdicts[x] = "reproduced" if m - se2 > 0 else "not reproduced" if m + se2 < 0 else "not separable from the seed scatter"
-        per.append("%s %s (higher in unloading in %d of %d seeds)%s" % (
-            label(x), fmt(m, sd), int((diff > 0).sum()), len(diff), " (not in the paper)" if x == 1.0 else ""))
-    ov = [verdicts[x] for x in ovals]
-    v4 = ("**reproduced**" if all(v == "reproduced" for v in ov) else
-          "; ".join("%s **%s**" % (label(x), verdicts[x]) for x in ars))
-    claim("§6, conclusion (iv)", "The reduction of Z is higher during unloading than during loading, whatever the aspect ratio.",
-          v4, "loss in unloading minus loss in loading (per seed, then mean ± sd): " + "; ".join(per))
-    any_sep = []
-    for col in ("r1_qp", "r2_qp", "loop_area_cycle_1", "r2_eps_v"):
-        st = S(col)
-        sep = separable(st[ovals[0]], st[ovals[-1]])[0]
-        any_sep.append("%s: AR 1.25 against 1.67 %s" % (col, "apart" if sep else "within the scatter"))
-    claim("conclusion (i)", "Aspect ratio has significant influence on the stress-strain-dilative responses in cycles.",
-          "**reproduced**" if any("apart" in t for t in any_sep) else "**not separable from the seed scatter**",
-          "; ".join(any_sep))
-    zsep = [separable(S(c)[ovals[0]], S(c)[ovals[-1]])[0] for c in ("start_Z", "r1_Z", "r2_Z")]
-    claim("conclusion (ii)", "The evolution of the coordination number is affected by the aspect ratio in loading and unloading.",
-          "**reproduced**" if all(zsep) else "**not separable from the seed scatter**",
-          "AR 1.25 against 1.67 beyond the scatter before shear, at r1, at r2: %s" % ", ".join("yes" if z else "no" for z in zsep))
-    for where, text, verdict, numbers, fabric in claims:
-        w("**%s.** *%s*  \nVerdict: %s.  \nNumbers: %s." % (where, text, verdict, numbers))
-        if fabric:
-            w("  \nFabric: %s." % fabric)
-        w("")
-    w(open(os.path.join(ROOT, "tools", "reproduction_notes.md")).read() if os.path.exists(
-        os.path.join(ROOT, "tools", "reproduction_notes.md")) else "")
-
-    # balanced
-    if a.balanced and os.path.exists(os.path.join(a.balanced, "points.csv")):
-        run([a.bin, "summarize", a.balanced])
-        b = pd.read_csv(os.path.join(a.balanced, "summary.csv"))
-        b = b[b.ok == 1].copy()
-        b["ar"] = b[AR_KEY].astype(float)
-        w("## What `balanced` changes\n")
-        w("`preset = \"balanced\"` (5e-7 strain per step, 2.5x fewer shear steps) on the same points "
-          "(`assets/sweeps/paper_balanced_subset.toml`; the preparation is the same bits), against `paper`:\n")
-        w("| point | " + " | ".join(["q/p r1", "q/p r2", "Z r1", "Z r2", "Z loss r1", "Z loss r2", "a_c r1", "loop area (%)"]) + " |")
-        w("|---|" + "---|" * 8)
-        cols = ["r1_qp", "r2_qp", "r1_Z", "r2_Z", "r1_Z_loss", "r2_Z_loss", "r1_a_c", "loop_area_cycle_1"]
-        diffs = {c: [] for c in cols}
-        for _, r in b.iterrows():
-            p = s[(s.ar == r.ar) & (s.seed == r.seed)]
-            if p.empty:
-                continue
-            p = p.iloc[0]
-            cells = []
-            for c in cols:
-                d = float(r[c]) - float(p[c])
-                diffs[c].append(abs(d))
-                scale = 100 if "loop" in c else 1
-                cells.append("%.4f → %.4f (%+.4f)" % (scale * float(p[c]), scale * float(r[c]), scale * d))
-            w("| %s seed %d | %s |" % (label(r.ar), r.seed, " | ".join(cells)))
-        w("")
-        sc = {c: (100.0 if "loop" in c else 1.0) for c in cols}
-        w("Largest change against the seed sd of `paper` (the largest sd over the shapes): " + "; ".join(
-            "%s %.4f (sd %.4f)" % (c, sc[c] * max(diffs[c]) if diffs[c] else float("nan"),
-                                   sc[c] * max(S(c)[x][1] for x in ovals)) for c in cols) + ".")
-        beyond = [(c, d) for c in cols for d in diffs[c] if d > max(S(c)[x][1] for x in ovals)]
-        w("Changes beyond that sd: %d of %d%s. The preparation is the same bits, so each difference is the strain "
-          "rate's alone.\n" % (len(beyond), sum(len(v) for v in diffs.values()),
-                               (" (" + ", ".join("%s %.4f" % (c, sc[c] * d) for c, d in beyond) + ")") if beyond else ""))
-        bw = b.wall_s.astype(float)
-        w("Wall time of a `balanced` point: %.0f .. %.0f s against %.0f .. %.0f s for `paper` (1 thread, two at a time).\n"
-          % (bw.min(), bw.max(), s[s.ar > 1].wall_s.min(), s[s.ar > 1].wall_s.max()))
-
-    # the frictionless void ratio
-    if a.void and os.path.exists(a.void):
-        v = pd.read_csv(a.void)
-        w("## The frictionless void ratio: why AR 1.43 packs densest here\n")
-        w("`bench/frictionless_void_ratio.sh`: the preparation without a target (friction 0 to 100 kPa), 2048 "
-          "grains each, the factors apart: the shape, the seed, the size distribution (the paper scenes' a in "
-          "0.75..3 mm, `wide`, or 1.5..2.5 mm, `narrow`) and the compression rate (the scenes' servo caps, "
-          "`paper`, or five times slower, `slow`); the last row has the paper's 8192 grains.\n")
-        w("| sizes, rate | " + " | ".join(label(x) for x in sorted(v.aspect_ratio.unique())) + " |")
-        w("|---|" + "---|" * len(v.aspect_ratio.unique()))
-        for (sz, rt), g in v.groupby(["sizes", "rate"]):
-            cells = []
-            for x in sorted(v.aspect_ratio.unique()):
-                e = g[g.aspect_ratio == x].e
-                cells.append(fmt(e.mean(), e.std(ddof=1) if len(e) > 1 else float("nan"), 4) + (" (%d)" % len(e) if len(e) else ""))
-            w("| %s, %s | %s |" % (sz, rt, " | ".join(cells)))
-        w("")
-        w("Mean ± sd over the seeds (their number in brackets). Z of the same packings:\n")
-        w("| sizes, rate | " + " | ".join(label(x) for x in sorted(v.aspect_ratio.unique())) + " |")
-        w("|---|" + "---|" * len(v.aspect_ratio.unique()))
-        for (sz, rt), g in v.groupby(["sizes", "rate"]):
-            w("| %s, %s | %s |" % (sz, rt, " | ".join(fmt(g[g.aspect_ratio == x].Z.mean(), g[g.aspect_ratio == x].Z.std(ddof=1), 3)
-                                                       for x in sorted(v.aspect_ratio.unique()))))
-        w("")
-        g = v[(v.sizes == "wide") & (v.rate == "paper")]
-        st = {x: (g[g.aspect_ratio == x].e.mean(), g[g.aspect_ratio == x].e.std(ddof=1), len(g[g.aspect_ratio == x]))
-              for x in sorted(g.aspect_ratio.unique()) if x > 1}
-        if len(st) == 3:
-            lo, hi = min(st, key=lambda x: st[x][0]), max(st, key=lambda x: st[x][0])
-            sep = lambda x, y: separable(st[x], st[y])[0]  # noqa: E731
-            others = [x for x in st if x != hi]
-            w("**§5, the paper's remark** *(the frictionless void ratio: AR 1.25 the highest, AR 1.67 the lowest)*.  \n"
-              "Verdict: AR 1.25 the highest: **%s**; AR 1.67 the lowest: **%s** (the lowest here is %s, %s).\n" % (
-                  "reproduced" if hi == 1.25 and all(sep(1.25, x) for x in others) else "not reproduced",
-                  "reproduced" if lo == 1.67 else "not reproduced", label(lo),
-                  "beyond the seed scatter" if sep(lo, 1.67 if lo != 1.67 else 1.43) else "within the seed scatter"))
-        notes = os.path.join(ROOT, "tools", "reproduction_void_notes.md")
-        if os.path.exists(notes):
-            w(open(notes).read())
-
-    # LAMMPS
-    if a.lammps and os.path.exists(os.path.join(a.lammps, "first_loading.csv")):
-        lm = pd.read_csv(os.path.join(a.lammps, "first_loading.csv"))
-        fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
-        names = {"ovallab": "ovallab", "lammps_x_1rank": "LAMMPS remap x, 1 rank", "lammps_x_2ranks": "LAMMPS remap x, 2 ranks",
-                 "lammps_v_1rank": "LAMMPS remap v, 1 rank"}
-        for code, g in lm.groupby("code", sort=False):
-            for ax, col in zip(axes, ("q_over_p", "Z", "void_ratio")):
-                ax.plot(100 * g.eps_1, g[col], label=names.get(code, code), lw=1.4, ls="--" if "2ranks" in code else "-")
-        for ax, t in zip(axes, ("q/p", "Z", "e")):
-            ax.set_xlabel("axial strain ε₁ (%)")
-            ax.set_title(t)
-            ax.grid(alpha=0.3)
-        axes[0].legend(fontsize=9)
-        fig.tight_layout()
-        path = os.path.join(figdir, "lammps_first_loading.png")
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        def maxdiff(code, col, against="lammps_x_1rank"):
-            ref = lm[lm.code == against]
-            o = lm[lm.code == code].sort_values("eps_1")
-            x = ref.eps_1[(ref.eps_1 >= o.eps_1.min()) & (ref.eps_1 <= o.eps_1.max())]
-            y = ref[col][x.index]
-            return float(np.max(np.abs(np.interp(x, o.eps_1, o[col]) - y))) if len(x) else float("nan")
-        w("## The LAMMPS check: one disk packing, the first loading in both codes\n")
-        w("`bash bench/lammps/first_loading.sh out/lammps`: 2048 disks (the disk scene on a 32 x 64 grid) prepared "
-          "frictionless at 100 kPa by ovallab and written as a LAMMPS data file (positions, diameters, masses, "
-          "velocities); both codes then load it: `gran/hooke/history` with kn = kt = 1e8 N/m, μ = 0.5, no dashpots, "
-          "dt = 1e-6 s, y shortened 2e-7 of its length per step (`fix deform ... trate`), x held at 100 kPa "
-          "(LAMMPS `press/berendsen`, ovallab's servo), no damping in either (ovallab's stage damping 0).\n")
-        w("![LAMMPS against ovallab](%s)\n" % os.path.relpath(path, a.out))
-        w("| run | max abs d(q/p) | max abs dZ | max abs de |")
-        w("|---|---|---|---|")
-        for code, against in (("lammps_x_2ranks", "lammps_x_1rank"), ("lammps_v_1rank", "lammps_x_1rank"),
-                              ("ovallab", "lammps_x_1rank"), ("ovallab", "lammps_v_1rank")):
-            if (lm.code == code).any() and (lm.code == against).any():
-                w("| %s against %s | %.4f | %.3f | %.5f |" % (names[code], names[against], maxdiff(code, "q_over_p", against),
-                                                             maxdiff(code, "Z", against), maxdiff(code, "void_ratio", against)))
-        w("")
-        notes = os.path.join(ROOT, "tools", "reproduction_lammps_notes.md")
-        if os.path.exists(notes):
-            w(open(notes).read())
-    with open(os.path.join(a.out, "reproduction.md"), "w") as f:
-        f.write("\n".join(md) + "\n")
-    print("wrote %s and %s/" % (os.path.join(a.out, "reproduction.md"), figdir))
+    if not a.check:
+        for page, text in build(draw=True).items():
+            path = os.path.join(ROOT, page)
+            old = open(path).read() if os.path.exists(path) else ""
+            if old != text:
+                open(path, "w").write(text)
+                print("wrote", page)
+        return 0
+    bad = 0
+    with tempfile.TemporaryDirectory() as scratch:
+        out = build(draw=True, docs=scratch)
+        for page, text in out.items():
+            path = os.path.join(ROOT, page)
+            old = open(path).read() if os.path.exists(path) else ""
+            if old != text:
+                bad += 1
+                sys.stdout.writelines(difflib.unified_diff(old.splitlines(True), text.splitlines(True), "%s (in the tree)" % page,
+                                                           "%s (from docs/data/)" % page, n=1))
+        figs = []
+        for dirpath, _, files in os.walk(scratch):
+            for f in sorted(files):
+                new = os.path.join(dirpath, f)
+                rel = os.path.relpath(new, scratch)
+                figs.append(rel)
+                committed = os.path.join(ROOT, "docs", rel)
+                if not os.path.exists(committed) or open(committed, "rb").read() != open(new, "rb").read():
+                    print("docs/%s differs from what docs/data/ draws (%s)" % (
+                        rel, "missing" if not os.path.exists(committed) else "%d bytes in the tree, %d drawn" % (
+                            os.path.getsize(committed), os.path.getsize(new))))
+                    bad += 1
+    for m in re.findall(r"\]\(reproduction/([^)]+)\)", out["docs/reproduction.md"]):
+        if not os.path.exists(os.path.join(ROOT, "docs", "reproduction", m)):
+            print("docs/reproduction.md names a figure that is not there: docs/reproduction/%s" % m)
+            bad += 1
+    if bad:
+        print("\n%d page(s) or figure(s) differ from what docs/data/ generates: run /usr/bin/python3 "
+              "tools/reproduction_report.py (and edit the generator or the data, not the generated text)" % bad)
+        return 1
+    print("the pages (%s) and the %d figures are what docs/data/ generates" % (", ".join(out), len(figs)))
+    return 0
 
 
 if __name__ == "__main__":
