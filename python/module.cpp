@@ -141,11 +141,9 @@ void set_state(Run& r, const py::kwargs& arrays) {
     const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(v);
     if (!a || a.ndim() != 1 || static_cast<std::size_t>(a.size()) != n)
       throw Error("set_state: '" + name + "' must be a 1-D array of " + std::to_string(n) + " numbers, one per grain");
-    std::vector<double> values(a.data(), a.data() + n);
-    for (std::size_t p = 0; p < n; ++p)
-      if (!std::isfinite(values[p]))
-        throw Error("set_state: '" + name + "'[" + std::to_string(p) + "] is not finite; give finite values");
-    edits.emplace_back(name, std::move(values));
+    // the values are checked by the engine's edit (finite, in range, no two grains on one
+    // point) before any is applied
+    edits.emplace_back(name, std::vector<double>(a.data(), a.data() + n));
   }
   if (edits.empty()) return;
   r.sim().edit_state([&](ParticleState& st) {

@@ -497,6 +497,28 @@ PairList Simulation::contacts() const {
   return p;
 }
 
+void Simulation::refuse_coincident(const ParticleState& before, const ParticleState& after) const {
+  // two grains on one point have no contact normal: the pair pass would read them as touching
+  // nothing. Only an edit that moves a grain can make that
+  const std::size_t n = after.size();
+  bool moved = false;
+  for (std::size_t p = 0; p < n && !moved; ++p) moved = after.sx[p] != before.sx[p] || after.sy[p] != before.sy[p];
+  if (!moved) return;
+  std::vector<std::size_t> order(n);
+  std::vector<std::pair<double, double>> at(n);
+  for (std::size_t p = 0; p < n; ++p) order[p] = p, at[p] = {wrap_unit(after.sx[p]), wrap_unit(after.sy[p])};
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return at[i] < at[j] || (at[i] == at[j] && i < j); });
+  for (std::size_t k = 1; k < n; ++k) {
+    const std::size_t i = order[k - 1], j = order[k];
+    if (at[i] != at[j]) continue;
+    std::ostringstream m;
+    m << "grains " << i << " and " << j << " would be at the same point (sx, sy) = (" << at[i].first << ", " << at[i].second
+      << "): two grains on one point have no contact between them; move one of them (sx, sy of grain " << j
+      << "); nothing was changed";
+    throw Error(m.str());
+  }
+}
+
 void Simulation::apply_edit(const ParticleState& before, const ParticleState& after) {
   const std::size_t n = model_.particles.size();
   if (after.size() != n || after.sy.size() != n || after.theta.size() != n || after.vx.size() != n ||
@@ -509,24 +531,42 @@ void Simulation::apply_edit(const ParticleState& before, const ParticleState& af
                   ": the net forces, torques and contact counts are the engine's, summed from its contacts; edit positions, "
                   "orientations or velocities");
     const double values[6] = {after.sx[p], after.sy[p], after.theta[p], after.vx[p], after.vy[p], after.omega[p]};
+    const double olds[6] = {before.sx[p], before.sy[p], before.theta[p], before.vx[p], before.vy[p], before.omega[p]};
     static constexpr const char* kNames[6] = {"sx", "sy", "theta", "vx", "vy", "omega"};
-    for (int k = 0; k < 6; ++k)
-      if (!std::isfinite(values[k]))
-        throw Error("grain " + std::to_string(p) + ": " + kNames[k] + " = " + std::to_string(values[k]) +
-                    " is not a finite number; nothing was changed");
+    // a finite value past these is no position or angle: its digits are lost when it is wrapped
+    // into the cell (fractional coordinates, 0 .. 1 the cell) or turned into cos and sin
+    static constexpr double kBound[3] = {1e3, 1e3, 1e6};
+    for (int k = 0; k < 6; ++k) {
+      std::ostringstream m;
+      m << kNames[k] << "[" << p << "] = " << values[k];
+      if (!std::isfinite(values[k])) throw Error(m.str() + " (grain " + std::to_string(p) + ") is not a finite number; nothing was changed");
+      if (k < 3 && values[k] != olds[k] && std::fabs(values[k]) > kBound[k]) {
+        m << " (grain " << p << ") is out of range: give |" << kNames[k] << "| <= " << kBound[k]
+          << (k < 2 ? " (a fractional cell coordinate: 0 .. 1 is the cell)" : " rad") << "; nothing was changed";
+        throw Error(m.str());
+      }
+    }
     // the blow-up watch, before the step that would trip it: no grain may move or turn more
     // than that in one step
     const double dx = after.vx[p] * model_.dt, dy = after.vy[p] * model_.dt;
-    const double turn = after.omega[p] * model_.dt * model_.particles.shape[p].a;
-    if (dx * dx + dy * dy > model_.runaway2[p] || turn * turn > model_.runaway2[p]) {
+    const double a = model_.particles.shape[p].a, turn = after.omega[p] * model_.dt * a;
+    const double max_speed = std::sqrt(model_.runaway2[p]) / model_.dt;
+    if (dx * dx + dy * dy > model_.runaway2[p]) {
       std::ostringstream m;
-      m << "grain " << p << ": velocity (" << after.vx[p] << ", " << after.vy[p] << ") m/s, spin " << after.omega[p]
-        << " rad/s would move it more than a tenth of its half-height in one step of " << model_.dt
-        << " s (the blow-up watch); give at most " << std::sqrt(model_.runaway2[p]) / model_.dt
-        << " m/s; nothing was changed";
+      m << "vx[" << p << "], vy[" << p << "] = (" << after.vx[p] << ", " << after.vy[p] << ") m/s would move grain " << p
+        << " more than a tenth of its half-height in one step of " << model_.dt
+        << " s (the blow-up watch); give a speed of at most " << max_speed << " m/s; nothing was changed";
+      throw Error(m.str());
+    }
+    if (turn * turn > model_.runaway2[p]) {
+      std::ostringstream m;
+      m << "omega[" << p << "] = " << after.omega[p] << " rad/s would turn grain " << p
+        << "'s ends more than a tenth of its half-height in one step of " << model_.dt
+        << " s (the blow-up watch); give |omega| at most " << max_speed / a << " rad/s; nothing was changed";
       throw Error(m.str());
     }
   }
+  refuse_coincident(before, after);
   const Data kept = data_;  // all or nothing
   const EnergyBudget e0 = energy();
   const double energy_before = e0.elastic_J + e0.kinetic_J;

@@ -125,7 +125,7 @@ def test_views_are_read_only_and_edits_are_explicit():
         run.set_state(vx=np.zeros(3))
     with pytest.raises(ovallab.Error, match="not an editable array"):
         run.set_state(fx=np.zeros(len(sx)))
-    with pytest.raises(ovallab.Error, match="not finite"):
+    with pytest.raises(ovallab.Error, match=r"omega\[0\] = nan \(grain 0\) is not a finite number"):
         run.set_state(omega=np.full(len(sx), np.nan))
 
 

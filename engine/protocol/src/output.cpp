@@ -228,8 +228,13 @@ RunLock::RunLock(const std::string& dir) {
     const ssize_t r = ::pread(fd_, pid, sizeof pid - 1, 0);
     ::close(fd_);
     fd_ = -1;
-    throw Error("another ovallab run" + (r > 0 ? " (pid " + std::string(pid, static_cast<std::size_t>(r)) + ")" : std::string()) +
-                " is writing to '" + dir + "'; wait for it to end, or choose another --out (nothing was written)");
+    const std::string holder(pid, r > 0 ? static_cast<std::size_t>(r) : 0);
+    // this process's own pid: another Run object of this program holds the directory
+    if (holder == std::to_string(::getpid()))
+      throw Error("another run of this process (pid " + holder + ") is writing to '" + dir +
+                  "'; save or write into another directory, or end that run first (nothing was written)");
+    throw Error("another ovallab run" + (r > 0 ? " (pid " + holder + ")" : std::string()) + " is writing to '" + dir +
+                "'; wait for it to end, or choose another --out (nothing was written)");
   }
   const std::string me = std::to_string(::getpid());
   if (::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, me.data(), me.size(), 0) < 0) {

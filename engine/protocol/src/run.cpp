@@ -173,6 +173,22 @@ void Run::add_row() {
 }
 
 void Run::step() {
+  // a step that raised left the engine and protocol part way through it (a trial, a stage
+  // check, a row): nothing stepped from there is the run the scene describes
+  if (!failed_.empty())
+    throw Error("this run stopped at step " + std::to_string(failed_step_) + " with an error and steps no further from "
+                "the state the error left: " + failed_ + "\n  continue from a saved state instead: resume its last "
+                "checkpoint (ovallab run --resume DIR, or ovallab.Run.resume(DIR)), or start a new Run");
+  try {
+    step_once();
+  } catch (const std::exception& e) {
+    failed_ = e.what();
+    failed_step_ = sim_->step_count();
+    throw;
+  }
+}
+
+void Run::step_once() {
   events_.clear();
   protocol_->step(events_);
   const std::int64_t step = sim_->step_count();
@@ -298,9 +314,19 @@ void Run::write_snapshot() {
 }
 
 void Run::save(const std::string& dir) const {
+  if (dir.empty())
+    throw Error("save: the directory name is empty; give the directory to save the run into, e.g. save(\"prepared\") "
+                "(nothing was written)");
   if (tiled_)
     throw Error("a tiled run cannot be saved to '" + dir + "': its " + std::to_string(sim_->particles().size()) +
                 " grains are copies, no scene builds them (save the run before tiling it)");
+  if (!dir_.empty() && fs::exists(dir) && fs::equivalent(dir, dir_)) {
+    // the run's own directory: it holds the lock and appends its series there, so a save is a
+    // checkpoint of this state beside that series (what --resume continues)
+    if (writer_) writer_->sync();
+    ovallab::write_checkpoint(dir_, checkpoint_now(), sim_->particles());
+    return;
+  }
   fs::create_directories(dir);
   const RunLock lock(dir);
   // a directory that holds a run: only an earlier save of this run is replaced

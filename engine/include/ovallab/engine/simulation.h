@@ -149,6 +149,7 @@ class Simulation {
  private:
   template <class ToOld> static void carry_history(const Simulation& from, Simulation& to, ToOld to_old);
   void apply_edit(const ParticleState& before, const ParticleState& after);
+  void refuse_coincident(const ParticleState& before, const ParticleState& after) const;
   void rebuild_if_needed();
   // contacts, forces and stress at the current positions (detail::PassMode)
   void evaluate_as(int mode);

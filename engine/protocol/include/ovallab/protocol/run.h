@@ -46,7 +46,8 @@ class Run {
 
   // One protocol step, then what the output schedule asks for at that step: a series row
   // every series_every steps and at every reversal, stage end and snapshot; snapshots; frames;
-  // checkpoints.
+  // checkpoints. A step that throws ends the run: every later step throws Error naming the
+  // first error and what to do (resume a checkpoint, or a new Run).
   void step();
   const std::vector<ProtocolEvent>& events() const { return events_; }  // of the last step
   bool done() const { return protocol_->done(); }
@@ -63,7 +64,8 @@ class Run {
   void write_snapshot();    // snapshots/<step>/ in the run directory, now
   // the whole run as a directory the CLI resumes: scene.toml, manifest.json, series.csv and
   // checkpoint.bin of the current state (the GUI's "save checkpoint"). Refuses a directory
-  // that holds another run (it replaces only an earlier save of this same run).
+  // that holds another run (it replaces only an earlier save of this same run) and an empty
+  // name; into the run's own directory it writes the checkpoint of this state there.
   void save(const std::string& dir) const;
 
   // called with each frame due (every frame_every steps); set by those that render
@@ -85,6 +87,7 @@ class Run {
  private:
   Run(const Scene& scene, const std::string& dir, bool fresh);
   Checkpoint checkpoint_now() const;
+  void step_once();
   void add_row();
   // the length and CRC32 of series.csv holding the header and the first `rows` rows
   std::pair<std::int64_t, std::uint32_t> series_prefix(std::size_t rows) const;
@@ -101,6 +104,8 @@ class Run {
   bool tiled_ = false;
   std::int64_t last_row_step_ = -1;
   std::int64_t first_step_ = 0;  // of this process, for the manifest
+  std::string failed_;           // the error a step threw (then no step follows)
+  std::int64_t failed_step_ = 0;
   RunRecord record_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
