@@ -57,8 +57,15 @@ std::vector<std::string> point_ids(const std::string& dir) {
   const CsvTable t = read_csv(dir + "/points.csv", "the points of a sweep (written by ovallab sweep)");
   const std::size_t c = t.col("id");
   std::vector<std::string> ids;
+  std::map<std::string, std::size_t> row_of;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     if (!is_point_id(t.text(r, c))) t.fail(r, c, "= '" + t.text(r, c) + "' is not a point id (p000, p001, ...)");
+    // a repeated row is a damaged file, not a second point: which of the two is the grid's is
+    // not known, so neither is summarized
+    if (const auto [at, fresh] = row_of.emplace(t.text(r, c), r); !fresh)
+      t.fail(r, c, "= '" + t.text(r, c) + "' is listed twice (also on line " + std::to_string(t.lines[at->second]) +
+                       "): each point has one row; delete the repeated row (ovallab sweep writes one per point); "
+                       "nothing was written");
     ids.push_back(t.text(r, c));
   }
   if (t.cut) throw Error(dir + "/points.csv:" + std::to_string(t.cut_line) + ": a partial row (a damaged file)");

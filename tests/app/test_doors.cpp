@@ -318,6 +318,22 @@ TEST(Doors, SummarizeOfAFreshSweepSaysWhy) {
   EXPECT_NE(slurp(d / "s/failures.csv").find("p001,not run yet"), std::string::npos);
 }
 
+// Issue 34, item 11: a points.csv row repeated (a file edited or damaged) was summarized twice:
+// summary.csv held p001 twice. Which row is the grid's is not known, so it is refused, naming the
+// two lines, and nothing is written
+TEST(Doors, SummarizeRefusesARepeatedPoint) {
+  const fs::path d = fresh("repeated_point");
+  ASSERT_EQ(ovallab("sweep " + sweep_file(d) + " --out " + q(d / "s") + " --run none").code, 0);
+  ASSERT_EQ(ovallab("sweep-point " + q(d / "s") + " p000").code, 0);
+  const std::string points = slurp(d / "s/points.csv");
+  const std::string last = points.substr(points.rfind('\n', points.size() - 2) + 1);
+  spit(d / "s/points.csv", points + last);
+  const Output o = ovallab("summarize " + q(d / "s"));
+  EXPECT_EQ(o.code, 1) << o.text;
+  EXPECT_NE(o.text.find("points.csv:4: column 'id' = 'p001' is listed twice (also on line 3)"), std::string::npos) << o.text;
+  EXPECT_FALSE(fs::exists(d / "s/summary.csv"));
+}
+
 // Item 12: info exited 0 for a cell one grain wide that run refuses; a scene name with a NUL or
 // a newline passed info, then run failed naming no file and left a scene.toml it could not
 // read; a directory as import_csv was "no grains in the packing"

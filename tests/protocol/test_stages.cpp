@@ -91,6 +91,21 @@ TEST(ConstantVolume, CsrAboveWhatThePackingHoldsIsStoppedWithTheCauseAndTheFix) 
   }
 }
 
+// Issue 34, item 13: Z_limit = 6 is met by the packing as prepared (Z about 4), at the stage's
+// first step; the message said "Lower csr below 0.00139", naming a key that was not at fault
+TEST(ConstantVolume, ALiquefactionCriterionMetAtTheStartNamesItsLimit) {
+  ovallab::Run run(tiny_with("type = \"constant_volume\"\ncsr = 0.1\nliquefaction = \"Z\"\nZ_limit = 6\n"));
+  try {
+    while (!run.done()) run.step();
+    FAIL() << "Z_limit = 6 ran";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("the liquefaction criterion Z < Z_limit = 6 is met at the stage start"), std::string::npos) << m;
+    EXPECT_NE(m.find("lower Z_limit below"), std::string::npos) << m;
+    EXPECT_EQ(m.find("csr"), std::string::npos) << m;
+  }
+}
+
 TEST(StressCycles, TurnsAtTheAskedStressRatioWithinTheServoTolerance) {
   const double csr = 0.25, tol = 0.005;
   // a target that moves faster than the servo follows (1 kPa per step): the turn must wait for
@@ -263,6 +278,29 @@ TEST(StageKeys, BadKeysOfTheNewKindsNameFileLineAndFix) {
   EXPECT_NE(g.find("out of range"), std::string::npos) << g;
   const std::string q = error_of("type = \"cyclic_shear\"\nq_over_p_limit = 0.5\n");
   EXPECT_NE(q.find("type = \"stress_cycles\" with csr = limit"), std::string::npos) << q;
+}
+
+// Issue 34, item 13: a constant_volume or stress_cycles stage with nothing before it ran on the
+// loose sample and failed saying "lower csr below 0" / "holds q/p up to about 0; lower csr";
+// the scene is refused as read, naming what the stage needs
+TEST(StageKeys, StagesThatNeedAPackingAreRefusedWithoutOne) {
+  for (const std::string kind : {"constant_volume", "stress_cycles"}) {
+    for (const std::string& text : {"[[stage]]\ntype = \"" + kind + "\"\n",
+                                    "[[stage]]\ntype = \"" + kind + "\"\n[[stage]]\ntype = \"compression\"\n"}) {
+      std::string m;
+      try {
+        parse_scene(text, "lone.toml");
+      } catch (const Error& e) {
+        m = e.what();
+      }
+      EXPECT_NE(m.find("lone.toml:1: [[stage]] 1 (" + kind + ") needs a prepared (compressed) packing before it"),
+                std::string::npos) << m;
+      EXPECT_NE(m.find("add a compression stage before it, or import a packing ([sample] import_csv)"), std::string::npos) << m;
+    }
+    // an imported packing is prepared
+    EXPECT_NO_THROW(parse_scene("[sample]\nimport_csv = \"p.csv\"\ncell_x_m = 0.2\ncell_y_m = 0.1\n[[stage]]\ntype = \"" + kind + "\"\n",
+                                "imported.toml"));
+  }
 }
 
 }  // namespace

@@ -67,6 +67,32 @@ TEST(SweepFile, ReadLikeASceneWithOneSchema) {
   for (const char* bad : {"p000/../p001", "../x", "p", "p01a", ""}) EXPECT_FALSE(is_point_id(bad)) << bad;
 }
 
+// Issue 34, items 11 and 13: "stage.02.cycles" and "stage.2.cycles" were both taken and every
+// point ran the second; an unquoted sample.rows was "key 'sample' must be a non-empty list"
+TEST(SweepFile, OneSpellingPerKeyAndDottedKeysQuoted) {
+  const fs::path d = test::scratch_dir("sweep_file", "spellings");
+  const std::string head = std::string("scene = \"") + OVALLAB_TESTDATA + "/tiny.toml\"\n[grid]\nseed = [1, 2]\n";
+  const auto read = [&](const std::string& text) {
+    std::ofstream(d / "s.toml") << text;
+    return error_of([&] { read_sweep_file((d / "s.toml").string()); });
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {head + "\"stage.02.cycles\" = [2]\n\"stage.2.cycles\" = [3]\n",
+       "s.toml:5: [grid] keys 'stage.02.cycles' (line 4) and 'stage.2.cycles' are one scene key (stage.2.cycles), spelt twice"},
+      {head + "\"stage.2.cycles\" = [3]\n\"stage.02.cycles\" = [2]\n",
+       "[grid] keys 'stage.02.cycles' (line 5) and 'stage.2.cycles' are one scene key"},
+      {head + "sample.rows = [12, 14]\n",
+       "s.toml:4: [grid] key 'sample.rows' is read as a table 'sample' (TOML splits an unquoted key at its dots): quote it, "
+       "\"sample.rows\" = [...]"},
+      {head + "stage.2.cycles = [1]\n", "[grid] key 'stage.2.cycles' is read as a table 'stage'"},
+  };
+  for (const auto& [text, want] : cases) {
+    const std::string m = read(text);
+    EXPECT_NE(m.find(want), std::string::npos) << text << "\nwant: " << want << "\ngot: " << m;
+  }
+  EXPECT_EQ(read(head + "\"stage.2.cycles\" = [2, 3]\n"), "");
+}
+
 TEST(SweepFile, DocTableIsTheSchema) {
   const std::string doc = slurp(OVALLAB_SWEEP_DOC);
   const auto begin = doc.find("<!-- sweep-table:begin");

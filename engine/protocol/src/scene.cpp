@@ -75,7 +75,24 @@ Stage read_stage(const toml::table& t, Scene& scene, const std::string& path, in
   const auto has = [&](const std::string& key) { return r.has(key); };
   const std::string why = std::visit([&](auto& k) { return k.validate(has, index); }, s.params);
   if (!why.empty()) fail_at(path, t, where + " (" + type + "): " + why);
+  // the sample is built loose, carrying no stress: a csr of p0 = 0 or stress servos pulling a
+  // gas together would fail later blaming csr
+  bool prepared = !scene.import_csv.empty();
+  for (const Stage& before : scene.stages) prepared = prepared || before.traits().preparation;
+  if (s.traits().needs_packing && !prepared)
+    fail_at(path, t, where + " (" + type + ") needs a prepared (compressed) packing before it, and the sample is built "
+                     "loose (no grain touches, no stress): add a compression stage before it, or import a packing "
+                     "([sample] import_csv)");
   return s;
+}
+
+// N of "stage.N.key" as an override reads it (0: none)
+std::size_t stage_number(const std::string& text) {
+  try {
+    return std::stoul(text);
+  } catch (const std::exception&) {
+    return 0;
+  }
 }
 
 // "table.key=value" or "stage.N.key=value" set in the parsed file, checked later as if written
@@ -93,11 +110,7 @@ void apply_override(toml::table& root, const std::string& o, const std::string& 
     std::string table;
     if (parts.size() == 3 && parts[0] == "stage") {
       auto* stages = root["stage"].as_array();
-      std::size_t n = 0;
-      try {
-        n = std::stoul(parts[1]);
-      } catch (const std::exception&) {
-      }
+      const std::size_t n = stage_number(parts[1]);
       if (!stages || n < 1 || n > stages->size())
         throw Error("override '" + o + "': " + path + " has " + std::to_string(stages ? stages->size() : 0) +
                     " stages; number them from 1");
@@ -275,6 +288,15 @@ std::vector<std::string> split_overrides(const std::string& text) {
 std::string key_of(const std::string& key_value) { return key_value.substr(0, key_value.find('=')); }
 
 }  // namespace
+
+std::string override_key(const std::string& key) {
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+  if (parts.size() != 3 || parts[0] != "stage") return key;
+  const std::size_t n = stage_number(parts[1]);
+  return n == 0 ? key : "stage." + std::to_string(n) + "." + parts[2];
+}
 
 void record_override(Scene& scene, const std::string& key_value) {
   std::vector<std::string> all = split_overrides(scene.overridden);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <variant>
 
@@ -168,8 +169,26 @@ SweepSpec read_sweep_file(const std::string& path) {
   // every value is checked as an override of the base scene before anything is written
   load_scene(s.base);
   std::size_t points = 1;
+  std::map<std::string, std::pair<std::string, const toml::node*>> spelt;  // one key -> its first spelling
   for (const auto& [k, v] : *grid) {
     const std::string key(k.str());
+    if (const toml::table* t = v.as_table()) {
+      // sample.rows = [..] unquoted is TOML's dotted key: a table [grid.sample] holding rows
+      std::string dotted = key;
+      const toml::node* leaf = &v;
+      for (const toml::table* at = t; at && !at->empty(); at = leaf->as_table()) {
+        dotted += "." + std::string(at->begin()->first.str());
+        leaf = &at->begin()->second;
+      }
+      throw Error(detail::where(path, *leaf) + "[grid] key '" + dotted + "' is read as a table '" + key +
+                  "' (TOML splits an unquoted key at its dots): quote it, \"" + dotted + "\" = [...]");
+    }
+    const auto [first, fresh] = spelt.try_emplace(override_key(key), key, &v);
+    if (!fresh)
+      throw Error(detail::where(path, v) + "[grid] keys '" + first->second.first + "' (line " +
+                  std::to_string(first->second.second->source().begin.line) + ") and '" + key +
+                  "' are one scene key (" + first->first + "), spelt twice: the point would run the last one's values; "
+                  "keep one of them");
     const toml::array* a = v.as_array();
     if (!a || a->empty())
       throw Error(detail::where(path, v) + "[grid] key '" + key + "' must be a non-empty list of values, e.g. [1, 2]");

@@ -122,19 +122,24 @@ void ConstantVolumeStage::apply(StageRun& run, State&) const {
 namespace {
 // in the first loading, before q reached csr p0: the stress asked is beyond the packing's
 // undrained strength (a monotonic flow, not cyclic liquefaction)
-[[noreturn]] void beyond_strength(const StageRun& run, double csr, double peak, double max_strain, const std::string& what) {
+[[noreturn]] void beyond_strength(const StageRun& run, double csr, double peak, double max_strain, const std::string& what,
+                                  const std::string& or_else = ", or raise max_axial_strain") {
   const double p0 = run.common.p0_Pa;
   std::ostringstream m;
   m << "constant_volume: q never reached csr p0 = " << csr * p0 / 1e3 << " kPa in the first loading (" << what
     << "): the packing holds q/p0 up to " << peak << " here (p0 = " << p0 / 1e3 << " kPa, p now "
     << mean_stress_p(run.sim.stress().sigma) / 1e3 << " kPa, |eps_1| allowed " << max_strain
-    << "). Lower csr below " << peak << ", or raise max_axial_strain";
+    << "). Lower csr below " << peak << or_else;
   throw Error(m.str());
 }
 }  // namespace
 
 void ConstantVolumeStage::liquefy(StageRun& run, State& s, const std::string& why) const {
-  if (csr > 0 && run.common.cycle == 0 && run.common.phase == 0) beyond_strength(run, csr, s.peak_q_over_p0, max_axial_strain, why);
+  // met in the first loading: the criterion's limit is as much at fault as csr
+  if (csr > 0 && run.common.cycle == 0 && run.common.phase == 0)
+    beyond_strength(run, csr, s.peak_q_over_p0, max_axial_strain, why,
+                    liquefaction == "Z" ? ", or lower Z_limit (the liquefaction criterion Z < Z_limit)"
+                                        : liquefaction == "r_u" ? ", or raise r_u_limit (the liquefaction criterion)" : "");
   s.liquefied = 1;
   s.N_L = run.common.cycle + 0.5 * run.common.phase + 0.5;
   char buf[96];
@@ -157,6 +162,14 @@ void ConstantVolumeStage::check(StageRun& run, State& s) const {
   }
   if (!s.liquefied && liquefaction == "Z") {
     const double Z = 2.0 * static_cast<double>(sim.stress().n_contacts) / static_cast<double>(sim.particles().size());
+    if (Z < Z_limit && sim.step_count() - run.common.start_step <= 1) {
+      // met at the stage's first step: by the packing as prepared, not by any cycle
+      std::ostringstream m;
+      m << "constant_volume: the liquefaction criterion Z < Z_limit = " << Z_limit << " is met at the stage start (Z = " << Z
+        << ", before any shearing): lower Z_limit below " << Z << ", or choose another criterion (liquefaction = "
+        << "\"r_u\" or \"strain\")";
+      throw Error(m.str());
+    }
     if (Z < Z_limit) {
       liquefy(run, s, "Z = " + std::to_string(Z));
       if (run.ended()) return;

@@ -79,6 +79,9 @@ int first_test_stage(const Scene& scene);
 // `table.key` (`material.kn_N_m`, `time.dt_fraction`) or `stage.N.key` (N from 1), values
 // in TOML (`1e-6`, `"dashpot"`, `[15e3, 100e3]`); a bad override is named like a bad key.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+// The key of an override in one spelling: "stage.02.cycles" and "stage.2.cycles" set one key,
+// both "stage.2.cycles"; a key that is no stage key is itself.
+std::string override_key(const std::string& key);
 // Parses scene text (the path is used in messages only).
 Scene parse_scene(const std::string& text, const std::string& path,
                   const std::vector<std::string>& overrides = {});

@@ -55,6 +55,9 @@ struct StageTraits {
   // holds the volume: the mean stress it loses is the equivalent pore pressure du = p0 - p
   // (series du_Pa, r_u = du / p0)
   bool undrained = false;
+  // starts from a packing that carries stress (a constant volume's csr p0, the stress servos'
+  // cycles about the stress held): a stage before it prepares one, or the sample is imported
+  bool needs_packing = false;
 };
 
 // The protocol's own state, checkpointed: where it is, and what every stage counts from.

@@ -18,7 +18,7 @@ namespace ovallab {
 struct ConstantVolumeStage : StageKindDefaults {
   static constexpr const char* kType = "constant_volume";
   static constexpr const char* kDefaultName = "undrained cyclic shear";
-  static constexpr StageTraits kTraits{.cyclic = true, .preparation = false, .paper_figures = false, .undrained = true};
+  static constexpr StageTraits kTraits{.cyclic = true, .preparation = false, .paper_figures = false, .undrained = true, .needs_packing = true};
 
   double friction = 0.5;
   double strain_increment = 2e-7;  // axial (y) strain per step; x strained by its negative

@@ -18,7 +18,7 @@ namespace ovallab {
 struct StressCyclesStage : StageKindDefaults {
   static constexpr const char* kType = "stress_cycles";
   static constexpr const char* kDefaultName = "stress-controlled cycles";
-  static constexpr StageTraits kTraits{.cyclic = true, .preparation = false, .paper_figures = false};
+  static constexpr StageTraits kTraits{.cyclic = true, .preparation = false, .paper_figures = false, .needs_packing = true};
 
   double friction = 0.5;
   double lateral_stress_Pa = 1e5;   // sxx held by the servo
