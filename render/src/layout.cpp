@@ -183,8 +183,10 @@ void draw_live_plots(Canvas& canvas, const Frame& frame, const LayoutBoxes& b, f
       i = j;
     }
     if (!frame.series.empty()) {
+      const auto n = static_cast<std::int64_t>(frame.series.size());
+      const auto now = frame.now_index >= 0 && frame.now_index < n ? frame.now_index : n - 1;
       spec.has_marker = true;
-      spec.marker = series_point(kinds[k], frame.series.back());
+      spec.marker = series_point(kinds[k], frame.series[static_cast<std::size_t>(now)]);
     }
     spec.legend = k == 0;  // one legend: the cycles have the same colours in all four plots
     draw_plot(canvas, b.plot_panels[k], spec);

@@ -120,6 +120,7 @@ void write_manifest(const std::string& run_dir, const Scene& scene, const Simula
   nlohmann::json changes = nlohmann::json::array();
   for (const auto& c : record.changes) changes.push_back({{"step", c.step}, {"key", c.key}, {"from", c.from}, {"to", c.to}});
   j["changes"] = changes;
+  if (!record.forked_from.empty()) j["forked_from"] = record.forked_from;
   if (record.ended) {
     j["finished"] = record.finished;
     j["ended"] = iso_time(std::chrono::system_clock::now());
@@ -146,6 +147,7 @@ RunRecord read_run_record(const std::string& run_dir, std::int64_t* step) {
       for (const auto& c : j.at("changes"))
         r.changes.push_back({c.at("step").get<std::int64_t>(), c.at("key").get<std::string>(), c.at("from").get<std::string>(),
                              c.at("to").get<std::string>()});
+    r.forked_from = j.value("forked_from", std::string());
     r.ended = j.contains("finished");
     r.finished = j.value("finished", false);
     r.steps = j.value("steps_this_process", std::int64_t{0});

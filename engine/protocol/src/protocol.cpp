@@ -228,10 +228,10 @@ void Protocol::end_stage(std::vector<ProtocolEvent>& events) {
   begin_stage(events);
 }
 
-void Protocol::resume(const ProtocolState& s, RestartPoints restart) {
+void Protocol::resume(const ProtocolState& s, RestartPoints restart, const StepLabels* labels) {
   state_ = s;
   restart_ = std::move(restart);
-  labels_ = current_labels();
+  labels_ = labels ? *labels : current_labels();
   if (!stage() || !state_.started) return;
   // the stage's settings again; apply() starts nothing, so the events stay empty
   std::vector<ProtocolEvent> none;

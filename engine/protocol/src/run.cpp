@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -131,6 +132,7 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, const ResumeOptions& op
   // the record of the run: its id, and what was changed on resume
   run->record_.id = record.id.empty() ? new_run_id() : record.id;
   run->record_.changes = record.changes;
+  run->record_.forked_from = record.forked_from;
   for (const auto& ch : changes)  // (overridden is the label of these changes, not one of its own)
     if (ch.key != "overridden") run->record_.changes.push_back({c.engine.step, ch.key, ch.from, ch.to});
   if (options.write) {
@@ -310,8 +312,28 @@ void Run::save(const std::string& dir) const {
       throw Error("'" + dir + "' already holds another run" + (there.ended && there.finished ? " (a finished one)" : "") +
                   "; save into a new directory (nothing was overwritten)");
   }
-  write_file_atomic(dir + "/scene.toml", scene_file_text(*scene_, record_.changes));
+  write_files(dir, record_);
+}
+
+void Run::fork(const std::string& dir, const std::string& origin) const {
+  if (tiled_)
+    throw Error("a tiled run cannot be forked into '" + dir + "': its " + std::to_string(sim_->particles().size()) +
+                " grains are copies, no scene builds them");
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !(fs::is_directory(dir, ec) && fs::is_empty(dir, ec)))
+    throw Error("'" + dir + "' exists and is not empty: a branch goes into a new (or empty) directory; choose another "
+                "(nothing was written)");
+  fs::create_directories(dir);
+  const RunLock lock(dir);
   RunRecord record = record_;
+  record.id = new_run_id();  // a run of its own: a save of the parent never replaces it
+  record.forked_from = origin;
+  write_files(dir, record);
+}
+
+void Run::write_files(const std::string& dir, const RunRecord& base) const {
+  write_file_atomic(dir + "/scene.toml", scene_file_text(*scene_, base.changes));
+  RunRecord record = base;
   record.ended = record.finished = done();  // a finished run saved is a finished run directory
   write_manifest(dir, *scene_, *sim_, record);
   std::string csv = series_header() + "\n";
@@ -321,6 +343,63 @@ void Run::save(const std::string& dir) const {
   c.series_bytes = static_cast<std::int64_t>(csv.size());
   c.series_crc32 = crc32_update(0, csv);
   ovallab::write_checkpoint(dir, c, sim_->particles());
+}
+
+std::size_t Run::Moment::bytes() const {
+  const auto b = [](const auto& v) { return v.size() * sizeof(v[0]); };
+  const Data& d = engine;
+  std::size_t n = b(d.grains) + b(d.theta) + b(d.disp_x) + b(d.disp_y) + b(d.pair_force);
+  PairList::for_each_index_array(d.pairs, [&](const auto& v) { n += b(v); });
+  PairList::for_each_result_array(d.pairs, [&](const auto& v) { n += b(v); });
+  return n + b(d.pairs.history) + b(d.pairs.touching) + b(d.pairs.sliding) + b(d.pairs.arcs) + sizeof(Moment);
+}
+
+namespace {
+// two restart points are one when they hold the same states (compared by step, time and rows)
+bool same_state(const std::optional<Data>& a, const std::optional<Data>& b) {
+  if (a.has_value() != b.has_value()) return false;
+  if (!a) return true;
+  return a->step == b->step && a->time == b->time && a->grains.size() == b->grains.size() &&
+         std::memcmp(a->grains.data(), b->grains.data(), a->grains.size() * sizeof(GrainRow)) == 0;
+}
+}  // namespace
+
+Run::Moment Run::moment(const Moment* previous) const {
+  Moment m;
+  m.engine = sim_->save();
+  m.scene = *scene_;
+  m.protocol = protocol_->state();
+  m.labels = protocol_->step_labels();
+  const RestartPoints& r = protocol_->restart_points();
+  if (previous && previous->restart && same_state(previous->restart->before_contact, r.before_contact) &&
+      same_state(previous->restart->before_network, r.before_network))
+    m.restart = previous->restart;
+  else
+    m.restart = std::make_shared<const RestartPoints>(r);
+  m.series_rows = series_.size();
+  m.last_row_step = last_row_step_;
+  m.dt_s = sim_->dt();
+  m.friction = sim_->material().friction;
+  m.damping = sim_->material().damping;
+  m.damping_coefficient = sim_->material().damping_coefficient;
+  return m;
+}
+
+void Run::go_to(const Moment& m, const std::vector<SeriesRow>& series) {
+  if (!dir_.empty()) throw Error("a run that writes into '" + dir_ + "' cannot go back: its files would disagree");
+  if (series.size() < m.series_rows) throw Error("internal: a moment of " + std::to_string(m.series_rows) + " rows given " +
+                                                 std::to_string(series.size()));
+  // the scene in place: the protocol holds a reference to it
+  *scene_ = m.scene;
+  // the model as the moment had it, then the state, then the protocol's own settings on top
+  sim_->set_time_step(m.dt_s, true);
+  sim_->set_friction(m.friction);
+  sim_->set_damping(m.damping, m.damping_coefficient);
+  sim_->restore(m.engine);
+  protocol_->resume(m.protocol, *m.restart, &m.labels);
+  series_.assign(series.begin(), series.begin() + static_cast<std::ptrdiff_t>(m.series_rows));
+  last_row_step_ = m.last_row_step;
+  events_.clear();
 }
 
 }  // namespace ovallab

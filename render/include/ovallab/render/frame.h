@@ -87,6 +87,8 @@ struct Frame {
   std::vector<ParticleView> particles;
   std::vector<ContactView> contacts;
   std::vector<SeriesPoint> series;  // the run so far, oldest first
+  // the point of `series` marked "now" (a cursor moved back through a run); -1: the last
+  std::int64_t now_index = -1;
   // the plots of the stage under way, as its kind asks for them (empty: the paper's four of
   // `series`)
   std::vector<ChartPanel> panels;

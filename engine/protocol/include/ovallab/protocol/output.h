@@ -44,6 +44,7 @@ struct RecordedChange {
 struct RunRecord {
   std::string id;                       // the run's identity (a save replaces only its own run)
   std::vector<RecordedChange> changes;  // keys changed on resume, in order
+  std::string forked_from;              // the run and step a fork was made from ("" for none)
   bool ended = false;                   // the run ended in this process: the fields below are set
   std::int64_t steps = 0;               // steps taken by this process
   double wall_s = 0;                    // its wall time

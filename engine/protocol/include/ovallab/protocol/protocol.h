@@ -52,8 +52,10 @@ class Protocol {
   const StageTraits& traits() const;
 
   const ProtocolState& state() const { return state_; }
-  // restores a checkpointed state and re-applies its stage's friction and boundary control
-  void resume(const ProtocolState& s, RestartPoints restart = {});
+  // restores a checkpointed state and re-applies its stage's friction and boundary control;
+  // `labels`: those of the step that led to the state (a moment kept in memory), else the
+  // state's own
+  void resume(const ProtocolState& s, RestartPoints restart = {}, const StepLabels* labels = nullptr);
   const RestartPoints& restart_points() const { return restart_; }
   // the step a preparation trial restarted from at the last Restart event (rows up to it stay)
   std::int64_t restart_step() const { return restart_step_; }

@@ -65,6 +65,33 @@ class Run {
   // checkpoint.bin of the current state (the GUI's "save checkpoint"). Refuses a directory
   // that holds another run (it replaces only an earlier save of this same run).
   void save(const std::string& dir) const;
+  // The same files as a new run of its own (the GUI's "branch here"): a fresh run id, and
+  // `origin` (e.g. "quick at step 1200") in its manifest's forked_from. Refuses a directory
+  // that exists and is not empty, so nothing already there is touched.
+  void fork(const std::string& dir, const std::string& origin) const;
+
+  // Everything that evolves in a run held in memory (the GUI's history): restoring a Moment
+  // continues with the same bits as the run it was taken from. The series is the caller's to
+  // keep (only its length is here): a Moment of a long run costs its engine state alone.
+  struct Moment {
+    Data engine;
+    Scene scene;                                  // with the live edits made so far
+    ProtocolState protocol;
+    StepLabels labels;                            // of the step that led to it
+    std::shared_ptr<const RestartPoints> restart; // shared between moments while unchanged
+    std::size_t series_rows = 0;
+    std::int64_t last_row_step = -1;
+    // what the protocol and the live edits set in the model
+    double dt_s = 0, friction = 0, damping_coefficient = 0;
+    DampingMode damping = DampingMode::Local;
+    std::int64_t step() const { return engine.step; }
+    std::size_t bytes() const;  // of the engine state (the restart points not counted)
+  };
+  // `previous`: a moment whose restart points are shared when they are the same
+  Moment moment(const Moment* previous = nullptr) const;
+  // back (or forward) to a moment of this run; `series` holds at least its rows, of which the
+  // first series_rows are kept. A run that writes into a directory cannot go back (Error).
+  void go_to(const Moment& m, const std::vector<SeriesRow>& series);
 
   // called with each frame due (every frame_every steps); set by those that render
   std::function<void(const Run&)> on_frame;
@@ -85,6 +112,8 @@ class Run {
  private:
   Run(const Scene& scene, const std::string& dir, bool fresh);
   Checkpoint checkpoint_now() const;
+  // scene.toml, manifest.json (of `record`), series.csv and checkpoint.bin into dir
+  void write_files(const std::string& dir, const RunRecord& record) const;
   void add_row();
   // the length and CRC32 of series.csv holding the header and the first `rows` rows
   std::pair<std::int64_t, std::uint32_t> series_prefix(std::size_t rows) const;
