@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs what ovallab needs from Debian 12's packages (run as root, or through sudo).
 #   bash tools/install-deps.sh          what the lab builds and runs with (the quick start)
-#   bash tools/install-deps.sh --test   also what the tests use (GoogleTest, Xvfb, pytest,
-#                                       pandas, matplotlib, meshio, Snakemake)
+#   bash tools/install-deps.sh --test   also what the tests use (GoogleTest, Xvfb, xdotool and
+#                                       ffmpeg for the window's end-to-end tests, pytest, pandas,
+#                                       matplotlib, meshio, Snakemake)
 set -euo pipefail
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
@@ -11,7 +12,7 @@ pkgs=(build-essential cmake pkg-config libeigen3-dev
       libtomlplusplus-dev libcli11-dev nlohmann-json3-dev zlib1g-dev libhwy-dev
       python3-dev pybind11-dev python3-numpy)
 if [ "${1:-}" = "--test" ]; then
-  pkgs+=(libgtest-dev xvfb xauth python3-pytest python3-pandas python3-matplotlib python3-meshio snakemake)
+  pkgs+=(libgtest-dev xvfb xauth xdotool ffmpeg python3-pytest python3-pandas python3-matplotlib python3-meshio snakemake)
 elif [ -n "${1:-}" ]; then
   echo "install-deps.sh: unknown option '$1' (give nothing, or --test)" >&2
   exit 2

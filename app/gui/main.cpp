@@ -1,9 +1,10 @@
-// ovallab-gui [SCENE] [--screenshot PATH --after-steps N --quit]
+// ovallab-gui [SCENE] [--open RUN | --replay RUN] [--screenshot PATH --after-steps N --quit] ...
 //
 // The window: GLFW + Dear ImGui around the renderer. The engine runs in gui::Worker's thread;
 // this thread takes its latest snapshot each frame, draws it without holding a lock, and sends
 // edits as commands. The window redraws when a new snapshot arrives (<= 30/s) or on input, so
-// on a small machine it leaves the cores to the engine.
+// on a small machine it leaves the cores to the engine. Every option is checked and every run
+// it names is opened before the window, so a refusal exits non-zero with the cause.
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <backends/imgui_impl_glfw.h>
@@ -11,21 +12,28 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include <unistd.h>
+
+#include "options.h"
+#include "ovallab/protocol/output.h"
 #include "ovallab/render/glfw_hook.h"
 #include "ovallab/render/renderer.h"
 #include "panels.h"
+#include "recorder.h"
+#include "replay.h"
 #include "view.h"
+#include "window_io.h"
 #include "worker.h"
 
 namespace fs = std::filesystem;
@@ -33,31 +41,6 @@ using Clock = std::chrono::steady_clock;
 using namespace ovallab;
 
 namespace {
-
-struct Args {
-  std::string scene, screenshot, open_dir, tile;
-  long long after_steps = -1;
-  bool quit = false;
-  int width = 1600, height = 900;
-  double refresh_hz = 10;  // window redraws while the engine runs and the user is idle
-  // the largest share of the wall time the idle redraws may take (software GL draws with every
-  // core, so it is taken from the engine); a GPU's frames are cheap, so 1 there costs nothing
-  double window_share = 0.04;
-};
-
-// a whole number or a real, all of the argument, or false ("--refresh 5x" is no 5)
-bool parse_number(const char* v, double& out) {
-  if (!v || !*v) return false;
-  char* end = nullptr;
-  out = std::strtod(v, &end);
-  return end && *end == '\0' && std::isfinite(out);
-}
-
-int usage(const char* why) {
-  std::fprintf(stderr, "ovallab-gui: %s\nusage: ovallab-gui [SCENE.toml] [--open RUN_DIR] [--tile K|KXxKY]"
-                       " [--screenshot PATH --after-steps N --quit] [--size WxH] [--refresh HZ] [--window-share S]\n", why);
-  return 2;
-}
 
 // the scenes directory: installed beside the binary (PREFIX/share/ovallab), beside the sources
 // (build tree), else relative to the working directory
@@ -80,71 +63,122 @@ std::vector<fs::path> list_scenes() {
 
 Clock::time_point g_last_input = Clock::now();
 void note_input() { g_last_input = Clock::now(); }
+// keys pressed since the last frame: ImGui 1.86 drops a press and release within one frame
+std::vector<std::pair<int, int>> g_keys;
+// Ctrl-C or a kill in the terminal closes the window as its close button does (a movie is finished)
+std::atomic<bool> g_close_requested{false};
 
-void save_screenshot(render::Renderer& r, GLFWwindow* w, const std::string& path, gui::UiState& ui) {
-  int fw, fh;
-  glfwGetFramebufferSize(w, &fw, &fh);
-  if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path());
-  gui::write_window_png(r, fw, fh, path);
-  ui.note("screenshot " + path);
+// the worker for the options' run, made before any window: a refusal names its option
+std::unique_ptr<gui::Worker> start_worker(const gui::Options& a) {
+  const auto fail = [](const std::string& what, const std::string& value, const std::exception& e) {
+    std::fprintf(stderr, "ovallab-gui: %s '%s': %s\n", what.c_str(), value.c_str(), e.what());
+    return nullptr;
+  };
+  gui::Start s;
+  if (!a.replay_dir.empty()) {
+    try {
+      s = gui::Start::replay_of(a.replay_dir);
+    } catch (const std::exception& e) {
+      return fail("--replay", a.replay_dir, e);
+    }
+  } else {
+    if (!a.scene.empty()) try {
+        s = gui::Start::scene(a.scene);
+      } catch (const std::exception& e) {
+        return fail("scene", a.scene, e);
+      }
+    if (!a.open_dir.empty()) try {
+        s.open(a.open_dir);
+      } catch (const std::exception& e) {
+        return fail("--open", a.open_dir, e);
+      }
+    if (!a.tile.empty()) try {
+        s.tile(a.tile);
+      } catch (const std::exception& e) {
+        return fail("--tile", a.tile, e);
+      }
+  }
+  gui::WorkerSettings w;
+  w.play = !a.automated() && !a.paused && a.after_steps < 0 && a.replay_dir.empty();
+  w.history_mb = static_cast<double>(a.history_mb);
+  w.history_every = a.history_every;
+  try {
+    return std::make_unique<gui::Worker>(std::move(s), w);
+  } catch (const std::exception& e) {
+    return fail(a.replay_dir.empty() ? "scene" : "--replay", a.replay_dir.empty() ? a.scene : a.replay_dir, e);
+  }
 }
 
-void save_figure(render::Renderer& r, const render::Frame& f, const std::string& path, gui::UiState& ui) {
-  if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path());
-  gui::Offscreen target;  // the figure at report size, independent of the window
-  const int w = 1600, h = 1200;
-  target.bind(w, h);
-  // the stage kind's own plots, or the paper's four
-  if (!f.panels.empty()) r.draw_chart(f.panels, 2, w, h);
-  else r.draw_figure({render::RunSeries{f.title, f.series}}, render::FigureKind::AllFour, w, h);
-  render::write_png(path, w, h, r.read_pixels(w, h));
-  gui::Offscreen::bind_window();
-  ui.note("figure " + path);
+// what a path option may not name: a file that exists (a movie), the replayed run's directory
+int check_output_paths(const gui::Options& a) {
+  for (const auto& [option, path] : {std::pair<const char*, std::string>{"--screenshot", a.screenshot}, {"--record", a.record}}) {
+    if (path.empty()) continue;
+    if (!a.replay_dir.empty()) {
+      const std::string dir = fs::weakly_canonical(fs::absolute(a.replay_dir)).string();
+      const std::string p = fs::weakly_canonical(fs::absolute(path)).string();
+      if (p.rfind(dir + "/", 0) == 0) {
+        std::fprintf(stderr, "ovallab-gui: %s '%s' lies inside the replayed run %s, which is never written: give a path elsewhere\n",
+                     option, path.c_str(), a.replay_dir.c_str());
+        return 2;
+      }
+    }
+  }
+  if (!a.record.empty()) {
+    std::error_code ec;
+    if (fs::exists(fs::symlink_status(a.record, ec)) || fs::exists(fs::symlink_status(a.record + ".part", ec))) {
+      std::fprintf(stderr, "ovallab-gui: --record '%s' exists: a recording goes into a new file (nothing was overwritten)\n",
+                   a.record.c_str());
+      return 2;
+    }
+    if (!gui::on_path("ffmpeg")) {
+      std::fprintf(stderr, "ovallab-gui: --record needs ffmpeg on the PATH (apt-get install ffmpeg)\n");
+      return 2;
+    }
+  }
+  return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  Args a;
-  for (int k = 1; k < argc; ++k) {
-    const std::string s = argv[k];
-    auto next = [&]() -> const char* { return k + 1 < argc ? argv[++k] : nullptr; };
-    if (s == "--screenshot") { const char* v = next(); if (!v) return usage("--screenshot needs a path"); a.screenshot = v; }
-    else if (s == "--after-steps") {
-      double n = 0;
-      if (!parse_number(next(), n) || n < 0 || n != std::floor(n) || n > 1e15) return usage("--after-steps needs a whole number of steps N >= 0");
-      a.after_steps = static_cast<long long>(n);
-    }
-    else if (s == "--quit") a.quit = true;
-    else if (s == "--open") { const char* v = next(); if (!v) return usage("--open needs a run directory"); a.open_dir = v; }
-    else if (s == "--tile") { const char* v = next(); if (!v) return usage("--tile needs K or KXxKY"); a.tile = v; }
-    else if (s == "--refresh") {
-      if (!parse_number(next(), a.refresh_hz) || !(a.refresh_hz > 0) || a.refresh_hz > 1000) return usage("--refresh HZ: redraws per second, 0 < HZ <= 1000 (e.g. 0.1 for one in 10 s)");
-    }
-    else if (s == "--window-share") {
-      if (!parse_number(next(), a.window_share) || !(a.window_share > 0) || a.window_share > 1) return usage("--window-share S: the share of the wall time idle redraws may take, 0 < S <= 1");
-    }
-    else if (s == "--size") { const char* v = next(); if (!v || std::sscanf(v, "%dx%d", &a.width, &a.height) != 2) return usage("--size WxH"); }
-    else if (s == "-h" || s == "--help") return usage("the ovallab lab window");
-    else if (!s.empty() && s[0] == '-') return usage(("unknown option " + s).c_str());
-    else a.scene = s;
+  set_invocation(argc, argv);  // a branch's manifest names the window's command line
+  gui::Options a;
+  if (const int rc = gui::parse_options(argc, argv, a); rc >= 0) return rc;
+  if (const int rc = check_output_paths(a); rc != 0) return rc;
+  const bool automated = a.automated();
+  std::signal(SIGPIPE, SIG_IGN);  // a dead ffmpeg is an error of the recording, not the end of the window
+  std::signal(SIGINT, [](int) { g_close_requested = true; });
+  std::signal(SIGTERM, [](int) { g_close_requested = true; });
+
+  std::unique_ptr<gui::Worker> worker;
+  if (!a.scene.empty() || !a.open_dir.empty() || !a.replay_dir.empty()) {
+    worker = start_worker(a);
+    if (!worker) return 1;
   }
-  const bool automated = !a.screenshot.empty() || a.quit;
-  if (automated && a.scene.empty()) return usage("--screenshot/--quit need a scene");
 
   glfwSetErrorCallback([](int code, const char* what) { std::fprintf(stderr, "glfw error %d: %s\n", code, what); });
   if (!glfwInit()) { std::fprintf(stderr, "ovallab-gui: cannot initialise GLFW (no display?)\n"); return 1; }
   render::request_glfw_core_profile();
   glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_TRUE);  // high-DPI: logical size follows the monitor
-  GLFWwindow* window = glfwCreateWindow(a.width, a.height, "ovallab", nullptr, nullptr);
+  GLFWwindow* window = glfwCreateWindow(static_cast<int>(a.width), static_cast<int>(a.height), "ovallab", nullptr, nullptr);
   if (!window) { std::fprintf(stderr, "ovallab-gui: cannot open an OpenGL 3.3 core window\n"); glfwTerminate(); return 1; }
   glfwMakeContextCurrent(window);
+  if (const std::string why = gui::check_window_size(window); !why.empty()) {
+    std::fprintf(stderr, "ovallab-gui: --size %lldx%lld: %s\n", static_cast<long long>(a.width), static_cast<long long>(a.height),
+                 why.c_str());
+    glfwDestroyWindow(window);
+    glfwTerminate();
+    return 2;
+  }
   glfwSwapInterval(automated ? 0 : 1);
   // input callbacks first: ImGui's backend chains them, and they tell us when to redraw
   glfwSetCursorPosCallback(window, [](GLFWwindow*, double, double) { note_input(); });
   glfwSetMouseButtonCallback(window, [](GLFWwindow*, int, int, int) { note_input(); });
   glfwSetScrollCallback(window, [](GLFWwindow*, double, double) { note_input(); });
-  glfwSetKeyCallback(window, [](GLFWwindow*, int, int, int, int) { note_input(); });
+  glfwSetKeyCallback(window, [](GLFWwindow*, int key, int, int action, int mods) {
+    note_input();
+    if (action == GLFW_PRESS) g_keys.emplace_back(key, mods);
+  });
   glfwSetCharCallback(window, [](GLFWwindow*, unsigned) { note_input(); });
   glfwSetFramebufferSizeCallback(window, [](GLFWwindow*, int, int) { note_input(); });
 
@@ -165,198 +199,19 @@ int main(int argc, char** argv) {
   ImGui_ImplOpenGL3_Init("#version 330 core");
 
   int rc = 0;
-  {
+  try {
     render::Renderer renderer(render::glfw_loader());
-    gui::UiState ui;
-    ui.settings.layout = render::Layout::ScenePlots;
-    gui::SceneViewPanel view;
-    std::unique_ptr<gui::Worker> worker;
-    std::string load_error;
-    auto open_scene = [&](const std::string& path) {
-      try {
-        worker.reset();  // joins the previous run first
-        worker = std::make_unique<gui::Worker>(path, /*play=*/!automated);
-        ui = gui::UiState{};
-        ui.settings.layout = render::Layout::ScenePlots;
-        ui.refresh_hz = float(a.refresh_hz);
-        view.reset_zoom();
-        // a run directory to go on from, then copies of it (a large sample from a prepared one)
-        if (!a.open_dir.empty()) worker->send({gui::Command::Kind::OpenCheckpoint, 0, 0, a.open_dir});
-        if (!a.tile.empty()) worker->send({gui::Command::Kind::Tile, 0, 0, a.tile});
-        if (automated && a.after_steps > 0) worker->send({gui::Command::Kind::Step, 0, a.after_steps, {}});
-        load_error.clear();
-      } catch (const std::exception& e) {
-        load_error = e.what();
-        std::fprintf(stderr, "ovallab-gui: %s\n", e.what());
-      }
-    };
-    if (!a.scene.empty()) open_scene(a.scene);
-    if (automated && !worker) rc = 1;
-    const std::vector<fs::path> scenes = list_scenes();
-
-    std::uint64_t drawn_serial = 0;
-    int frames_after_target = 0;   // automation: frames drawn showing the requested step
-    long long frames = 0;
-    const auto t_start = Clock::now();
-    auto fps_t0 = t_start;
-    long long fps_frames0 = 0;
-    double fps = 0;
-    auto last_frame = t_start;
-    // OVALLAB_GUI_PROFILE=1: wait for the GL after each part, and report where the frame time goes
-    const bool profile = std::getenv("OVALLAB_GUI_PROFILE") != nullptr;
-    double ui_ms_total = 0, swap_ms_total = 0;
-    std::string window_title;
-    // the wall time of a whole redraw (scene, panels, swap), smoothed: with software GL a frame
-    // of 1e5 grains takes both cores for a few hundred ms, so the idle redraw rate is also held
-    // to window_share (--window-share) of the wall time, and the engine keeps the rest of the machine
-    const double window_share = a.window_share;
-    double frame_s = 0;
-    while (rc == 0 && !glfwWindowShouldClose(window)) {
-      const bool active = Clock::now() - g_last_input < std::chrono::milliseconds(400);
-      // A new snapshot is drawn at most refresh_hz times a second unless the user is busy with the
-      // window (then up to 60): on a software GL every frame costs the engine a share of the cores.
-      const auto since = Clock::now() - last_frame;
-      const bool busy = active || ui.settings_changed;
-      const auto min_gap = std::chrono::duration<double>(
-          busy ? 1.0 / 60 : std::max(1.0 / std::max(0.1f, ui.refresh_hz), frame_s / window_share));
-      const bool settling = automated && frames_after_target > 0;  // frames around the final snapshot
-      if (since < min_gap && !(settling && since >= std::chrono::milliseconds(16))) {
-        glfwWaitEventsTimeout(0.01);  // wake on input, or soon for the next snapshot
-        continue;
-      }
-      // taken only when it may be drawn: the worker builds the next snapshot after this one is taken
-      std::shared_ptr<const gui::Snapshot> snap = worker ? worker->latest() : nullptr;
-      const bool fresh = snap && snap->serial != drawn_serial;
-      // the title says which run this is: the scene's name and what was changed from its file
-      if (snap && snap->panel.scene_name != window_title) {
-        window_title = snap->panel.scene_name;
-        glfwSetWindowTitle(window, ("ovallab: " + window_title).c_str());
-      }
-      const bool due = fresh || busy || settling;
-      if (!due) {
-        glfwWaitEventsTimeout(0.01);
-        continue;
-      }
-      last_frame = Clock::now();
-      glfwPollEvents();
-
-      ImGui_ImplOpenGL3_NewFrame();
-      ImGui_ImplGlfw_NewFrame();
-      ImGui::NewFrame();
-      const ImVec2 disp = io.DisplaySize;
-      const float left_w = std::min(430.0f * ui_scale, disp.x * 0.4f);
-      const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse;
-      if (!worker) {
-        ImGui::SetNextWindowPos(ImVec2(0, 0));
-        ImGui::SetNextWindowSize(disp);
-        ImGui::Begin("ovallab: choose a scene", nullptr, fixed);
-        ImGui::Text("scenes in %s:", (assets_dir() / "scenes").string().c_str());
-        for (const auto& s : scenes)
-          if (ImGui::Button(s.filename().string().c_str())) open_scene(s.string());
-        if (scenes.empty()) ImGui::Text("none found; start as ovallab-gui SCENE.toml");
-        if (!load_error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%s", load_error.c_str());
-        ImGui::End();
-      } else {
-        gui::collect_messages(ui, *snap);
-        const float numbers_h = std::min(470.0f * ui_scale, disp.y * 0.5f);
-        ImGui::SetNextWindowPos(ImVec2(0, 0));
-        ImGui::SetNextWindowSize(ImVec2(left_w, disp.y - numbers_h));
-        ImGui::Begin("Controls", nullptr, fixed);
-        gui::draw_controls(ui, *worker, *snap);
-        if (const auto& g = view.picked()) {
-          if (ImGui::CollapsingHeader("Picked grain", ImGuiTreeNodeFlags_DefaultOpen)) gui::draw_grain(*g);
-        }
-        ImGui::End();
-        ImGui::SetNextWindowPos(ImVec2(0, disp.y - numbers_h));
-        ImGui::SetNextWindowSize(ImVec2(left_w, numbers_h));
-        ImGui::Begin("State", nullptr, fixed);
-        gui::draw_numbers(*snap, fps);
-        ImGui::End();
-        ImGui::SetNextWindowPos(ImVec2(left_w, 0));
-        ImGui::SetNextWindowSize(ImVec2(disp.x - left_w, disp.y));
-        ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
-        ImGui::Begin("Scene", nullptr,
-                     fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBackground);
-        view.show(renderer, *snap->frame, snap->serial, ui.settings, ui.settings_changed, io.DisplayFramebufferScale.x);
-        if (const auto& g = view.hovered()) {
-          ImGui::BeginTooltip();
-          gui::draw_grain(*g);
-          ImGui::EndTooltip();
-        }
-        ImGui::End();
-        ImGui::PopStyleVar();
-        ui.settings_changed = false;
-        drawn_serial = snap->serial;
-      }
-      ImGui::Render();
-      int fw, fh;
-      glfwGetFramebufferSize(window, &fw, &fh);
-      gui::clear_window(0.1f, 0.1f, 0.1f);
-      if (worker) view.blit_to_window(fh);
-      const auto t_ui = Clock::now();
-      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      if (profile) {
-        renderer.finish();
-        ui_ms_total += std::chrono::duration<double, std::milli>(Clock::now() - t_ui).count();
-      }
-
-      // requests that need the finished picture, before the swap
-      try {
-        const std::string out = ui.out_dir;
-        const long long step = snap ? snap->panel.row.step : 0;
-        if (ui.want_screenshot) save_screenshot(renderer, window, out + "/screenshot_" + std::to_string(step) + ".png", ui);
-        if (ui.want_figure && snap) save_figure(renderer, *snap->frame, out + "/figure_" + std::to_string(step) + ".png", ui);
-      } catch (const std::exception& e) {
-        ui.note(std::string("failed: ") + e.what());
-      }
-      ui.want_screenshot = ui.want_figure = false;
-      if (automated && snap) {
-        const auto& p = snap->panel;
-        const bool reached = (p.row.step >= a.after_steps || p.done || !p.error.empty()) && !p.running;
-        frames_after_target = reached ? frames_after_target + 1 : 0;
-        // a few frames, so ImGui's windows have settled around the final snapshot
-        if (frames_after_target >= 3) {
-          if (!a.screenshot.empty()) {
-            try {
-              save_screenshot(renderer, window, a.screenshot, ui);
-            } catch (const std::exception& e) {
-              std::fprintf(stderr, "ovallab-gui: %s\n", e.what());
-              rc = 1;
-            }
-          }
-          if (!p.error.empty()) { std::fprintf(stderr, "ovallab-gui: engine stopped: %s\n", p.error.c_str()); rc = 1; }
-          if (a.quit) glfwSetWindowShouldClose(window, GLFW_TRUE);
-        }
-      }
-      const auto t_swap = Clock::now();
-      glfwSwapBuffers(window);
-      const double took = std::chrono::duration<double>(Clock::now() - last_frame).count();
-      frame_s = frames == 0 ? took : 0.7 * frame_s + 0.3 * took;
-      if (profile) swap_ms_total += std::chrono::duration<double, std::milli>(Clock::now() - t_swap).count();
-      ++frames;
-      const auto now = Clock::now();
-      const double dt = std::chrono::duration<double>(now - fps_t0).count();
-      if (dt >= 1.0) {
-        fps = double(frames - fps_frames0) / dt;
-        fps_t0 = now;
-        fps_frames0 = frames;
-      }
-    }
-    // closing while running: the worker applies what is queued, stops and joins
-    if (worker) {
-      worker->stop();
-      const auto s = worker->latest();
-      const double sec = std::chrono::duration<double>(Clock::now() - t_start).count();
-      std::printf("ovallab-gui: %lld steps of %lld grains, engine %.3g particle-steps/s (mean while running); "
-                  "window %.1f frames/s (%lld frames in %.1f s)\n",
-                  static_cast<long long>(s->panel.steps_done), static_cast<long long>(s->panel.n_particles),
-                  s->panel.mean_particle_steps_per_s, frames / sec, frames, sec);
-      if (profile && frames > 0)
-        std::printf("ovallab-gui: scene redraws %lld, %.1f ms each; imgui %.1f ms, swap %.1f ms per frame\n",
-                    view.draws(), view.mean_draw_ms(), ui_ms_total / frames, swap_ms_total / frames);
-    }
-    worker.reset();
-  }  // renderer and framebuffers go while the context is current
+    gui::WindowLoop loop(window, renderer, a, ui_scale);
+    loop.assets = assets_dir();
+    loop.scenes = list_scenes();
+    if (worker) loop.adopt(std::move(worker));
+    if (!a.record.empty()) loop.start_recording(a.record);
+    rc = loop.run(g_keys, g_last_input, g_close_requested);
+  } catch (const std::exception& e) {
+    // e.g. a framebuffer the GL cannot make at this size: named, never an abort
+    std::fprintf(stderr, "ovallab-gui: %s\n", e.what());
+    rc = 1;
+  }
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();

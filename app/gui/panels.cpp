@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "ovallab/protocol/shear_measures.h"
 
@@ -11,15 +12,6 @@ namespace ovallab::gui {
 
 namespace {
 using K = Command::Kind;
-
-Command cmd(K kind, double value = 0, std::int64_t count = 0, std::string path = {}) {
-  Command c;
-  c.kind = kind;
-  c.value = value;
-  c.count = count;
-  c.path = std::move(path);
-  return c;
-}
 
 void row(const char* label, const char* fmt, double v) {
   ImGui::TextUnformatted(label);
@@ -29,6 +21,9 @@ void row(const char* label, const char* fmt, double v) {
 }  // namespace
 
 void UiState::note(std::string m) {
+  // the terminal gets every message too: refusals and saves are read there (and by the tests)
+  std::printf("ovallab-gui: %s\n", m.c_str());
+  std::fflush(stdout);
   log.push_back(std::move(m));
   while (log.size() > 200) log.pop_front();
 }
@@ -51,6 +46,7 @@ void draw_controls(UiState& ui, Worker& worker, const Snapshot& snap) {
     } else if (ImGui::Button(" Play ")) {
       worker.send(cmd(K::Play));
     }
+    note_rect(ui, "play");
     ImGui::SameLine();
     if (ImGui::Button("Step")) worker.send(cmd(K::Step, 0, ui.step_n));
     ImGui::SameLine();
@@ -167,6 +163,23 @@ void draw_controls(UiState& ui, Worker& worker, const Snapshot& snap) {
     ImGui::SetNextItemWidth(140);
     if (ImGui::InputFloat("dt (s)", &ui.dt, 0, 0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue))
       worker.send(cmd(K::SetTimeStep, ui.dt));
+  }
+  // --- history
+  if (ImGui::CollapsingHeader("History")) {
+    const TimelineNumbers& t = snap.timeline;
+    ImGui::SetNextItemWidth(140);
+    bool set = ImGui::InputInt("budget (MB)", &ui.history_mb, 64, 256, ImGuiInputTextFlags_EnterReturnsTrue);
+    ImGui::SetNextItemWidth(140);
+    set |= ImGui::InputInt("keyframe every (steps)", &ui.history_every, 100, 1000, ImGuiInputTextFlags_EnterReturnsTrue);
+    ui.history_mb = std::clamp(ui.history_mb, 0, 1 << 20);
+    ui.history_every = std::max(1, ui.history_every);
+    if (set) worker.send(cmd(K::SetHistory, ui.history_mb, ui.history_every));
+    const double per = t.keyframes.empty() ? 0 : double(t.history_bytes) / double(t.keyframes.size());
+    ImGui::TextDisabled("%zu exact states, %.1f MB (%.0f bytes a grain each)", t.keyframes.size(), t.history_bytes / 1048576.0,
+                        p.n_particles > 0 ? per / double(p.n_particles) : 0.0);
+    ImGui::SetNextItemWidth(140);
+    ImGui::InputInt("record a frame every (steps)", &ui.record_every, 100, 1000);
+    ui.record_every = std::max(1, ui.record_every);
   }
   // --- output
   if (ImGui::CollapsingHeader("Output", ImGuiTreeNodeFlags_DefaultOpen)) {

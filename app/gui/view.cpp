@@ -120,8 +120,10 @@ constexpr double max_zoom = 32;
 }  // namespace
 
 void SceneViewPanel::show(render::Renderer& renderer, const render::Frame& frame, std::uint64_t frame_serial,
-                          const render::RenderSettings& settings, bool settings_changed, float fb_scale) {
-  const ImVec2 avail = ImGui::GetContentRegionAvail();
+                          const render::RenderSettings& settings, bool settings_changed, float fb_scale,
+                          float reserve_bottom) {
+  ImVec2 avail = ImGui::GetContentRegionAvail();
+  avail.y -= reserve_bottom;  // the timeline's strip below the picture
   const ImVec2 pos = ImGui::GetCursorScreenPos();
   blit_.valid = false;
   if (avail.x < 8 || avail.y < 8) return;
@@ -191,8 +193,16 @@ void SceneViewPanel::show(render::Renderer& renderer, const render::Frame& frame
     if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) reset_zoom();
     hovered_ = grain_at(frame, uv[0] * drawn_w_, uv[1] * drawn_h_);
     if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && ImGui::GetMouseDragDelta(ImGuiMouseButton_Left).x == 0 &&
-        ImGui::GetMouseDragDelta(ImGuiMouseButton_Left).y == 0)
+        ImGui::GetMouseDragDelta(ImGuiMouseButton_Left).y == 0) {
       picked_ = hovered_;
+      ++picks_;
+      const double px = uv[0] * drawn_w_, py = uv[1] * drawn_h_;
+      picked_at_ = {(px - boxes_.view.origin_x) / boxes_.view.scale_px_per_m, (boxes_.view.origin_y - py) / boxes_.view.scale_px_per_m};
+    }
+  }
+  {
+    const ImVec2 a = to_screen(0, 0), b = to_screen(frame.cell[0] + frame.cell[2], frame.cell[1] + frame.cell[3]);
+    cell_on_screen_ = {std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x), std::max(a.y, b.y)};
   }
   // follow the picked grain into the new frame (same id), so its numbers stay live
   if (picked_ && picked_->id < static_cast<int>(frame.particles.size())) {

@@ -5,6 +5,7 @@
 // picture reaches the window by a framebuffer blit under ImGui's (transparent) scene window.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -49,13 +50,19 @@ class SceneViewPanel {
   // draws the frame when it or the settings changed, then shows it in the current ImGui window
   // filling the remaining content region; handles zoom (wheel), pan (drag) and hover
   void show(render::Renderer& renderer, const render::Frame& frame, std::uint64_t frame_serial,
-            const render::RenderSettings& settings, bool settings_changed, float framebuffer_scale);
+            const render::RenderSettings& settings, bool settings_changed, float framebuffer_scale,
+            float reserve_bottom = 0);
   // copies the visible part of the picture into the window's framebuffer (before ImGui draws)
   void blit_to_window(int fb_height) const;
   void reset_zoom() { zoom_ = 1.0; centre_u_ = centre_v_ = 0.5; }
   double zoom() const { return zoom_; }
   const std::optional<GrainInfo>& picked() const { return picked_; }
   const std::optional<GrainInfo>& hovered() const { return hovered_; }
+  // counts the clicks that picked a grain (or none), and the world point of the last (m)
+  int picks() const { return picks_; }
+  std::array<double, 2> picked_at() const { return picked_at_; }
+  // the cell's corners on the screen, in ImGui's coordinates (x0, y0, x1, y1): tests click there
+  std::array<float, 4> cell_on_screen() const { return cell_on_screen_; }
   double draw_ms() const { return draw_ms_; }  // the last redraw of the picture
   double mean_draw_ms() const { return draws_ ? draw_ms_total_ / draws_ : 0; }
   long long draws() const { return draws_; }
@@ -70,6 +77,9 @@ class SceneViewPanel {
   double zoom_ = 1.0;                    // displayed magnification of the whole picture
   double centre_u_ = 0.5, centre_v_ = 0.5;  // picture point at the view centre (0..1, top-down)
   std::optional<GrainInfo> hovered_, picked_;
+  int picks_ = 0;
+  std::array<double, 2> picked_at_{0, 0};
+  std::array<float, 4> cell_on_screen_{0, 0, 0, 0};
   struct Blit {
     bool valid = false;
     int sx0 = 0, sy0 = 0, sx1 = 0, sy1 = 0;  // source in the picture (GL rows, bottom-up)

@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "ovallab/protocol/protocol.h"
+#include "ovallab/protocol/run.h"
 #include "ovallab/render/frame.h"
 
 namespace ovallab::gui {
@@ -40,6 +40,13 @@ struct Command {
     SetGrainCount,
     SetStiffness,
     SetTimeStep,        // value = dt (s); accepted only below the critical step
+    // the timeline (worker_timeline.cpp): count = the step; value 1 = the exact state there
+    // (re-stepped from the keyframe before it), 0 = the nearest keyframe or snapshot at once
+    // (while the cursor is dragged)
+    Seek,
+    Fork,               // path = a new run directory from the state under the cursor
+    SetHistory,         // value = budget (MB), count = steps between keyframes
+    RecordEvery,        // count = steps between recorded frames, 0 = not recording
   };
   Kind kind = Kind::Pause;
   double value = 0;
@@ -79,12 +86,61 @@ struct PanelNumbers {
   std::string error;                // the engine's last error (it pauses on one)
 };
 
+// Where the state shown lies on the timeline, and what the history holds.
+struct TimelineNumbers {
+  bool replay = false;              // a run directory looked through read-only
+  std::string replay_dir;
+  std::int64_t first = 0, last = 0; // the timeline's ends (steps)
+  std::int64_t cursor = 0;          // the step shown
+  bool at_head = true;              // live: the newest state (Play goes on from here)
+  bool exact = true;                // the engine's state (replay: else a snapshot's files)
+  long long snapshot = -1;          // replay: the snapshot drawn
+  std::vector<std::int64_t> keyframes;     // the history's exact states
+  std::vector<long long> snapshots;        // replay: the run's snapshots
+  std::int64_t checkpoint_step = -1;       // replay: the run's checkpoint (-1: none)
+  std::size_t history_bytes = 0;
+  double history_budget_mb = 0;
+  std::int64_t history_every = 0;
+  std::int64_t seeking_to = -1;     // re-stepping toward this step
+  double last_seek_ms = 0;          // the last exact seek: its time and steps re-stepped
+  std::int64_t last_seek_steps = 0;
+  std::string exact_note;           // replay: why the exact state is not offered here ("" when it is)
+  std::int64_t record_every = 0;    // steps between recorded frames, 0 = not recording
+};
+
 struct Snapshot {
   std::uint64_t serial = 0;         // increases with every publish
   std::shared_ptr<const render::Frame> frame;
   PanelNumbers panel;
+  TimelineNumbers timeline;
+  // a frame due to the movie being recorded (every RecordEvery steps): the worker steps on
+  // only once the window has taken it, so no frame of the fixed step is lost
+  bool record_frame = false;
   std::vector<std::string> messages;  // the last messages (events, refusals, errors)
   std::uint64_t message_count = 0;    // messages ever posted
+};
+
+class Replay;
+
+// What a worker starts from, made (or refused, with the cause) before any window opens.
+struct Start {
+  std::string scene_path;     // what Reload reads again
+  Scene loaded;               // what Restart goes back to
+  std::unique_ptr<Run> run;
+  std::string origin;         // named in a branch's manifest: the scene file or run directory
+  std::shared_ptr<Replay> replay;
+  static Start scene(const std::string& path);      // load_scene; throws ovallab::Error
+  // go on from a run directory in memory (with no scene before it, its own scene is the one
+  // Restart goes back to); throws ovallab::Error
+  void open(const std::string& dir);
+  void tile(const std::string& counts);             // Run::tile; throws ovallab::Error
+  static Start replay_of(const std::string& dir);   // read-only; throws ovallab::Error
+};
+
+struct WorkerSettings {
+  bool play = false;
+  double history_mb = 1024;          // the history's budget (0: none)
+  std::int64_t history_every = 1000; // steps between its keyframes
 };
 
 class Worker {
@@ -94,6 +150,7 @@ class Worker {
   // Loads the scene and builds the engine (throws ovallab::Error); the thread starts paused
   // unless `play`.
   explicit Worker(const std::string& scene_path, bool play = false);
+  Worker(Start start, const WorkerSettings& settings);
   ~Worker();  // stops and joins
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
@@ -105,6 +162,9 @@ class Worker {
   // applies the queued commands, publishes once more and joins; idempotent
   void stop();
 
+  // a frame for the movie is published and not taken yet (the window draws it at once)
+  bool record_frame_waiting() const { return record_pending_.load(std::memory_order_relaxed); }
+
   // engine steps taken since construction or the last restart, including ones not yet published
   std::int64_t steps_done() const { return steps_done_.load(std::memory_order_relaxed); }
 
@@ -113,10 +173,24 @@ class Worker {
 
   void loop();
   void apply(const Command& c);
-  void publish();
+  void publish(bool record_frame = false);
   void post(std::string message);
   void restart_engine(const Scene& scene);
+  void new_run();  // a run replaced (restart, open, tile): its history starts again
   void set_stage_key(const std::string& key, double value);
+  // one step of the run under way: posts its events, keeps its keyframes
+  void step_live();
+  // the timeline (worker_timeline.cpp)
+  void seek(std::int64_t step, bool exact);
+  void step_toward_seek();       // one step of a seek under way
+  void branch_here();            // the run goes on from the cursor: the states after it go
+  void fork(const std::string& dir);
+  bool refuse_in_replay(const char* what);  // posts the refusal of an edit in a replay
+  void make_exact_run(std::int64_t target); // replay: an engine at or before target
+  void fill_timeline(TimelineNumbers& t) const;
+  void finish_seek();
+  // replay: why the exact state at `step` is not offered ("" when it is)
+  std::string exact_note(std::int64_t step) const;
 
   std::unique_ptr<Engine> engine_;
   std::thread thread_;
@@ -135,6 +209,7 @@ class Worker {
   // window that redraws twice a second costs the engine two frame builds a second, not 30
   // (at 1e5 grains a build, with its roses, takes tens of ms of the engine's thread)
   mutable std::atomic<bool> taken_{true};
+  mutable std::atomic<bool> record_pending_{false};
 
   std::atomic<std::int64_t> steps_done_{0};
 };

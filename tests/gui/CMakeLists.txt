@@ -7,7 +7,7 @@ set(GUI_TEST_DEFS OVALLAB_QUICK_SCENE="${PROJECT_SOURCE_DIR}/assets/scenes/quick
                   OVALLAB_SPLIT_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/data/split.toml"
                   OVALLAB_BIN="$<TARGET_FILE:ovallab>")
 
-add_executable(gui_tests worker_test.cpp screenshot_test.cpp)
+add_executable(gui_tests worker_test.cpp history_test.cpp options_test.cpp screenshot_test.cpp e2e_test.cpp)
 target_link_libraries(gui_tests PRIVATE ovallab_gui_worker PkgConfig::STB GTest::gtest_main ovallab_options)
 target_compile_definitions(gui_tests PRIVATE ${GUI_TEST_DEFS} OVALLAB_GUI_EXE="$<TARGET_FILE:ovallab-gui>")
 add_dependencies(gui_tests ovallab-gui ovallab)
@@ -45,3 +45,8 @@ endif()
 # engine throughput without a window, the baseline for ovallab-gui's particle-steps/s (not a test)
 add_executable(gui_worker_bench worker_bench.cpp)
 target_link_libraries(gui_worker_bench PRIVATE ovallab_gui_worker ovallab_options)
+
+# the history's memory per kept state, its cost to the engine and the latency of going back
+# (docs/gui.md; not a test)
+add_executable(gui_history_bench history_bench.cpp)
+target_link_libraries(gui_history_bench PRIVATE ovallab_gui_worker ovallab_options)

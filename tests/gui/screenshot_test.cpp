@@ -8,9 +8,10 @@
 #include <filesystem>
 #include <set>
 #include <string>
-#include <sys/wait.h>
 #include <utility>
+#include <vector>
 #include "../common/scratch.h"
+#include "process.h"
 
 namespace {
 
@@ -50,9 +51,10 @@ TEST(GuiScreenshot, QuickSceneShowsGrainsPlotsAndPanel) {
   // under OVALLAB_ASAN: the GLX driver's allocations live in a module it unloads before exit,
   // so LeakSanitizer reports them in an "<unknown module>" that no suppression can name; the
   // window's process is not checked for leaks (the engine's are, in every other test)
-  const std::string cmd = std::string("ASAN_OPTIONS=detect_leaks=0 xvfb-run -a -s \"-screen 0 1600x900x24\" ") + OVALLAB_GUI_EXE + " " +
-                          OVALLAB_QUICK_SCENE + " --screenshot " + out + " --after-steps 2000 --quit";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const std::vector<std::string> argv{"xvfb-run", "-a", "-s", "-screen 0 1600x900x24", OVALLAB_GUI_EXE, OVALLAB_QUICK_SCENE,
+                                      "--screenshot", out, "--after-steps", "2000", "--quit"};
+  const auto r = ovallab::test::run_program(argv, out + ".log", 180, {"ASAN_OPTIONS=detect_leaks=0"});
+  ASSERT_EQ(r.code, 0) << r.text;
   Image im;
   int channels = 0;
   im.px = stbi_load(out.c_str(), &im.w, &im.h, &channels, 3);
@@ -80,25 +82,4 @@ TEST(GuiScreenshot, QuickSceneShowsGrainsPlotsAndPanel) {
   EXPECT_GT(plots.distinct, 10);
   EXPECT_GT(plots.non_white, 0.01);
   EXPECT_LT(plots.non_white, 0.5);
-}
-
-// a malformed number on the command line is refused with what to give, before any window
-// (--after-steps abc ran as 0 and --refresh 5x as 5 before)
-TEST(GuiOptions, MalformedNumbersAreRefusedWithTheFix) {
-  const std::pair<const char*, const char*> bad[] = {
-      {"--after-steps abc", "--after-steps needs a whole number"}, {"--after-steps 1.5", "--after-steps needs a whole number"},
-      {"--refresh 5x", "--refresh HZ"},                            {"--refresh 0", "--refresh HZ"},
-      {"--window-share 0", "--window-share S"},                    {"--window-share 2", "--window-share S"},
-      {"--window-share nan", "--window-share S"}};
-  for (const auto& [args, why] : bad) {
-    const std::string cmd = std::string(OVALLAB_GUI_EXE) + " " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    ASSERT_NE(p, nullptr);
-    std::string text;
-    char buf[512];
-    while (fgets(buf, sizeof buf, p)) text += buf;
-    const int rc = pclose(p);
-    EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 2) << args << ": " << text;
-    EXPECT_NE(text.find(why), std::string::npos) << args << ": " << text;
-  }
 }

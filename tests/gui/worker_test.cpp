@@ -16,6 +16,8 @@
 
 #include "worker.h"
 #include "../common/scratch.h"
+#include "process.h"
+#include "worker_waits.h"
 
 using namespace ovallab::gui;
 using namespace std::chrono_literals;
@@ -29,21 +31,8 @@ constexpr auto slow = 10;  // TSan runs the engine about ten times slower
 constexpr auto slow = 1;
 #endif
 
-Command cmd(Command::Kind k, double value = 0, std::int64_t count = 0, std::string path = {}) {
-  return Command{k, value, count, std::move(path)};
-}
-
-// polls the published snapshots until pred holds; the latest snapshot either way
-std::shared_ptr<const Snapshot> wait_for(const Worker& w, const std::function<bool(const Snapshot&)>& pred,
-                                         std::chrono::milliseconds timeout = 20s) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  auto s = w.latest();
-  while (!pred(*s) && std::chrono::steady_clock::now() < end) {
-    std::this_thread::sleep_for(2ms);
-    s = w.latest();
-  }
-  return s;
-}
+using ovallab::gui::test::cmd;
+using ovallab::gui::test::wait_for;
 
 bool has_message(const Snapshot& s, const std::string& start) {
   for (const auto& m : s.messages)
@@ -186,8 +175,11 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-int cli(const std::string& args) {
-  return std::system((std::string(OVALLAB_BIN) + " " + args + " --no-figures --no-frames --quiet > /dev/null 2>&1").c_str());
+// the CLI with an argv (no shell: no path is pasted into a command line)
+int cli(std::vector<std::string> args) {
+  args.insert(args.begin(), OVALLAB_BIN);
+  for (const char* a : {"--no-figures", "--no-frames", "--quiet"}) args.emplace_back(a);
+  return ovallab::test::run_program(args, temp_dir("cli.log")).code;
 }
 
 // a checkpoint saved in the window is a run directory that `ovallab run --resume` continues,
@@ -201,8 +193,8 @@ TEST(GuiWorker, GuiCheckpointIsResumedByTheCli) {
     w.send(cmd(Command::Kind::SaveCheckpoint, 0, 0, gui));
   }
   ASSERT_TRUE(fs::exists(gui + "/scene.toml"));
-  ASSERT_EQ(cli("run --resume " + gui + " --stop-after 1600"), 0);
-  ASSERT_EQ(cli(std::string("run ") + OVALLAB_QUICK_SCENE + " --out " + ref + " --stop-after 1600"), 0);
+  ASSERT_EQ(cli({"run", "--resume", gui, "--stop-after", "1600"}), 0);
+  ASSERT_EQ(cli({"run", OVALLAB_QUICK_SCENE, "--out", ref, "--stop-after", "1600"}), 0);
   EXPECT_EQ(slurp(gui + "/series.csv"), slurp(ref + "/series.csv"));
   EXPECT_EQ(slurp(gui + "/checkpoint.bin"), slurp(ref + "/checkpoint.bin"));
 }
@@ -225,7 +217,7 @@ TEST(GuiWorker, EditedTimeStepReachesTheCheckpoint) {
   w.stop();
   ASSERT_TRUE(fs::exists(later + "/checkpoint.bin"));
   EXPECT_NE(slurp(gui + "/scene.toml").find("dt_s = 2e-06"), std::string::npos) << slurp(gui + "/scene.toml");
-  ASSERT_EQ(cli("run --resume " + gui + " --stop-after 1000"), 0);
+  ASSERT_EQ(cli({"run", "--resume", gui, "--stop-after", "1000"}), 0);
   EXPECT_EQ(slurp(gui + "/series.csv"), slurp(later + "/series.csv"));
   EXPECT_EQ(slurp(gui + "/checkpoint.bin"), slurp(later + "/checkpoint.bin"));
 }
@@ -233,8 +225,8 @@ TEST(GuiWorker, EditedTimeStepReachesTheCheckpoint) {
 // and a headless run opens in the window and goes on from its checkpoint, to the same bits
 TEST(GuiWorker, CliRunOpensInTheGui) {
   const std::string run = temp_dir("cli_to_gui"), ref = temp_dir("cli_to_gui_ref");
-  ASSERT_EQ(cli(std::string("run ") + OVALLAB_QUICK_SCENE + " --out " + run + " --stop-after 600"), 0);
-  ASSERT_EQ(cli(std::string("run ") + OVALLAB_QUICK_SCENE + " --out " + ref + " --stop-after 1000"), 0);
+  ASSERT_EQ(cli({"run", OVALLAB_QUICK_SCENE, "--out", run, "--stop-after", "600"}), 0);
+  ASSERT_EQ(cli({"run", OVALLAB_QUICK_SCENE, "--out", ref, "--stop-after", "1000"}), 0);
   Worker w(OVALLAB_SPLIT_SCENE);  // another scene: opening a run brings its own
   w.send(cmd(Command::Kind::OpenCheckpoint, 0, 0, run));
   auto s = wait_for(w, [](const Snapshot& s) { return s.panel.row.step == 600; });
