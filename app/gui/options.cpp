@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "ovallab/protocol/output.h"
 #include "ovallab/protocol/run.h"
 
 namespace ovallab::gui {
@@ -117,10 +118,16 @@ int parse_options(int argc, char** argv, Options& o) {
       ->check(count(1, 1000000000, "a step count"));
   app.add_option("--record-fps", o.record_fps, "F: the movie's frames per second (default 30)")
       ->check(count(1, 240, "a frame rate"));
+  app.set_version_flag("--version", std::string("ovallab-gui ") + ovallab_version() + " (commit " + ovallab_commit() + ")",
+                       "the version and the commit it was built from");
+  app.footer("See also ovallab(1), the command line: runs, resumes, frames, figures, sweeps.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     std::fputs(app.help().c_str(), stdout);
+    return 0;
+  } catch (const CLI::CallForVersion& e) {
+    std::printf("%s\n", e.what());
     return 0;
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "ovallab-gui: %s\n  (ovallab-gui --help lists the options)\n", e.what());

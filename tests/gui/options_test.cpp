@@ -141,4 +141,7 @@ TEST(GuiOptions, GoodValuesReachTheWindow) {
   EXPECT_EQ(help.code, 0);
   for (const char* o : {"--replay", "--history-mb", "--record", "--tile", "--size"})
     EXPECT_NE(help.text.find(o), std::string::npos) << o;
+  const auto version = run_program({OVALLAB_GUI_EXE, "--version"}, scratch("version.log"));
+  EXPECT_EQ(version.code, 0);
+  EXPECT_EQ(version.text.rfind("ovallab-gui ", 0), 0u) << version.text;
 }
