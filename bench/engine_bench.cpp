@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
       std::filesystem::create_directories(cache);
       Checkpoint cp;
       cp.engine = prep.save();
+      cp.law = prep.material().contact_law;  // the checkpoint names the law whose history it keeps
       write_checkpoint(cache, cp, prep.particles());
     }
   }

@@ -78,7 +78,7 @@ man=$(zcat "$root/usr/share/man/man1/ovallab.1.gz")
 grep -q '^\.TH OVALLAB "1"' <<< "$man" || fail "ovallab.1 has no .TH header"
 grep -q '^\.SS figure' <<< "$man" || fail "ovallab.1 has no section on the figure command"
 if [ "$gui" = "ON" ]; then
-  help=$(ovallab-gui --help) && grep -q -- "--open RUN_DIR" <<< "$help" || fail "ovallab-gui --help"
+  help=$(ovallab-gui --help) && grep -q -- "--open" <<< "$help" && grep -q -- "--replay" <<< "$help" || fail "ovallab-gui --help"
   man=$(zcat "$root/usr/share/man/man1/ovallab-gui.1.gz")
   grep -q -- 'window\\-share' <<< "$man" || fail "ovallab-gui.1 lacks its options"
   desktop="$root/usr/share/applications/ovallab-gui.desktop"
