@@ -23,7 +23,7 @@
 
 #include "ovallab/engine/packing.h"
 #include "ovallab/engine/simulation.h"
-#include "ovallab/protocol/output.h"
+#include "ovallab/files/output.h"
 
 using namespace ovallab;
 

@@ -7,9 +7,9 @@
 #include <cmath>
 
 #include "ovallab/engine/error.h"
-#include "ovallab/protocol/fabric_io.h"
+#include "ovallab/files/fabric_io.h"
 #include "ovallab/protocol/run.h"
-#include "ovallab/protocol/run_files.h"
+#include "ovallab/files/run_files.h"
 #include "ovallab/protocol/shear_measures.h"
 
 namespace py = pybind11;

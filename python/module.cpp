@@ -17,11 +17,11 @@
 
 #include "frame_builder.h"
 #include "ovallab/engine/error.h"
-#include "ovallab/protocol/csv.h"
+#include "ovallab/files/csv.h"
 #include "ovallab/protocol/estimate.h"
-#include "ovallab/protocol/fabric_io.h"
+#include "ovallab/files/fabric_io.h"
 #include "ovallab/protocol/run.h"
-#include "ovallab/protocol/run_files.h"
+#include "ovallab/files/run_files.h"
 #include "ovallab/protocol/schema.h"
 #ifdef OVALLAB_HAVE_RENDER
 #include "ovallab/render/osmesa_context.h"

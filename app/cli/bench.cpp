@@ -16,7 +16,7 @@
 #include "frame_builder.h"
 #include "ovallab/engine/error.h"
 #include "ovallab/engine/grain_order.h"
-#include "ovallab/protocol/output.h"
+#include "ovallab/files/output.h"
 #include "ovallab/protocol/run.h"
 #ifdef OVALLAB_HAVE_RENDER
 #include "ovallab/render/osmesa_context.h"

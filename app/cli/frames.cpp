@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "ovallab/engine/error.h"
-#include "ovallab/protocol/output.h"
+#include "ovallab/files/output.h"
 #include "ovallab/render/renderer.h"  // figure_format (inline): known without the renderer too
 #ifdef OVALLAB_HAVE_RENDER
 #include "ovallab/render/osmesa_context.h"

@@ -8,9 +8,9 @@
 #include "commands.h"
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/estimate.h"
-#include "ovallab/protocol/fabric_io.h"
+#include "ovallab/files/fabric_io.h"
 #include "ovallab/protocol/protocol.h"
-#include "ovallab/protocol/run_files.h"
+#include "ovallab/files/run_files.h"
 
 namespace ovallab::cli {
 

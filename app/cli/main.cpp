@@ -7,9 +7,9 @@
 #include "frames.h"
 #include "ovallab/engine/error.h"
 #include "ovallab/engine/simulation.h"
-#include "ovallab/protocol/output.h"
+#include "ovallab/files/output.h"
 #include "ovallab/protocol/schema.h"
-#include "ovallab/protocol/sweep_file.h"
+#include "ovallab/files/sweep_file.h"
 
 namespace {
 std::string command(const CLI::App& app) {

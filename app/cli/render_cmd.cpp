@@ -8,8 +8,8 @@
 #include "frames.h"
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/compare.h"
-#include "ovallab/protocol/fabric_io.h"
-#include "ovallab/protocol/run_files.h"
+#include "ovallab/files/fabric_io.h"
+#include "ovallab/files/run_files.h"
 #include "ovallab/protocol/scene.h"
 #include "ovallab/protocol/shear_measures.h"
 

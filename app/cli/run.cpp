@@ -15,7 +15,7 @@
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/estimate.h"
 #include "ovallab/protocol/run.h"
-#include "ovallab/protocol/run_files.h"
+#include "ovallab/files/run_files.h"
 
 namespace ovallab::cli {
 namespace {

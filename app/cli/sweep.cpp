@@ -25,12 +25,12 @@
 #include "frames.h"
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/compare.h"
-#include "ovallab/protocol/csv.h"
+#include "ovallab/files/csv.h"
 #include "ovallab/protocol/estimate.h"
 #include "ovallab/protocol/run.h"
-#include "ovallab/protocol/run_files.h"
+#include "ovallab/files/run_files.h"
 #include "ovallab/protocol/shear_measures.h"
-#include "ovallab/protocol/sweep_file.h"
+#include "ovallab/files/sweep_file.h"
 
 namespace ovallab::cli {
 namespace {

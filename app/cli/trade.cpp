@@ -31,9 +31,9 @@
 #include "frames.h"
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/compare.h"
-#include "ovallab/protocol/csv.h"
+#include "ovallab/files/csv.h"
 #include "ovallab/protocol/run.h"
-#include "ovallab/protocol/run_files.h"
+#include "ovallab/files/run_files.h"
 
 namespace ovallab::cli {
 namespace {

@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "ovallab/engine/error.h"
-#include "ovallab/protocol/csv.h"
-#include "ovallab/protocol/fabric_io.h"
+#include "ovallab/files/csv.h"
+#include "ovallab/files/fabric_io.h"
 #include "ovallab/protocol/plots.h"
 
 namespace ovallab {

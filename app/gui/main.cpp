@@ -26,7 +26,7 @@
 #include <unistd.h>
 
 #include "options.h"
-#include "ovallab/protocol/output.h"
+#include "ovallab/files/output.h"
 #include "ovallab/render/glfw_hook.h"
 #include "ovallab/render/renderer.h"
 #include "panels.h"

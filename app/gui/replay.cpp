@@ -5,7 +5,7 @@
 
 #include "frame_builder.h"
 #include "ovallab/engine/error.h"
-#include "ovallab/protocol/output.h"
+#include "ovallab/files/output.h"
 #include "ovallab/protocol/plots.h"
 #include "ovallab/protocol/stages/compression.h"
 

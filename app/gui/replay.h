@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "ovallab/protocol/run_files.h"
+#include "ovallab/files/run_files.h"
 #include "ovallab/render/frame.h"
 
 namespace ovallab::gui {

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
-#include "ovallab/protocol/fabric_io.h"
+#include "ovallab/files/fabric_io.h"
 #include "ovallab/protocol/run.h"
 
 namespace ovallab {

@@ -9,7 +9,7 @@
 
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/protocol.h"
-#include "ovallab/protocol/output.h"
+#include "ovallab/files/output.h"
 #include "ovallab/protocol/run.h"
 #include "../common/scratch.h"
 

@@ -11,9 +11,9 @@
 #include "../common/test_files.h"
 #include "ovallab/engine/error.h"
 #include "ovallab/protocol/compare.h"
-#include "ovallab/protocol/csv.h"
+#include "ovallab/files/csv.h"
 #include "ovallab/protocol/run.h"
-#include "ovallab/protocol/run_files.h"
+#include "ovallab/files/run_files.h"
 #include "ovallab/protocol/schema.h"
 
 namespace ovallab {

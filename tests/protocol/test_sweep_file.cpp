@@ -7,7 +7,7 @@
 
 #include "../common/test_files.h"
 #include "ovallab/engine/error.h"
-#include "ovallab/protocol/sweep_file.h"
+#include "ovallab/files/sweep_file.h"
 
 namespace ovallab {
 namespace {

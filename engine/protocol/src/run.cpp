@@ -1,6 +1,6 @@
 #include <charconv>
 #include "ovallab/protocol/run.h"
-#include "ovallab/protocol/run_files.h"
+#include "ovallab/files/run_files.h"
 
 #include <sys/stat.h>
 

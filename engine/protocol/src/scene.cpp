@@ -7,7 +7,7 @@
 #include <sys/stat.h>
 
 #include "ovallab/engine/error.h"
-#include "ovallab/protocol/import.h"
+#include "ovallab/files/import.h"
 #include "ovallab/protocol/schema.h"
 #include "scene_reader.h"
 

@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "ovallab/protocol/output.h"
+#include "ovallab/files/output.h"
 #include "ovallab/protocol/protocol.h"
 
 namespace ovallab {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "ovallab/protocol/series.h"
+#include "ovallab/files/series.h"
 
 namespace ovallab {
 

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "ovallab/engine/simulation.h"
-#include "ovallab/protocol/series.h"
+#include "ovallab/files/series.h"
 
 namespace ovallab {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "ovallab/protocol/scene.h"
-#include "ovallab/protocol/series.h"
+#include "ovallab/files/series.h"
 
 namespace ovallab {
 

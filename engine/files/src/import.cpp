@@ -1,4 +1,4 @@
-#include "ovallab/protocol/import.h"
+#include "ovallab/files/import.h"
 
 #include <algorithm>
 #include <cmath>

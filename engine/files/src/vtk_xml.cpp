@@ -3,7 +3,7 @@
 // after "<AppendedData encoding="raw">_". Each array there is a UInt64 byte count and the bytes
 // (raw), or a UInt64 block table [blocks, block size, last block size, compressed sizes...] and
 // the zlib streams of the blocks (compressor="vtkZLibDataCompressor").
-#include "ovallab/protocol/vtk_xml.h"
+#include "ovallab/files/vtk_xml.h"
 
 #include <zlib.h>
 

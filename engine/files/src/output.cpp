@@ -1,4 +1,4 @@
-#include "ovallab/protocol/output.h"
+#include "ovallab/files/output.h"
 
 #include <fcntl.h>
 #include <sys/file.h>

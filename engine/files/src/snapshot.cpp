@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "ovallab/protocol/fabric_io.h"
-#include "ovallab/protocol/output.h"
+#include "ovallab/files/fabric_io.h"
+#include "ovallab/files/output.h"
 #include "snapshot_vtk.h"
 
 namespace ovallab {

@@ -1,4 +1,4 @@
-#include "ovallab/protocol/sweep_file.h"
+#include "ovallab/files/sweep_file.h"
 
 #include <cctype>
 #include <cmath>

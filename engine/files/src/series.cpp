@@ -1,4 +1,4 @@
-#include "ovallab/protocol/series.h"
+#include "ovallab/files/series.h"
 
 #include <sys/stat.h>
 
@@ -9,7 +9,7 @@
 
 #include "ovallab/engine/error.h"
 #include "ovallab/engine/fabric.h"
-#include "ovallab/protocol/csv.h"
+#include "ovallab/files/csv.h"
 #include "ovallab/protocol/scene.h"
 
 namespace ovallab {

@@ -1,4 +1,4 @@
-#include "ovallab/protocol/run_files.h"
+#include "ovallab/files/run_files.h"
 
 #include <algorithm>
 #include <charconv>
@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ovallab/engine/error.h"
-#include "ovallab/protocol/output.h"
+#include "ovallab/files/output.h"
 #include "ovallab/protocol/protocol.h"
 
 namespace ovallab {

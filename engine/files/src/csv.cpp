@@ -1,4 +1,4 @@
-#include "ovallab/protocol/csv.h"
+#include "ovallab/files/csv.h"
 
 #include <sys/stat.h>
 

@@ -1,4 +1,4 @@
-#include "ovallab/protocol/fabric_io.h"
+#include "ovallab/files/fabric_io.h"
 
 #include <cmath>
 #include <filesystem>
@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "ovallab/engine/error.h"
-#include "ovallab/protocol/csv.h"
+#include "ovallab/files/csv.h"
 
 namespace ovallab {
 

@@ -8,7 +8,7 @@
 
 #include "ovallab/engine/error.h"
 #include "snapshot_vtk.h"
-#include "ovallab/protocol/vtk_xml.h"
+#include "ovallab/files/vtk_xml.h"
 
 namespace ovallab {
 namespace fs = std::filesystem;

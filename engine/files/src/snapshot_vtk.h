@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "ovallab/protocol/output.h"
+#include "ovallab/files/output.h"
 
 namespace ovallab {
 

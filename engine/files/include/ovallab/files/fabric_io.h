@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "ovallab/engine/fabric.h"
-#include "ovallab/protocol/csv.h"
+#include "ovallab/files/csv.h"
 
 namespace ovallab {
 

@@ -17,7 +17,7 @@
 
 #include "ovallab/engine/error.h"
 #include "ovallab/engine/laws.h"
-#include "ovallab/protocol/output.h"
+#include "ovallab/files/output.h"
 
 namespace ovallab {
 namespace {
