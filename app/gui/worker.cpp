@@ -293,6 +293,16 @@ void Worker::set_stage_key(const std::string& key, double value) {
   }
   // every stage of the kind takes it, as a scene file's edit would
   Scene& scene = e.run->live_scene();
+  // a key set to the value it has changes nothing: no override recorded, the control not
+  // rebuilt, so the run keeps every bit (the servo's restart would move the next step)
+  bool same = true;
+  for (std::size_t n = 0; n < scene.stages.size(); ++n)
+    if (std::string(scene.stages[n].type()) == live->type())
+      same = same && std::get<double>(k.get(scene, &scene.stages[n])) == value;
+  if (same) {
+    post(key + fmt(" = %g", value) + ": the run's value already; nothing changed");
+    return;
+  }
   for (std::size_t n = 0; n < scene.stages.size(); ++n) {
     if (std::string(scene.stages[n].type()) != live->type()) continue;
     record_override(scene, "stage." + std::to_string(n + 1) + "." + key + "=" + schema::toml_literal(value));
@@ -416,6 +426,10 @@ void Worker::apply(const Command& c) {
         if (!(c.value > 0) || c.value >= crit) {
           post(fmt("refused: dt = %.3g s", c.value) + fmt(" is not below the critical step %.3g s; ", crit) +
                "the leapfrog would blow up (force_unstable_dt in the scene file overrides this)");
+          break;
+        }
+        if (c.value == e.run->sim().dt()) {  // the run's own: nothing changes, nothing is recorded
+          post(fmt("dt = %.3g s", c.value) + ": the run's time step already; nothing changed");
           break;
         }
         e.run->sim().set_time_step(c.value);

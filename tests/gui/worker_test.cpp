@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "worker.h"
+#include "ovallab/protocol/scene.h"
 #include "../common/scratch.h"
 #include "process.h"
 #include "worker_waits.h"
@@ -197,6 +198,32 @@ TEST(GuiWorker, GuiCheckpointIsResumedByTheCli) {
   ASSERT_EQ(cli({"run", OVALLAB_QUICK_SCENE, "--out", ref, "--stop-after", "1600"}), 0);
   EXPECT_EQ(slurp(gui + "/series.csv"), slurp(ref + "/series.csv"));
   EXPECT_EQ(slurp(gui + "/checkpoint.bin"), slurp(ref + "/checkpoint.bin"));
+}
+
+// a live key edited to the value it has, and dt to the run's own, change no bit: the window's run
+// goes on as the CLI's (an edit used to be recorded and rebuild the stage's control)
+TEST(GuiWorker, AnEditToTheValueItHasLeavesEveryBit) {
+  const std::string gui = temp_dir("same_value"), ref = temp_dir("same_value_ref");
+  const ovallab::Scene quick = ovallab::load_scene(OVALLAB_QUICK_SCENE);
+  const auto& shear = std::get<ovallab::CyclicShearStage>(quick.stages[1].params);
+  {
+    Worker w(OVALLAB_QUICK_SCENE);
+    w.send(cmd(Command::Kind::Step, 0, 72000));  // into the cyclic shear (it starts near 70 160)
+    auto s = wait_for(w, [](const Snapshot& s) { return s.panel.row.step == 72000 && !s.panel.running; }, 60s * slow);
+    ASSERT_EQ(s->panel.stage_index, 1) << "not shearing at step 72000";
+    w.send(cmd(Command::Kind::SetStageKey, shear.strain_increment, 0, "strain_increment"));
+    w.send(cmd(Command::Kind::SetStageKey, shear.lateral_stress_Pa, 0, "lateral_stress_Pa"));
+    w.send(cmd(Command::Kind::SetStageKey, shear.amplitude, 0, "amplitude"));
+    w.send(cmd(Command::Kind::SetTimeStep, s->panel.dt_s));
+    w.send(cmd(Command::Kind::Step, 0, 1000));
+    s = wait_for(w, [](const Snapshot& s) { return s.panel.row.step == 73000 && !s.panel.running; }, 60s * slow);
+    EXPECT_TRUE(has_message(*s, "strain_increment = ")) << "the edit was not taken";
+    w.send(cmd(Command::Kind::SaveCheckpoint, 0, 0, gui));
+  }
+  ASSERT_EQ(cli({"run", OVALLAB_QUICK_SCENE, "--out", ref, "--stop-after", "73000"}), 0);
+  EXPECT_EQ(slurp(gui + "/series.csv"), slurp(ref + "/series.csv"));
+  EXPECT_EQ(slurp(gui + "/checkpoint.bin"), slurp(ref + "/checkpoint.bin"));
+  EXPECT_NE(slurp(gui + "/scene.toml").find("overridden = \"\""), std::string::npos) << slurp(gui + "/scene.toml");
 }
 
 // a time step edited in the window is the run's: its checkpoint resumes at the edited dt, and
