@@ -126,3 +126,15 @@ def test_save_into_its_own_directory_and_an_empty_name(tmp_path):
     with pytest.raises(ovallab.Error, match="the directory name is empty"):
         run.save("")
     assert sorted(os.listdir(tmp_path)) == ["own"]
+
+
+def test_an_edit_that_changes_nothing_leaves_every_bit(tmp_path):
+    """issue 34, 1: set_state of every array to its own value once moved the stress by 4.6e-5
+    after a step (the forces evaluated twice, the springs advanced twice): now the run goes on
+    as the run without it, to the bit"""
+    edited, plain = twin(), twin()
+    edited.set_state(**{name: getattr(edited, name).copy() for name in ("sx", "sy", "theta", "vx", "vy", "omega")})
+    assert_same(everything(edited), everything(plain))
+    edited.step(500)
+    plain.step(500)
+    assert saved(edited, tmp_path / "edited") == saved(plain, tmp_path / "plain")
