@@ -130,8 +130,10 @@ int rose_figure(const std::vector<std::string>& run_dirs, const std::vector<std:
     const auto reversals = shear >= 0 ? reversal_rows(rows, shear, run.complete) : std::vector<SeriesRow>{};
     std::vector<std::string> asked = at;
     if (asked.empty()) {
-      asked.push_back("start");
+      // the prepared state where there is one: a packing sheared as it was imported has none
+      if (std::any_of(rows.begin(), rows.end(), [&](const SeriesRow& row) { return row.stage < shear; })) asked.push_back("start");
       for (std::size_t k = 0; k < reversals.size(); ++k) asked.push_back(std::to_string(k + 1));
+      if (asked.empty()) throw Error("run '" + dir + "' has no state before its shear and no reversal yet: no roses to draw");
     }
     for (const auto& a : asked) {
       if (a == "start") {

@@ -206,16 +206,13 @@ int run(const RunOptions& o) {
         // a packing sheared as it was imported has no state before the shear: its roses are the
         // reversals' only (and none before the first reversal)
         const bool prepared = run->series().front().stage < first_shear_stage(scene);
-        std::vector<std::string> at;
-        if (!prepared)
-          for (int k = 1; k <= reversals; ++k) at.push_back(std::to_string(k));
-        if (prepared || !at.empty()) {
-          rose_figure({dir}, {scene.name}, at, figures + "roses." + ext, std::min(3200, 480 * (reversals + (prepared ? 1 : 0))), 1040);
+        if (prepared || reversals > 0) {
+          rose_figure({dir}, {scene.name}, {}, figures + "roses." + ext, std::min(3200, 480 * (reversals + (prepared ? 1 : 0))), 1040);
           progress.say("  figure: " + figures + "roses." + ext);
         }
         if (!prepared && ext == scene.output.figure_formats.front())
           progress.say("  roses: no state before the shear (the packing is sheared as imported), so no rose of it" +
-                       std::string(at.empty() ? "; no reversal either: no roses.png" : ": drawn at the reversals"));
+                       std::string(reversals == 0 ? "; no reversal either: no roses.png" : ": drawn at the reversals"));
         figure({dir}, {scene.name}, figures + "fabric." + ext, "fabric", 1600, 700);
         progress.say("  figure: " + figures + "fabric." + ext);
       }

@@ -420,6 +420,20 @@ TEST(Cli, TradeVariantSetsSeveralKeysAsOneRun) {
   }
 }
 
+// the cells of bench's table rows that start with `prefix` (e.g. "| 3x3 |"), in order
+std::vector<std::vector<std::string>> table_rows(const std::string& text, const std::string& prefix) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(prefix, 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::istringstream cs(line.substr(1));
+    for (std::string c; std::getline(cs, c, '|');) cells.push_back(c.substr(1, c.size() - 2));
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
 // bench --order: the same copies in the tiles' order, along a Hilbert curve and shuffled, one
 // row each, the same pairs and contacts; the shuffled pairs lie far apart in memory
 TEST(Cli, BenchTimesEachGrainOrder) {
@@ -427,14 +441,9 @@ TEST(Cli, BenchTimesEachGrainOrder) {
                            " --steps 20 --repeats 1 --threads 1 --tile 3 --order as-is --order hilbert --order shuffled");
   ASSERT_EQ(o.code, 0) << o.text;
   std::map<std::string, std::vector<std::string>> rows;  // by order
-  std::istringstream in(o.text);
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("| 3x3 |", 0) != 0) continue;
-    std::vector<std::string> cells;
-    std::istringstream cs(line.substr(1));
-    for (std::string c; std::getline(cs, c, '|');) cells.push_back(c.substr(1, c.size() - 2));
-    ASSERT_EQ(cells.size(), 14u) << line;
-    EXPECT_FALSE(cells[13].empty()) << line;  // the lanes the row was timed on
+  for (const auto& cells : table_rows(o.text, "| 3x3 |")) {
+    ASSERT_EQ(cells.size(), 14u) << o.text;
+    EXPECT_FALSE(cells[13].empty()) << o.text;  // the lanes the row was timed on
     rows[cells[11]] = cells;
   }
   ASSERT_EQ(rows.size(), 3u) << o.text;
@@ -446,15 +455,7 @@ TEST(Cli, BenchTimesEachGrainOrder) {
   // --lanes: a row per width asked for, named, with the same contacts (the same bits)
   const Output lanes = capture(bin() + " bench " + tiny() + " --steps 20 --repeats 1 --threads 1 --lanes scalar --lanes best");
   ASSERT_EQ(lanes.code, 0) << lanes.text;
-  std::vector<std::vector<std::string>> lane_rows;
-  std::istringstream lin(lanes.text);
-  for (std::string line; std::getline(lin, line);) {
-    if (line.rfind("| 1x1 |", 0) != 0) continue;
-    std::vector<std::string> cells;
-    std::istringstream cs(line.substr(1));
-    for (std::string c; std::getline(cs, c, '|');) cells.push_back(c.substr(1, c.size() - 2));
-    lane_rows.push_back(cells);
-  }
+  const auto lane_rows = table_rows(lanes.text, "| 1x1 |");
   ASSERT_EQ(lane_rows.size(), 2u) << lanes.text;
   EXPECT_EQ(lane_rows[0][13], "scalar") << lanes.text;
   EXPECT_EQ(lane_rows[0][3], lane_rows[1][3]) << lanes.text;

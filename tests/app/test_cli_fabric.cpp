@@ -112,6 +112,10 @@ TEST(CliFabric, AnImportedPackingShearedAtOnceExitsZeroWithItsFigures) {
   ASSERT_EQ(o.code, 0) << o.text;
   for (const char* f : {"figs2-5.png", "fabric.png", "roses.png"}) EXPECT_TRUE(fs::exists(d / "run" / "figures" / f)) << f << "\n" << o.text;
   EXPECT_NE(o.text.find("no state before the shear"), std::string::npos) << o.text;
+  // and the rose figure of such a run, asked for afterwards, draws its reversals too
+  const Output rose = capture(bin() + " figure " + (d / "run").string() + " --kind rose --out " + (d / "r.png").string());
+  EXPECT_EQ(rose.code, 0) << rose.text;
+  EXPECT_TRUE(fs::exists(d / "r.png"));
   fs::remove_all(d);
 }
 

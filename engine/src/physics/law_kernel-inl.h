@@ -63,6 +63,20 @@ HWY_INLINE Slider<L> coulomb_slider(bool friction, typename L::V ft_old, typenam
   return s;
 }
 
+// The normal dashpot 2 zeta sqrt(m_eff k) on a spring's force fe, the laws' other common part:
+// the force it leaves (before the clamp at 0) and the servo's gain, k + c / dt: a strain step
+// moves the dashpot's force by c / dt per unit of normal displacement, far more than the
+// spring's k at a large zeta (0.3: 11 kn at the paper's dt).
+template <class L> struct Dashpot {
+  typename L::V fn, stiffness;
+};
+template <class L>
+HWY_INLINE Dashpot<L> normal_dashpot(typename L::V fe, typename L::V k, typename L::V two_zeta, typename L::V inv_dt,
+                                     const ContactIn<L>& in) {
+  const typename L::V c = two_zeta * L::sqrt(in.m_eff * k);
+  return {fe - c * in.vn, k + c * inv_dt};
+}
+
 }  // namespace ovallab::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 

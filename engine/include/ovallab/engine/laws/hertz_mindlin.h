@@ -117,9 +117,9 @@ template <class L> struct LawKernel<L, HertzMindlin> {
     V fn = fe;
     out.stiffness = kn;
     if (dashpot) {
-      const V c = two_zeta * L::sqrt(in.m_eff * kn);
-      fn = fn - c * in.vn;
-      out.stiffness = kn + c * inv_dt;  // the servo's gain, as the linear law's
+      const Dashpot<L> d = normal_dashpot<L>(fe, kn, two_zeta, inv_dt, in);
+      fn = d.fn;
+      out.stiffness = d.stiffness;
     }
     out.fn = L::select(L::gt(fn, zero), fn, zero);
     const V kt = eight_g * a, a_old = hist[1], kt_old = eight_g * a_old;

@@ -67,11 +67,9 @@ template <class L> struct LawKernel<L, LinearSpringSlider> {
     V fn = kn * in.overlap;
     out.stiffness = kn;
     if (dashpot) {
-      const V c = two_zeta * L::sqrt(in.m_eff * kn);
-      fn = fn - c * in.vn;
-      // the servo's gain: a strain step moves the dashpot's force by c / dt per unit of normal
-      // displacement, far more than the spring's kn at a large zeta (0.3: 11 kn at the paper's dt)
-      out.stiffness = kn + c * inv_dt;
+      const Dashpot<L> d = normal_dashpot<L>(fn, kn, two_zeta, inv_dt, in);
+      fn = d.fn;
+      out.stiffness = d.stiffness;
     }
     out.fn = L::select(L::gt(fn, zero), fn, zero);
     const V ft_old = hist[0];
