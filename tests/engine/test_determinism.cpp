@@ -66,5 +66,37 @@ TEST(Determinism, SameBitsForOneTwoAndFourThreadsRunToRunAndPinned) {
   EXPECT_EQ(one.hash, kPinned) << std::hex << "hash 0x" << one.hash;
 }
 
+// every law on one lane and on the widest lanes, at 1, 2 and 4 threads: one hash (the pinned test
+// above runs the linear law on the best lanes only)
+TEST(Determinism, EveryLawHasOneHashOnScalarAndWidestLanesAtOneTwoAndFourThreads) {
+  Simulation base = test::compressing(64, 64, 1.67, 1e5, 1, 42, 0.5, 1e-4);
+  base.run(10000);
+  const std::string widest = lane_targets().front();
+  ASSERT_NE(widest, "scalar") << "a vector target to compare with";
+  for (const char* law : {"linear", "rolling", "hertz_mindlin"}) {
+    Material m = base.material();
+    m.contact_law = law;
+    m.params<RollingResistance>() = {0.1, 0.0};  // the default, undamped rolling spring
+    std::uint64_t first = 0;
+    for (const std::string& lanes : {std::string("scalar"), widest})
+      for (int threads : {1, 2, 4}) {
+        EngineOptions o;
+        o.dt_s = base.dt();
+        o.force_unstable_dt = true;  // a law of other stiffness, compared with itself
+        o.threads = threads;
+        o.lanes = lanes;
+        Simulation sim(base.particles(), base.state(), base.cell(), m, o);
+        BoundaryControl c = sim.control();
+        c.y = AxisControl::strain(2e-6);
+        sim.set_control(c);
+        sim.run(300);
+        ASSERT_GT(sim.stress().n_contacts, 7000) << law;
+        const std::uint64_t h = hash_state(sim);
+        if (!first) first = h;
+        EXPECT_EQ(h, first) << law << ", " << lanes << ", " << threads << " threads";
+      }
+  }
+}
+
 }  // namespace
 }  // namespace ovallab
